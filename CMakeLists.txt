@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.20)
+project(cfsim VERSION 0.1.0 DESCRIPTION "Particle simulation of fresh concrete and mortar" LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+add_compile_options(-Wall -Wextra)
+
+include(GNUInstallDirs)
+# Build tree mirrors the installed layout: bin/cfsim finds ../lib/cfsim/plugins in both.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CFSIM_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/lib/cfsim/plugins)
+set(CFSIM_PLUGIN_INSTALL_DIR lib/cfsim/plugins)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED)
+# Debian 12's VTK needs its components named (a bare find_package(VTK) asks for Qt).
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+
+# The plugin API: header-only, the only thing a plugin compiles against. Its usage requirements
+# (C++20, Eigen's alignment setting) are what a plugin must match to share the engine's ABI.
+add_library(cfsim_plugin_api INTERFACE)
+add_library(cfsim::plugin_api ALIAS cfsim_plugin_api)
+target_include_directories(cfsim_plugin_api INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/framework>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/cfsim>)
+target_compile_features(cfsim_plugin_api INTERFACE cxx_std_20)
+target_compile_definitions(cfsim_plugin_api INTERFACE EIGEN_MAX_ALIGN_BYTES=16)
+set_target_properties(cfsim_plugin_api PROPERTIES EXPORT_NAME plugin_api)
+
+include(cmake/cfsimPlugin.cmake)
+
+execute_process(COMMAND git describe --always --dirty --abbrev=12
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE CFSIM_GIT_REVISION
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT CFSIM_GIT_REVISION)
+  set(CFSIM_GIT_REVISION "unknown")
+endif()
+configure_file(framework/app/version.hpp.in ${CMAKE_BINARY_DIR}/generated/version.hpp @ONLY)
+
+add_subdirectory(framework)
+add_subdirectory(plugins)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+include(CMakePackageConfigHelpers)
+install(TARGETS cfsim_plugin_api EXPORT cfsimTargets)
+install(EXPORT cfsimTargets NAMESPACE cfsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cfsim)
+install(FILES framework/plugin/plugin_api.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cfsim/plugin)
+configure_package_config_file(cmake/cfsimConfig.cmake.in ${CMAKE_BINARY_DIR}/cfsimConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cfsim)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/cfsimConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/cfsimConfig.cmake ${CMAKE_BINARY_DIR}/cfsimConfigVersion.cmake
+              cmake/cfsimPlugin.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cfsim)

@@ -1,0 +1,18 @@
+add_library(cfcore STATIC
+  core/errors.cpp core/units.cpp core/particle_store.cpp
+  neighbors/neighbor_search.cpp
+  geometry/shapes.cpp geometry/fill.cpp
+  plugin/registry.cpp
+  scene/yaml_cursor.cpp scene/scene.cpp
+  methods/sph/sph.cpp
+  probes/analytic.cpp probes/probes.cpp
+  io/atomic_file.cpp io/vtk_writer.cpp io/checkpoint.cpp
+  app/simulation.cpp)
+target_include_directories(cfcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(cfcore PUBLIC cfsim::plugin_api Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
+                                    OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS}
+                             PRIVATE ${VTK_LIBRARIES})
+
+add_executable(cfsim app/cfsim.cpp)
+target_link_libraries(cfsim PRIVATE cfcore CLI11::CLI11)
+install(TARGETS cfsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,274 @@
+#include "app/simulation.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/errors.hpp"
+#include "core/particle_store.hpp"
+#include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
+#include "io/vtk_writer.hpp"
+#include "methods/sph/sph.hpp"
+#include "plugin/registry.hpp"
+#include "probes/probes.hpp"
+#include "version.hpp"
+
+namespace cf {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Prepared {
+  Scene scene;
+  std::unique_ptr<PluginLoader> loader;
+  std::unique_ptr<Method> method;
+  ParticleStore store;
+  std::vector<std::unique_ptr<Probe>> probes;
+};
+
+std::unique_ptr<Prepared> prepare(const std::string& file, const std::string& text, const Overrides& overrides) {
+  auto p = std::make_unique<Prepared>();
+  p->scene = text.empty() ? parse_scene_file(file, overrides) : parse_scene_text(text, file, overrides);
+  p->loader = std::make_unique<PluginLoader>(PluginLoader::search_path(p->scene.plugin_paths));
+  resolve_plugins(p->scene, *p->loader);
+  p->probes = make_probes(p->scene);
+  p->method = make_sph(p->scene);
+  p->method->setup(p->store);
+  return p;
+}
+
+std::string human_bytes(double b) {
+  if (b >= 1 << 20) return fmt::format("{:.1f} MiB", b / (1 << 20));
+  if (b >= 1 << 10) return fmt::format("{:.1f} KiB", b / (1 << 10));
+  return fmt::format("{:.0f} B", b);
+}
+
+void explain(const Prepared& p, std::ostream& out) {
+  const Scene& s = p.scene;
+  out << fmt::format("scene: {} ({})\n", s.name, s.file);
+  out << "plugins loaded:\n";
+  for (const auto& rp : p.loader->loaded())
+    out << fmt::format("  {} {} {} from {}\n", to_string(rp.info.kind), rp.info.name, rp.info.version, rp.library);
+  p.method->explain(out);
+  out << fmt::format("fields ({} particles):\n", p.store.size());
+  for (const auto& d : p.store.fields())
+    out << fmt::format("  {:<24} {:>3} x {:<3} {:>3} B  {}{}  [{}]\n", d.name, d.components, to_string(d.type),
+                       d.components * element_size(d.type), d.output ? "vtk " : "", d.restart ? "restart" : "", d.owner);
+  out << fmt::format("bytes per particle: {}\n", p.store.bytes_per_particle());
+  out << fmt::format("particle store: {} allocated; neighbour lists: {}\n", human_bytes(double(p.store.allocated_bytes())),
+                     human_bytes(double(p.method->auxiliary_bytes())));
+  out << "resolved values (SI):\n";
+  for (const auto& v : s.values) out << fmt::format("  {:<40} = {:<12g} {:<8} [{}]\n", v.path, v.value, v.unit, v.source);
+}
+
+class Runner {
+ public:
+  Runner(Prepared& p, const RunOptions& opts) : p_(p), opts_(opts), vtk_(opts.out_dir, "particles", p.scene.domain.dim) {}
+
+  int run(bool resumed) {
+    const Scene& s = p_.scene;
+    auto start = Clock::now();
+    auto last_ckpt = start, last_progress = start;
+    const bool progress = !opts_.quiet && isatty(STDERR_FILENO);
+    MethodClock& clock = p_.method->clock();
+    if (!resumed) {
+      sample_probes();
+      write_vtk();
+    }
+    std::string status = "completed", diagnostic;
+    int code = 0;
+    bool checkpoint_due = false;
+    try {
+      while (clock.time < s.time.end && (s.time.max_steps == 0 || clock.step < s.time.max_steps)) {
+        const bool rebuilt = p_.method->prepare(p_.store);
+        if (s.output.checkpoint_interval > 0 &&
+            std::chrono::duration<double>(Clock::now() - last_ckpt).count() >= s.output.checkpoint_interval)
+          checkpoint_due = true;
+        if (checkpoint_due && rebuilt) {
+          checkpoint(wall(start));
+          last_ckpt = Clock::now();
+          checkpoint_due = false;
+        }
+        StepStats st = p_.method->advance(p_.store);
+        dt_min_ = std::min(dt_min_, st.dt), dt_max_ = std::max(dt_max_, st.dt);
+        ++limiters_[st.limiter];
+        if (s.output.probe_interval <= 0 || clock.time >= probe_samples_ * s.output.probe_interval - 1e-12) sample_probes();
+        if (s.output.vtk_interval > 0 && clock.time >= vtk_written_ * s.output.vtk_interval - 1e-12) write_vtk();
+        if (progress && std::chrono::duration<double>(Clock::now() - last_progress).count() > 0.5) {
+          last_progress = Clock::now();
+          show_progress(wall(start));
+        }
+      }
+    } catch (const UnstableError& e) {
+      status = "unstable";
+      diagnostic = e.what();
+      code = 3;
+      // The store holds the state of the last good step.
+      write_vtp(opts_.out_dir + "/last_good.vtp", p_.store, s.domain.dim);
+      std::cerr << "cfsim: the simulation went unstable: " << diagnostic << "\n  last good state: " << opts_.out_dir
+                << "/last_good.vtp\n";
+    }
+    if (progress) std::cerr << "\n";
+    if (code == 0) {
+      if (p_.probes.empty() || p_.probes[0]->rows().empty() || p_.probes[0]->rows().back()[0] < clock.time) sample_probes();
+      if (vtk_.entries().empty() || vtk_.entries().back().first < clock.time) write_vtk();
+    }
+    write_csvs();
+    write_summary(status, diagnostic, wall(start));
+    return code;
+  }
+
+  void restore(const RunState& st) {
+    vtk_written_ = st.vtk_written;
+    probe_samples_ = st.probe_samples;
+    wall_before_ = st.wall_before;
+    for (size_t k = 0; k < p_.probes.size() && k < st.probe_rows.size(); ++k) p_.probes[k]->rows() = st.probe_rows[k];
+    vtk_.entries() = st.vtk_entries;
+  }
+
+ private:
+  double wall(Clock::time_point start) const { return wall_before_ + std::chrono::duration<double>(Clock::now() - start).count(); }
+
+  void sample_probes() {
+    const double t = p_.method->clock().time;
+    for (auto& pr : p_.probes) pr->sample(p_.store, p_.method->fluid_count(), t);
+    ++probe_samples_;
+  }
+  void write_vtk() {
+    if (p_.scene.output.vtk) vtk_.write(p_.store, p_.method->clock().time);
+    ++vtk_written_;
+  }
+  void write_csvs() {
+    for (const auto& pr : p_.probes) write_file_atomic(opts_.out_dir + "/" + pr->name() + ".csv", pr->csv());
+  }
+  void checkpoint(double wall_now) {
+    RunState st;
+    st.clock = p_.method->clock();
+    st.vtk_written = vtk_written_;
+    st.probe_samples = probe_samples_;
+    st.wall_before = wall_now;
+    for (const auto& pr : p_.probes) st.probe_rows.push_back(pr->rows());
+    st.vtk_entries = vtk_.entries();
+    write_checkpoint(opts_.out_dir, p_.store, st);
+    write_csvs();
+  }
+  void show_progress(double w) {
+    const MethodClock& c = p_.method->clock();
+    const double rate = c.time / std::max(w, 1e-9);
+    const double remaining = (p_.scene.time.end - c.time) / std::max(rate, 1e-300);
+    std::string extra;
+    for (const auto& pr : p_.probes)
+      if (auto s = pr->status(); !s.empty()) extra += "  " + s;
+    std::cerr << fmt::format("\r t = {:.4f}/{:g} s  step {}  dt {:.2e} s  {:.3g} sim-s/wall-s  ETA {:.0f} s{}   ", c.time,
+                             p_.scene.time.end, c.step, c.dt, rate, remaining, extra)
+              << std::flush;
+  }
+  void write_summary(const std::string& status, const std::string& diagnostic, double wall_s) {
+    const Scene& s = p_.scene;
+    const MethodClock& c = p_.method->clock();
+    nlohmann::json j;
+    j["scene"] = s.name;
+    j["scene_file"] = s.file;
+    j["method"] = s.method;
+    j["dimension"] = s.domain.dim;
+    j["status"] = status;
+    if (!diagnostic.empty()) j["diagnostic"] = diagnostic;
+    j["git_revision"] = kGitRevision;
+    j["cfsim_version"] = kVersion;
+    nlohmann::json plugins = nlohmann::json::array();
+    for (const auto& rp : p_.loader->loaded())
+      plugins.push_back({{"kind", to_string(rp.info.kind)}, {"name", rp.info.name}, {"version", rp.info.version}, {"library", rp.library}});
+    j["plugins"] = plugins;
+    const std::size_t n = p_.store.size(), nf = p_.method->fluid_count();
+    j["particles"] = {{"total", n}, {"fluid", nf}, {"boundary", n - nf}};
+    j["steps"] = c.step;
+    j["simulated_time_s"] = c.time;
+    j["wall_s"] = wall_s;
+    j["threads"] = omp_get_max_threads();
+    j["particle_steps_per_second"] = wall_s > 0 ? double(n) * double(c.step) / wall_s : 0.0;
+    j["bytes_per_particle"] = p_.store.bytes_per_particle();
+    j["dt_min_s"] = c.step ? dt_min_ : 0.0;
+    j["dt_max_s"] = dt_max_;
+    j["dt_limiter_steps"] = limiters_;
+    j["deterministic"] = s.deterministic;
+    j["seed"] = s.seed;
+    j["state_hash"] = fmt::format("{:016x}", state_hash(p_.store));
+    nlohmann::json params = nlohmann::json::array();
+    for (const auto& v : s.values) params.push_back({{"key", v.path}, {"value", v.value}, {"unit", v.unit}, {"source", v.source}});
+    j["parameters"] = params;
+    nlohmann::json metrics = nlohmann::json::object(), errors = nlohmann::json::array();
+    for (const auto& pr : p_.probes) pr->finish(metrics, errors);
+    j["metrics"] = metrics;
+    j["errors"] = errors;
+    write_file_atomic(opts_.out_dir + "/summary.json", j.dump(2) + "\n");
+  }
+
+  Prepared& p_;
+  const RunOptions& opts_;
+  VtkSeries vtk_;
+  std::int64_t vtk_written_ = 0, probe_samples_ = 0;
+  double wall_before_ = 0;
+  double dt_min_ = 1e300, dt_max_ = 0;
+  std::map<std::string, long> limiters_;
+};
+
+void set_threads(const Scene& scene, int requested) {
+  if (requested > 0) omp_set_num_threads(requested);
+  else if (scene.deterministic) omp_set_num_threads(1);  // fixed count unless the user names one
+}
+
+}  // namespace
+
+int run_scene(const std::string& scene_file, const RunOptions& opts) {
+  auto p = prepare(scene_file, "", opts.overrides);
+  set_threads(p->scene, opts.threads);
+  fs::create_directories(opts.out_dir);
+  // What a resumed run needs: the scene as resolved (overrides applied) and where it came from.
+  nlohmann::json origin = {{"scene_file", fs::absolute(scene_file).string()}, {"threads", opts.threads}};
+  write_file_atomic(opts.out_dir + "/scene.yaml", p->scene.text + "\n");
+  write_file_atomic(opts.out_dir + "/run.json", origin.dump(2) + "\n");
+  Runner runner(*p, opts);
+  return runner.run(false);
+}
+
+int resume_run(const std::string& dir, const RunOptions& opts_in) {
+  std::ifstream origin_in(dir + "/run.json"), scene_in(dir + "/scene.yaml");
+  if (!origin_in || !scene_in) throw InputError(SourceLocation{dir, 0, 0, ""}, "not a run folder: needs scene.yaml, run.json and checkpoint.bin");
+  nlohmann::json origin = nlohmann::json::parse(origin_in);
+  std::stringstream text;
+  text << scene_in.rdbuf();
+  // Relative plugin paths and file names resolve as in the original scene file.
+  auto p = prepare(origin["scene_file"].get<std::string>(), text.str(), {});
+  RunOptions opts = opts_in;
+  opts.out_dir = dir;
+  if (opts.threads == 0) opts.threads = origin["threads"].get<int>();
+  set_threads(p->scene, opts.threads);
+  RunState st;
+  read_checkpoint(dir, p->store, st);
+  p->method->clock() = st.clock;
+  p->method->resume(p->store);
+  Runner runner(*p, opts);
+  runner.restore(st);
+  return runner.run(true);
+}
+
+void explain_scene(const std::string& scene_file, const Overrides& overrides, std::ostream& out) {
+  auto p = prepare(scene_file, "", overrides);
+  explain(*p, out);
+}
+
+void validate_scene(const std::string& scene_file, const Overrides& overrides) { prepare(scene_file, "", overrides); }
+
+}  // namespace cf

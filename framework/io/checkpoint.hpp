@@ -1,0 +1,31 @@
+// Checkpoints: every field declared `restart`, the method's clock, the probes' rows and the output
+// schedule, in one binary file written atomically; the previous checkpoint is kept beside it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/particle_store.hpp"
+#include "methods/method.hpp"
+
+namespace cf {
+
+struct RunState {
+  MethodClock clock;
+  std::int64_t vtk_written = 0;
+  std::int64_t probe_samples = 0;
+  double wall_before = 0;  // wall seconds spent before this (resumed) sitting
+  std::vector<std::vector<std::vector<double>>> probe_rows;
+  std::vector<std::pair<double, std::string>> vtk_entries;
+};
+
+void write_checkpoint(const std::string& dir, const ParticleStore& store, const RunState& state);
+// Reads DIR/checkpoint.bin into a store whose fields are already declared (same scene).
+void read_checkpoint(const std::string& dir, ParticleStore& store, RunState& state);
+
+// FNV-1a over every restart field, in store order: equal hashes mean bit-identical states.
+std::uint64_t state_hash(const ParticleStore& store);
+
+}  // namespace cf

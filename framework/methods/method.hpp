@@ -1,0 +1,45 @@
+// What the run loop needs of a particle method (SPH now; DEM shares the same loop).
+#pragma once
+
+#include <cstdint>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "core/particle_store.hpp"
+
+namespace cf {
+
+// The method's own scalars that a checkpoint must carry beside the particle fields.
+struct MethodClock {
+  double time = 0;
+  double dt = 0;
+  std::int64_t step = 0;
+};
+
+struct StepStats {
+  double dt = 0;
+  std::string limiter;  // which condition set the step: "acoustic", "force", "viscous", "dt_max", "end"
+};
+
+class Method {
+ public:
+  virtual ~Method() = default;
+  // Declares the fields, creates the particles, initialises them.
+  virtual void setup(ParticleStore& store) = 0;
+  // Start of a step: rebuilds the neighbour list (reordering the particles) if they moved too far.
+  // Returns true if it did. Checkpoints are written only right after a rebuild, so that a resumed
+  // run, which builds its list from the checkpointed order, continues bit for bit.
+  virtual bool prepare(ParticleStore& store) = 0;
+  // Advances one step; throws UnstableError with a diagnostic naming the step, the particle and
+  // the quantity, with the store put back to the last good state.
+  virtual StepStats advance(ParticleStore& store) = 0;
+  // Called after a checkpoint was loaded into the store.
+  virtual void resume(ParticleStore& store) = 0;
+  virtual MethodClock& clock() = 0;
+  virtual void explain(std::ostream& out) const = 0;
+  virtual std::size_t auxiliary_bytes() const = 0;  // neighbour lists and other non-field memory
+  virtual std::size_t fluid_count() const = 0;
+};
+
+}  // namespace cf

@@ -1,0 +1,210 @@
+// The whole contract between the engine and a plugin library. Header-only on purpose: a plugin
+// compiles against this file (and the C++ standard library) alone, links nothing of the engine,
+// and never sees VTK, yaml-cpp or the particle store.
+//
+// ABI policy (docs/plugin_guide.md): kPluginAbiVersion is bumped whenever any type in this file
+// changes layout or meaning, a virtual function is added, removed or reordered, or the entry-point
+// signatures change. Adding a plugin, a parameter or a preset does not bump it. The engine refuses
+// a library built for another version and names both versions.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace cf {
+
+inline constexpr int kPluginAbiVersion = 1;
+
+enum class PluginKind { constitutive, contact, boundary };
+
+inline const char* to_string(PluginKind k) {
+  switch (k) {
+    case PluginKind::constitutive: return "constitutive";
+    case PluginKind::contact: return "contact";
+    case PluginKind::boundary: return "boundary";
+  }
+  return "?";
+}
+
+// One numeric parameter of a plugin. Values reach the plugin in SI units; `unit` names the SI unit
+// (it also decides which unit strings a scene may use for it, e.g. "Pa.s" accepts "800 mPa.s").
+// A parameter with `choices` is an enumeration: the scene gives one of the strings and the plugin
+// receives its index.
+struct ParamSpec {
+  std::string name;
+  std::string unit;  // "" for dimensionless
+  std::string description;
+  double default_value = std::numeric_limits<double>::quiet_NaN();  // NaN: required
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_inclusive = true;
+  bool max_inclusive = true;
+  std::vector<std::string> choices;
+
+  bool required() const { return std::isnan(default_value); }
+};
+
+// A per-particle (or per-contact) array the plugin owns and the engine allocates, reorders,
+// writes to VTK (if `output`) and checkpoints (if `restart`).
+struct FieldSpec {
+  std::string name;
+  int components = 1;
+  bool output = true;
+  bool restart = true;
+  std::string description;
+};
+
+// A named set of parameter values a scene can pick with `preset:` (and override key by key).
+struct Preset {
+  std::string name;
+  std::string description;
+  std::map<std::string, double> values;
+};
+
+// Resolved parameter values, SI, defaults filled in, ranges checked by the engine.
+class ParamValues {
+ public:
+  ParamValues() = default;
+  explicit ParamValues(std::map<std::string, double> v) : values_(std::move(v)) {}
+  double operator[](const std::string& name) const {
+    auto it = values_.find(name);
+    if (it == values_.end()) throw std::out_of_range("parameter '" + name + "' not declared");
+    return it->second;
+  }
+  const std::map<std::string, double>& all() const { return values_; }
+
+ private:
+  std::map<std::string, double> values_;
+};
+
+// ------------------------------------------------------------------------------------------------
+// Constitutive laws (SPH). One call per batch of particles of one material.
+struct ConstitutiveBatch {
+  std::size_t n = 0;
+  double dt = 0;                       // step size the state advances by (when commit)
+  bool commit = false;                 // false in the predictor: evaluate only, leave state alone
+  const double* shear_rate = nullptr;  // γ̇ = sqrt(½ γ̇_ab γ̇_ab), deviatoric, 1/s
+  const double* normal_stress = nullptr;  // σ_n, Pa (only if the law asked for it)
+  double* mu_app = nullptr;            // out: apparent viscosity τ/γ̇, Pa·s, finite at γ̇ = 0
+  std::uint8_t* yielded = nullptr;     // out: 1 where the material is past its yield/failure point
+  double* const* state = nullptr;      // the law's FieldSpec arrays, in declaration order,
+                                       // offset to this batch (component-interleaved)
+};
+
+class ConstitutiveLaw {
+ public:
+  virtual ~ConstitutiveLaw() = default;
+  virtual void evaluate(const ConstitutiveBatch& batch) const = 0;
+  // Largest μ_app the law can return for the given parameters; the explicit viscous step limit
+  // uses it only when no particle has been evaluated yet.
+  virtual double max_viscosity() const = 0;
+  // Sets initial values of the declared state fields for n particles.
+  virtual void init_state(std::size_t /*n*/, double* const* /*state*/) const {}
+};
+
+// ------------------------------------------------------------------------------------------------
+// Boundary laws (SPH): extra forces between fluid particles and the boundary particles of one wall
+// group. One call per batch of fluid–boundary pairs.
+struct BoundaryPairBatch {
+  int dim = 2;
+  std::size_t n = 0;
+  const double* offset = nullptr;        // x_fluid − x_boundary, dim per pair
+  const double* distance = nullptr;      // |offset|
+  const double* rel_velocity = nullptr;  // v_fluid − v_boundary, dim per pair
+  const double* wall_normal = nullptr;   // unit normal of the wall into the fluid, dim per pair
+  const double* fluid_density = nullptr;
+  double* accel = nullptr;               // out: acceleration of the fluid particle, dim per pair
+};
+
+// What the method tells a boundary law about the scene once, before the run.
+struct BoundaryContext {
+  int dim = 2;
+  double spacing = 0;          // initial particle spacing Δx, m
+  double smoothing_length = 0; // H, m
+  double gravity = 0;          // |g|, m/s²
+  double fluid_height = 0;     // tallest fluid region, m
+};
+
+class BoundaryLaw {
+ public:
+  virtual ~BoundaryLaw() = default;
+  virtual void prepare(const BoundaryContext&) {}
+  // Largest distance at which the law acts; pairs beyond it are never passed.
+  virtual double range() const = 0;
+  virtual void evaluate(const BoundaryPairBatch& batch) const = 0;
+  // Whether the wall's ordinary viscous (no-slip) coupling stays on beside this law.
+  virtual bool keeps_viscous_coupling() const { return true; }
+};
+
+// ------------------------------------------------------------------------------------------------
+// Contact laws (DEM): forces for a batch of contacts.
+struct ContactBatch {
+  int dim = 3;
+  std::size_t n = 0;
+  const double* normal = nullptr;        // unit normal from i to j, dim per contact
+  const double* overlap = nullptr;       // > 0 when overlapping, m
+  const double* rel_velocity = nullptr;  // at the contact point, v_i − v_j, dim per contact
+  const double* eff_mass = nullptr;      // m_i m_j / (m_i + m_j), kg
+  const double* eff_radius = nullptr;    // r_i r_j / (r_i + r_j), m
+  double dt = 0;
+  double* force = nullptr;               // out: force on i, dim per contact
+  double* torque_arm_force = nullptr;    // out: tangential force on i at the contact, dim
+  double* const* state = nullptr;        // per-contact FieldSpec arrays, this batch's offset
+};
+
+class ContactLaw {
+ public:
+  virtual ~ContactLaw() = default;
+  virtual void evaluate(const ContactBatch& batch) const = 0;
+  virtual double max_stiffness() const = 0;  // for the critical time step
+};
+
+// ------------------------------------------------------------------------------------------------
+// What a library registers: one description per plugin, with a factory.
+struct PluginInfo {
+  PluginKind kind = PluginKind::constitutive;
+  std::string name;     // lowercase snake_case, unique per kind
+  std::string version;  // the plugin's own version
+  std::string summary;  // one line
+  std::string formula;  // the law, in words and symbols, for `cfsim plugins NAME`
+  std::vector<ParamSpec> params;
+  std::vector<FieldSpec> fields;
+  std::vector<Preset> presets;
+  bool needs_normal_stress = false;  // constitutive: fill ConstitutiveBatch::normal_stress
+  // constitutive: false when μ_app does not depend on γ̇ (Newtonian); with zero viscosity too, the
+  // engine then skips the velocity-gradient pass and allocates no γ̇/μ_app fields.
+  bool needs_shear_rate = true;
+  // Conformance-kit checks the law is exempt from, each with its reason: e.g.
+  // {"monotone", "VGM drops its stress at failure by design"}.
+  std::map<std::string, std::string> conformance_exemptions;
+
+  std::function<std::unique_ptr<ConstitutiveLaw>(const ParamValues&)> make_constitutive;
+  std::function<std::unique_ptr<BoundaryLaw>(const ParamValues&)> make_boundary;
+  std::function<std::unique_ptr<ContactLaw>(const ParamValues&)> make_contact;
+};
+
+// Handed to the library's entry point; the engine's implementation records each plugin.
+class Registrar {
+ public:
+  virtual ~Registrar() = default;
+  virtual void add(PluginInfo info) = 0;
+};
+
+}  // namespace cf
+
+// Every plugin library defines exactly these two functions, with C linkage so that the loader can
+// find them by name; CF_PLUGIN_ENTRY writes both.
+#define CF_PLUGIN_ENTRY(registrar_param)                                                  \
+  extern "C" __attribute__((visibility("default"))) int cf_plugin_abi_version() {         \
+    return ::cf::kPluginAbiVersion;                                                        \
+  }                                                                                        \
+  extern "C" __attribute__((visibility("default"))) void cf_register_plugins(             \
+      ::cf::Registrar& registrar_param)

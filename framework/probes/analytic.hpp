@@ -1,0 +1,20 @@
+// Reference solutions the verification scenes are measured against (SPEC §5.8).
+#pragma once
+
+#include <array>
+
+namespace cf::analytic {
+
+// Start-up of plane Poiseuille flow between walls at y = 0 and y = L, driven by a body force F
+// (m/s²), kinematic viscosity ν, from rest (Morris et al. 1997, eq. 21).
+double poiseuille_transient(double y, double t, double F, double nu, double L, int terms = 200);
+
+// Steady plane Poiseuille flow of a Bingham fluid, pressure gradient G (Pa/m), half-width h,
+// plastic viscosity μ_p, yield stress τ0; y measured from the centre line.
+double bingham_poiseuille(double y, double G, double tau0, double mu_p, double h);
+
+// Martin & Moyce (1952) n² = 2, a = 2.25 in, as digitised in PySPH, interpolated at T = 1, 2, 3
+// (Z = x_front / a, T = t·sqrt(2g/a); shared/bench/peers/sph/SCENE.md).
+inline constexpr std::array<double, 3> kMartinMoyceZ = {1.33, 2.30, 3.64};
+
+}  // namespace cf::analytic

@@ -1,0 +1,295 @@
+#include "probes/probes.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "probes/analytic.hpp"
+
+namespace cf {
+namespace {
+
+double gravity_magnitude(const Scene& s) {
+  return std::sqrt(s.gravity[0] * s.gravity[0] + s.gravity[1] * s.gravity[1] + s.gravity[2] * s.gravity[2]);
+}
+
+// Checks a probe's keys and reads its numbers with defaults.
+class ProbeArgs {
+ public:
+  ProbeArgs(const ProbeSpec& spec, std::vector<std::string> numbers, std::vector<std::string> words,
+            std::vector<std::string> lists)
+      : spec_(spec) {
+    std::vector<std::string> all = numbers;
+    all.insert(all.end(), words.begin(), words.end());
+    all.insert(all.end(), lists.begin(), lists.end());
+    auto check = [&](const auto& given, const std::vector<std::string>& allowed, const char* what) {
+      for (const auto& [k, v] : given) {
+        if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
+        bool elsewhere = std::find(all.begin(), all.end(), k) != all.end();
+        std::string near = nearest(k, all);
+        SourceLocation l = spec.where;
+        l.key_path += "." + k;
+        throw InputError(l, elsewhere ? fmt::format("expected {} for '{}'", what, k)
+                                      : fmt::format("unknown key '{}' of a {} probe{}; valid keys: type, name, {}", k, spec.type,
+                                                    near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near),
+                                                    fmt::join(all, ", ")));
+      }
+    };
+    check(spec.numbers, numbers, "a number");
+    check(spec.words, words, "a word");
+    check(spec.lists, lists, "a list of numbers");
+  }
+  double number(const std::string& k, std::optional<double> fallback = std::nullopt) const {
+    auto it = spec_.numbers.find(k);
+    if (it != spec_.numbers.end()) return it->second;
+    if (!fallback) {
+      SourceLocation l = spec_.where;
+      l.key_path += "." + k;
+      throw InputError(l, fmt::format("a {} probe with this reference needs '{}'", spec_.type, k));
+    }
+    return *fallback;
+  }
+  std::string word(const std::string& k, const std::vector<std::string>& choices, const std::string& fallback) const {
+    auto it = spec_.words.find(k);
+    if (it == spec_.words.end()) return fallback;
+    if (std::find(choices.begin(), choices.end(), it->second) == choices.end()) {
+      SourceLocation l = spec_.where;
+      l.key_path += "." + k;
+      throw InputError(l, fmt::format("'{}' is not one of {}", it->second, fmt::join(choices, ", ")));
+    }
+    return it->second;
+  }
+  std::vector<double> list(const std::string& k) const {
+    auto it = spec_.lists.find(k);
+    return it == spec_.lists.end() ? std::vector<double>{} : it->second;
+  }
+  int axis(const std::string& k, int fallback, int dim) const {
+    std::string w = word(k, dim == 3 ? std::vector<std::string>{"x", "y", "z"} : std::vector<std::string>{"x", "y"},
+                         std::string(1, static_cast<char>('x' + fallback)));
+    return w[0] - 'x';
+  }
+
+ private:
+  const ProbeSpec& spec_;
+};
+
+// Farthest fluid particle along an axis: the surge front of a dam break, the L-flow front.
+class FrontProbe final : public Probe {
+ public:
+  FrontProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim) {
+    ProbeArgs a(spec, {"origin", "column_width"}, {"axis", "reference"}, {});
+    name_ = spec.name;
+    axis_ = a.axis("axis", 0, dim_);
+    origin_ = a.number("origin", 0.0);
+    martin_moyce_ = a.word("reference", {"none", "martin_moyce"}, "none") == "martin_moyce";
+    if (martin_moyce_) width_ = a.number("column_width");
+    g_ = gravity_magnitude(s);
+  }
+  std::vector<std::string> columns() const override {
+    if (martin_moyce_) return {"t", "front", "T", "Z"};
+    return {"t", "front"};
+  }
+  void sample(const ParticleStore& store, std::size_t n_fluid, double t) override {
+    const double* x = store.f64("position");
+    double front = -1e300;
+    for (std::size_t i = 0; i < n_fluid; ++i) front = std::max(front, x[i * dim_ + axis_]);
+    front -= origin_;
+    if (martin_moyce_) rows_.push_back({t, front, t * std::sqrt(2 * g_ / width_), front / width_});
+    else rows_.push_back({t, front});
+  }
+  std::string status() const override {
+    return rows_.empty() ? std::string() : fmt::format("{} {:.1f} mm", name_, rows_.back()[1] * 1e3);
+  }
+  void finish(nlohmann::json& metrics, nlohmann::json& errors) const override {
+    if (rows_.empty()) return;
+    metrics[name_ + "_distance_mm"] = rows_.back()[1] * 1e3;
+    if (!martin_moyce_) return;
+    double worst = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double T = k + 1.0;
+      double Z = std::nan("");
+      for (size_t r = 1; r < rows_.size(); ++r)
+        if (rows_[r - 1][2] <= T && rows_[r][2] >= T) {
+          double w = (T - rows_[r - 1][2]) / (rows_[r][2] - rows_[r - 1][2]);
+          Z = rows_[r - 1][3] + w * (rows_[r][3] - rows_[r - 1][3]);
+          break;
+        }
+      metrics[fmt::format("{}_Z_T{}", name_, k + 1)] = Z;
+      const double err = (Z - analytic::kMartinMoyceZ[k]) / analytic::kMartinMoyceZ[k];
+      metrics[fmt::format("{}_error_T{}", name_, k + 1)] = err;
+      worst = std::isnan(err) ? err : std::max(worst, std::abs(err));
+    }
+    errors.push_back({{"name", name_ + "_vs_martin_moyce"},
+                      {"norm", "max over T = 1, 2, 3 of |Z - Z_ref| / Z_ref"},
+                      {"value", worst},
+                      {"reference", "Martin & Moyce (1952), n^2 = 2, a = 2.25 in: Z = 1.33, 2.30, 3.64"}});
+  }
+
+ private:
+  int dim_, axis_ = 0;
+  double origin_ = 0, width_ = 1, g_ = 9.81;
+  bool martin_moyce_ = false;
+};
+
+// A column at rest: pressure against ρ0 g depth, density error, free-surface drift.
+class HydrostaticProbe final : public Probe {
+ public:
+  HydrostaticProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), dx_(s.sph.spacing) {
+    ProbeArgs a(spec, {"settle"}, {}, {});
+    name_ = spec.name;
+    settle_ = a.number("settle", 0.5);
+    g_ = gravity_magnitude(s);
+    rho0_ = s.materials[0].density;
+  }
+  std::vector<std::string> columns() const override { return {"t", "pressure_error", "density_error", "surface", "surface_drift"}; }
+  void sample(const ParticleStore& store, std::size_t n_fluid, double t) override {
+    const double* x = store.f64("position");
+    const double* p = store.f64("pressure");
+    const double* rho = store.f64("density");
+    const int up = dim_ - 1;
+    double top = -1e300, bottom = 1e300, rho_err = 0;
+    for (std::size_t i = 0; i < n_fluid; ++i) {
+      top = std::max(top, x[i * dim_ + up]);
+      bottom = std::min(bottom, x[i * dim_ + up]);
+      rho_err = std::max(rho_err, std::abs(rho[i] / rho0_ - 1));
+    }
+    if (rows_.empty()) surface0_ = top;
+    // The free surface lies half a spacing above the top particles; depth is measured from it.
+    const double surface = top + 0.5 * dx_, depth = surface - bottom + 0.5 * dx_;
+    double sum = 0;
+    for (std::size_t i = 0; i < n_fluid; ++i) {
+      double e = p[i] - rho0_ * g_ * (surface - x[i * dim_ + up]);
+      sum += e * e;
+    }
+    const double p_err = std::sqrt(sum / n_fluid) / (rho0_ * g_ * depth);
+    rows_.push_back({t, p_err, rho_err, top, (top - surface0_) / dx_});
+  }
+  void finish(nlohmann::json& metrics, nlohmann::json& errors) const override {
+    double p_sum = 0, rho_max = 0, drift = 0;
+    int count = 0;
+    for (const auto& r : rows_) {
+      rho_max = std::max(rho_max, r[2]);
+      drift = std::max(drift, std::abs(r[4]));
+      if (r[0] >= settle_) p_sum += r[1], ++count;
+    }
+    const double p_err = count ? p_sum / count : std::nan("");
+    metrics["pressure_error"] = p_err;
+    metrics["max_density_error"] = rho_max;
+    metrics["max_surface_drift_spacings"] = drift;
+    errors.push_back({{"name", "pressure_vs_hydrostatic"},
+                      {"norm", fmt::format("RMS over fluid particles of p - rho0 g depth, / (rho0 g H), mean over t >= {:g} s", settle_)},
+                      {"value", p_err},
+                      {"reference", "p = rho0 g (z_surface - z)"}});
+    errors.push_back({{"name", "density_error"}, {"norm", "max over particles and time of |rho/rho0 - 1|"}, {"value", rho_max},
+                      {"reference", "rho0"}});
+    errors.push_back({{"name", "surface_drift"}, {"norm", "max over time of |z_top(t) - z_top(0)| / dx"}, {"value", drift},
+                      {"reference", "initial free surface"}});
+  }
+
+ private:
+  int dim_;
+  double dx_, settle_ = 0.5, g_ = 9.81, rho0_ = 1000, surface0_ = 0;
+};
+
+// Velocity across a channel against plane Poiseuille flow: Newtonian start-up (Morris et al.
+// 1997) or the steady Bingham plug flow.
+class ProfileProbe final : public Probe {
+ public:
+  ProfileProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim) {
+    ProbeArgs a(spec, {"wall", "width", "force", "viscosity", "density", "yield_stress", "steady_after"},
+                {"component", "across", "reference"}, {"times"});
+    name_ = spec.name;
+    comp_ = a.axis("component", 0, dim_);
+    across_ = a.axis("across", 1, dim_);
+    bingham_ = a.word("reference", {"poiseuille", "bingham_poiseuille"}, "poiseuille") == "bingham_poiseuille";
+    wall_ = a.number("wall");
+    width_ = a.number("width");
+    force_ = a.number("force");
+    if (bingham_) {
+      density_ = a.number("density");
+      eta_ = a.number("viscosity");
+      tau0_ = a.number("yield_stress");
+      steady_after_ = a.number("steady_after", 0.0);
+    } else {
+      nu_ = a.number("viscosity");
+      times_ = a.list("times");
+    }
+  }
+  double exact(double y, double t) const {
+    if (bingham_) return analytic::bingham_poiseuille(y - wall_ - 0.5 * width_, density_ * force_, tau0_, eta_, 0.5 * width_);
+    return analytic::poiseuille_transient(y - wall_, t, force_, nu_, width_);
+  }
+  double scale() const { return bingham_ ? exact(wall_ + 0.5 * width_, 0) : force_ * width_ * width_ / (8 * nu_); }
+  std::vector<std::string> columns() const override { return {"t", "rms_error", "max_velocity"}; }
+  void sample(const ParticleStore& store, std::size_t n_fluid, double t) override {
+    const double* x = store.f64("position");
+    const double* v = store.f64("velocity");
+    double sum = 0, vmax = 0;
+    for (std::size_t i = 0; i < n_fluid; ++i) {
+      double e = v[i * dim_ + comp_] - exact(x[i * dim_ + across_], t);
+      sum += e * e;
+      vmax = std::max(vmax, v[i * dim_ + comp_]);
+    }
+    rows_.push_back({t, std::sqrt(sum / n_fluid) / scale(), vmax});
+  }
+  void finish(nlohmann::json& metrics, nlohmann::json& errors) const override {
+    if (rows_.empty()) return;
+    const std::string norm = bingham_ ? "RMS over fluid particles of u - u_exact, / u_plug"
+                                      : "RMS over fluid particles of u - u_exact(t), / u_max(steady)";
+    if (bingham_) {
+      double worst = 0;
+      for (const auto& r : rows_)
+        if (r[0] >= steady_after_) worst = std::max(worst, r[1]);
+      metrics[name_ + "_error"] = worst;
+      metrics[name_ + "_plug_velocity"] = scale();
+      errors.push_back({{"name", name_ + "_vs_bingham_plug_flow"},
+                        {"norm", norm + fmt::format(", max over t >= {:g} s", steady_after_)},
+                        {"value", worst},
+                        {"reference", "steady Bingham plane Poiseuille flow (SPEC 5.8)"}});
+      return;
+    }
+    double worst = 0;
+    for (double T : times_) {
+      const std::vector<double>* best = nullptr;
+      for (const auto& r : rows_)
+        if (!best || std::abs(r[0] - T) < std::abs((*best)[0] - T)) best = &r;
+      metrics[fmt::format("{}_error_t{:g}", name_, T)] = (*best)[1];
+      worst = std::max(worst, (*best)[1]);
+    }
+    metrics[name_ + "_error"] = worst;
+    errors.push_back({{"name", name_ + "_vs_poiseuille_series"},
+                      {"norm", norm + ", max over the listed times"},
+                      {"value", worst},
+                      {"reference", "Morris et al. (1997) series solution of start-up Poiseuille flow"}});
+  }
+
+ private:
+  int dim_, comp_ = 0, across_ = 1;
+  bool bingham_ = false;
+  double wall_ = 0, width_ = 1, force_ = 0, nu_ = 1, eta_ = 1, tau0_ = 0, density_ = 1, steady_after_ = 0;
+  std::vector<double> times_;
+};
+
+}  // namespace
+
+std::string Probe::csv() const {
+  std::string s = fmt::format("{}\n", fmt::join(columns(), ","));
+  for (const auto& r : rows_) s += fmt::format("{:.10g}\n", fmt::join(r, ","));
+  return s;
+}
+
+std::vector<std::unique_ptr<Probe>> make_probes(const Scene& scene) {
+  std::vector<std::unique_ptr<Probe>> probes;
+  std::set<std::string> names;
+  for (const auto& spec : scene.probes) {
+    if (!names.insert(spec.name).second) throw InputError(spec.where, fmt::format("two probes are named '{}'", spec.name));
+    if (spec.type == "front") probes.push_back(std::make_unique<FrontProbe>(scene, spec));
+    else if (spec.type == "hydrostatic") probes.push_back(std::make_unique<HydrostaticProbe>(scene, spec));
+    else probes.push_back(std::make_unique<ProfileProbe>(scene, spec));
+  }
+  return probes;
+}
+
+}  // namespace cf

@@ -1,0 +1,40 @@
+// Measurements taken during a run. A probe samples the particle store at the scene's probe
+// interval into rows (kept in memory, written as CSV, carried by checkpoints) and, at the end,
+// turns its rows into metrics and, for verification scenes, errors against a reference.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/particle_store.hpp"
+#include "scene/scene.hpp"
+
+namespace cf {
+
+class Probe {
+ public:
+  virtual ~Probe() = default;
+  const std::string& name() const { return name_; }
+  virtual std::vector<std::string> columns() const = 0;
+  virtual void sample(const ParticleStore& store, std::size_t n_fluid, double t) = 0;
+  // Adds metrics (name → number) and errors ({name, norm, value, reference}) to the summary.
+  virtual void finish(nlohmann::json& metrics, nlohmann::json& errors) const = 0;
+  // A line for the progress display, empty if the probe has nothing to say.
+  virtual std::string status() const { return {}; }
+
+  std::vector<std::vector<double>>& rows() { return rows_; }
+  const std::vector<std::vector<double>>& rows() const { return rows_; }
+  std::string csv() const;
+
+ protected:
+  std::string name_;
+  std::vector<std::vector<double>> rows_;
+};
+
+// Builds the probes the scene asks for; unknown parameters are input errors.
+std::vector<std::unique_ptr<Probe>> make_probes(const Scene& scene);
+
+}  // namespace cf

@@ -1,0 +1,144 @@
+// A validated scene: what the YAML file says, in SI, with every value's source recorded.
+// The schema is documented in docs/scenes.md; parse_scene() checks structure, keys, units and
+// ranges, and resolve_plugins() checks each plugin's own parameters once the plugin is loaded.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/errors.hpp"
+#include "geometry/fill.hpp"
+#include "geometry/shapes.hpp"
+#include "neighbors/domain.hpp"
+#include "plugin/plugin_api.hpp"
+
+namespace cf {
+
+class PluginLoader;
+struct RegisteredPlugin;
+
+// One resolved number, for --explain and summary.json.
+struct ResolvedValue {
+  std::string path;
+  double value = 0;
+  std::string unit;
+  std::string source;  // "file:line:col", "default", "--set", "derived", "preset NAME"
+};
+
+// Parameters of a plugin as the scene gives them, before the plugin's schema is known.
+struct PluginUse {
+  PluginKind kind = PluginKind::constitutive;
+  std::string name;
+  std::string key_path;     // e.g. materials.mortar
+  SourceLocation where;     // of the law/plugin name
+  YAML::Node params;        // the mapping holding the parameters (other keys excluded below)
+  std::vector<std::string> reserved;  // keys of that mapping that are not plugin parameters
+  std::string preset;
+  SourceLocation preset_where;
+  // Filled by resolve_plugins():
+  const RegisteredPlugin* plugin = nullptr;
+  ParamValues values;
+  std::shared_ptr<ConstitutiveLaw> constitutive;
+  std::shared_ptr<BoundaryLaw> boundary;
+};
+
+struct MaterialSpec {
+  std::string name;
+  double density = 0;
+  PluginUse law;
+};
+
+struct BoundarySpec {
+  std::string name;
+  bool no_slip = true;  // viscous coupling with the wall's velocity; false: free slip
+  VelocityProgram motion;
+  std::optional<PluginUse> law;  // extra wall force (repulsive, murata_slip)
+};
+
+struct RegionSpec {
+  std::string name;
+  SourceLocation where;
+  int material = -1;  // index into materials (fluid), or
+  int boundary = -1;  // index into boundaries (boundary particles)
+  std::shared_ptr<Shape> shape;
+  std::vector<std::shared_ptr<Shape>> minus;
+  bool walls = false;  // shape is unused; wall layers around [walls_lo, walls_hi]
+  Vec3 walls_lo{0, 0, 0}, walls_hi{0, 0, 0};
+  std::vector<std::string> walls_sides;
+  int walls_layers = 0;  // 0: auto, enough to fill the kernel support
+  Vec3 offset{0, 0, 0};  // lattice offset, in spacings
+  Vec3 velocity{0, 0, 0};
+  bool hydrostatic = false;
+};
+
+struct ProbeSpec {
+  std::string type;
+  std::string name;
+  SourceLocation where;
+  std::map<std::string, double> numbers;
+  std::map<std::string, std::string> words;
+  std::map<std::string, std::vector<double>> lists;
+};
+
+struct SphSpec {
+  double spacing = 0;
+  double smoothing_ratio = 1.3;
+  double sound_speed = 0;
+  double artificial_viscosity = 0.1;
+  double cfl = 0.3;
+  double max_density_error = 0.2;
+  double skin = 0.25;  // fraction of the support radius (0.25 was fastest on the dam break)
+  bool implicit_viscosity = false;
+};
+
+struct TimeSpec {
+  double end = 0;
+  double dt_max = 0;  // 0: none
+  long max_steps = 0;  // 0: none
+};
+
+struct OutputSpec {
+  double vtk_interval = 0;     // simulated seconds; 0: first and last state only
+  double probe_interval = 0;   // simulated seconds; 0: every step
+  double checkpoint_interval = 0;  // wall seconds; 0: none
+  bool vtk = true;
+};
+
+struct Scene {
+  std::string file;  // path of the YAML file
+  std::string name;
+  std::string description;
+  std::string method;
+  Domain domain;
+  Vec3 gravity{0, 0, 0};
+  SphSpec sph;
+  std::vector<MaterialSpec> materials;
+  std::vector<BoundarySpec> boundaries;
+  std::vector<RegionSpec> regions;
+  std::vector<ProbeSpec> probes;
+  TimeSpec time;
+  OutputSpec output;
+  std::uint64_t seed = 1;
+  bool deterministic = false;
+  std::vector<std::string> plugin_paths;
+  std::vector<ResolvedValue> values;
+  std::string text;  // the YAML after --set overrides, for checkpoints and summaries
+
+  std::vector<PluginUse*> plugin_uses();
+};
+
+// Overrides from the command line: "key.path=value" (value parsed as YAML).
+using Overrides = std::vector<std::string>;
+
+Scene parse_scene_file(const std::string& path, const Overrides& overrides = {});
+Scene parse_scene_text(const std::string& text, const std::string& file_name, const Overrides& overrides = {});
+
+// Loads the plugins the scene names (only those) and checks their parameters.
+void resolve_plugins(Scene& scene, PluginLoader& loader);
+
+}  // namespace cf
