@@ -21,9 +21,20 @@ function(cfsim_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# Small shared libraries that misbehave on purpose, for the loader's failure tests.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/CMakeLists.txt)
+  add_subdirectory(fixtures)
+endif()
+
 file(GLOB unit_sources CONFIGURE_DEPENDS unit/*.cpp)
 if(unit_sources)
   cfsim_test(unit_tests LABEL unit SOURCES ${unit_sources} support/support.cpp)
+  # VTK's reader checks the files our writer produced.
+  target_link_libraries(unit_tests PRIVATE ${VTK_LIBRARIES})
+  if(TARGET cfsim_test_fixtures)
+    add_dependencies(unit_tests cfsim_test_fixtures)
+    target_compile_definitions(unit_tests PRIVATE CFSIM_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
+  endif()
 endif()
 file(GLOB verification_sources CONFIGURE_DEPENDS verification/*.cpp)
 if(verification_sources)
