@@ -34,9 +34,14 @@ std::string apply_override(YAML::Node root, const std::string& assignment) {
   std::vector<std::string> parts;
   std::stringstream ss(path);
   for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+  if (path.back() == '.' || std::find(parts.begin(), parts.end(), "") != parts.end())
+    throw InputError(SourceLocation{"--set", 0, 0, path}, "expected KEY.PATH=VALUE with no empty key between the dots");
   YAML::Node cur = root;
   for (size_t k = 0; k + 1 < parts.size(); ++k) {
     YAML::Node next;
+    if (cur.IsScalar())
+      throw InputError(SourceLocation{"--set", 0, 0, path},
+                       fmt::format("'{}' is a single value, it has no key '{}'", fmt::join(parts.begin(), parts.begin() + k, "."), parts[k]));
     if (cur.IsSequence()) {
       char* end = nullptr;
       unsigned long idx = std::strtoul(parts[k].c_str(), &end, 10);
@@ -49,6 +54,9 @@ std::string apply_override(YAML::Node root, const std::string& assignment) {
     }
     cur.reset(next);
   }
+  if (cur.IsScalar())
+    throw InputError(SourceLocation{"--set", 0, 0, path},
+                     fmt::format("'{}' is a single value, it has no key '{}'", fmt::join(parts.begin(), parts.end() - 1, "."), parts.back()));
   if (cur.IsSequence()) {
     char* end = nullptr;
     unsigned long idx = std::strtoul(parts.back().c_str(), &end, 10);
@@ -125,6 +133,9 @@ PluginUse plugin_use(const YamlCursor& c, PluginKind kind, const std::vector<std
   PluginUse use;
   use.kind = kind;
   use.key_path = c.path();
+  if (!c.has("law"))
+    throw InputError(c.key_loc("law"), fmt::format("missing key: the name of the {} law (a plugin; `cfsim plugins` lists them)",
+                                                   to_string(kind)));
   use.name = c.text("law");
   use.where = c.key_loc("law");
   use.where.key_path = c.path() + ".law";
@@ -167,6 +178,7 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
   ctx.file = file;
   ctx.values = &s.values;
   for (const auto& o : overrides) ctx.overridden.insert(apply_override(root, o));
+  s.overridden.assign(ctx.overridden.begin(), ctx.overridden.end());
   YamlCursor top(root, "", &ctx);
   if (!root.IsMap()) throw InputError(SourceLocation{file, 1, 1, ""}, "a scene file is a YAML mapping (key: value pairs)");
   top.allow_keys(kTopKeys);
@@ -269,7 +281,9 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
     RegionSpec spec;
     spec.where = r.loc();
     spec.name = r.text("name", fmt::format("region{}", i));
-    if (r.has("material") == r.has("boundary")) r.fail("a region names either a material (fluid) or a boundary");
+    if (r.has("material") == r.has("boundary"))
+      r.fail(r.has("material") ? "a region names a material (fluid) or a boundary, not both"
+                               : "a region needs a material (fluid) or a boundary (wall particles)");
     if (r.has("material")) {
       std::string m = r.text("material");
       for (size_t k = 0; k < s.materials.size(); ++k)
@@ -277,7 +291,9 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
       if (spec.material < 0) {
         std::vector<std::string> names;
         for (const auto& mm : s.materials) names.push_back(mm.name);
-        r.child("material").fail(fmt::format("no material '{}'; defined: {}", m, fmt::join(names, ", ")));
+        std::string near = nearest(m, names);
+        r.child("material").fail(fmt::format("no material '{}' under materials{}; defined: {}", m,
+                                             near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near), fmt::join(names, ", ")));
       }
     } else {
       std::string b = r.text("boundary");
@@ -286,14 +302,18 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
       if (spec.boundary < 0) {
         std::vector<std::string> names;
         for (const auto& bb : s.boundaries) names.push_back(bb.name);
-        r.child("boundary").fail(fmt::format("no boundary '{}' under boundaries:{}", b,
-                                             names.empty() ? std::string(" (none defined)") : " defined: " + fmt::format("{}", fmt::join(names, ", "))));
+        std::string near = nearest(b, names);
+        r.child("boundary").fail(fmt::format("no boundary '{}' under boundaries{}; defined: {}", b,
+                                             near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near),
+                                             names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "))));
       }
     }
     std::vector<std::string> shapes;
     for (const auto& k : kShapeKeys)
       if (r.has(k)) shapes.push_back(k);
-    if (shapes.size() != 1) r.fail(fmt::format("a region has exactly one shape: one of {}", fmt::join(kShapeKeys, ", ")));
+    if (shapes.size() != 1)
+      r.fail(fmt::format("a region has exactly one shape, one of {}; this one has {}", fmt::join(kShapeKeys, ", "),
+                         shapes.empty() ? std::string("none") : fmt::format("{}: {}", shapes.size(), fmt::join(shapes, ", "))));
     if (shapes[0] == "walls") {
       YamlCursor w = r.child("walls");
       w.allow_keys({"min", "max", "sides", "layers"});
@@ -379,7 +399,11 @@ Scene parse_scene_text(const std::string& text, const std::string& file_name, co
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw InputError(SourceLocation{file_name, e.mark.line + 1, e.mark.column + 1, ""}, "YAML syntax error: " + e.msg);
+    // yaml-cpp reports an unclosed flow collection where it gave up looking: say what to look for.
+    std::string hint;
+    if (e.msg == "end of map flow not found") hint = " (a '{' before this point is never closed with '}')";
+    if (e.msg == "end of sequence flow not found") hint = " (a '[' before this point is never closed with ']')";
+    throw InputError(SourceLocation{file_name, e.mark.line + 1, e.mark.column + 1, ""}, "YAML syntax error: " + e.msg + hint);
   }
   return parse(root, file_name, overrides);
 }
@@ -395,6 +419,7 @@ Scene parse_scene_file(const std::string& path, const Overrides& overrides) {
 void resolve_plugins(Scene& scene, PluginLoader& loader) {
   YamlContext ctx;
   ctx.file = scene.file;
+  ctx.overridden.insert(scene.overridden.begin(), scene.overridden.end());
   for (PluginUse* use : scene.plugin_uses()) {
     const RegisteredPlugin& rp = loader.require(use->kind, use->name, use->where);
     const PluginInfo& info = rp.info;
@@ -450,8 +475,8 @@ void resolve_plugins(Scene& scene, PluginLoader& loader) {
           throw;
         }
         if (!Range{spec->min, spec->max, spec->min_inclusive, spec->max_inclusive}.contains(value))
-          v.fail(fmt::format("{} must be {}{}, got {}", key, quote_range(*spec), spec->unit.empty() ? "" : " " + spec->unit,
-                             v.node().Scalar()));
+          v.fail(fmt::format("{} must be {}{}, got {} ({})", key, quote_range(*spec),
+                             spec->unit.empty() ? "" : " " + spec->unit, v.node().Scalar(), spec->description));
       }
       values[key] = value;
       SourceLocation l = v.loc();

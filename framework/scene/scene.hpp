@@ -126,6 +126,7 @@ struct Scene {
   std::uint64_t seed = 1;
   bool deterministic = false;
   std::vector<std::string> plugin_paths;
+  std::vector<std::string> overridden;  // key paths set with --set: their errors say "--set"
   std::vector<ResolvedValue> values;
   std::string text;  // the YAML after --set overrides, for checkpoints and summaries
 

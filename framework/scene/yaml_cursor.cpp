@@ -30,6 +30,19 @@ bool plain_number(const std::string& s, double& v) {
   return *e == '\0';
 }
 
+// What a quantity read expects, for messages: "a number or a quantity in m, > 0".
+std::string expectation(const std::string& unit, const Range& range) {
+  std::string s = unit.empty() ? "a number" : "a number or a quantity in " + unit;
+  const std::string r = range.str();
+  return r == "any number" ? s : s + ", " + r;
+}
+
+const char* kind_of(const YAML::Node& n) {
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a mapping";
+  return "nothing";
+}
+
 }  // namespace
 
 bool Range::contains(double v) const {
@@ -93,10 +106,30 @@ YamlCursor YamlCursor::element(std::size_t i) const {
 }
 
 std::vector<std::string> YamlCursor::keys() const {
+  check_unique_keys();
   std::vector<std::string> k;
   if (node_.IsMap())
     for (auto it = node_.begin(); it != node_.end(); ++it) k.push_back(it->first.Scalar());
   return k;
+}
+
+// yaml-cpp keeps both entries of a key given twice and lookups see only the first: the second
+// would be ignored without a word.
+void YamlCursor::check_unique_keys() const {
+  if (!node_.IsMap()) return;
+  std::vector<std::pair<std::string, YAML::Mark>> seen;
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const std::string k = it->first.Scalar();
+    for (const auto& [name, mark] : seen)
+      if (name == k) {
+        SourceLocation l = loc();
+        l.key_path = join_path(path_, k);
+        YAML::Mark m = it->first.Mark();
+        if (l.file != "--set" && m.line >= 0) l.line = m.line + 1, l.column = m.column + 1;
+        throw InputError(l, fmt::format("key '{}' given twice (first at line {})", k, mark.line + 1));
+      }
+    seen.emplace_back(k, it->first.Mark());
+  }
 }
 
 void YamlCursor::expect_map() const {
@@ -109,6 +142,7 @@ void YamlCursor::expect_sequence() const {
 
 void YamlCursor::allow_keys(const std::vector<std::string>& allowed) const {
   expect_map();
+  check_unique_keys();
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string k = it->first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
@@ -129,14 +163,15 @@ void YamlCursor::record(const std::string& path, double v, const std::string& un
 }
 
 double YamlCursor::quantity(const std::string& unit, const Range& range) const {
-  if (!node_.IsScalar()) fail(fmt::format("expected a number{}", unit.empty() ? "" : " or a quantity in " + unit));
+  if (!node_.IsScalar()) fail(fmt::format("expected {}; got {}", expectation(unit, range), kind_of(node_)));
   const std::string s = node_.Scalar();
   double v = 0;
   if (!plain_number(s, v)) {
     try {
       v = parse_quantity(s, unit);
     } catch (const std::invalid_argument& e) {
-      fail(e.what());
+      const std::string what = e.what();
+      fail(what.find("expected") != std::string::npos ? what : what + "; expected " + expectation(unit, range));
     }
   }
   if (!range.contains(v))
@@ -148,7 +183,7 @@ double YamlCursor::quantity(const std::string& key, const std::string& unit, con
                             std::optional<double> fallback) const {
   const std::string p = join_path(path_, key);
   if (!has(key)) {
-    if (!fallback) throw InputError(key_loc(key), fmt::format("missing key (a quantity in {})", unit.empty() ? "no unit" : unit));
+    if (!fallback) throw InputError(key_loc(key), fmt::format("missing key ({})", expectation(unit, range)));
     record(p, *fallback, unit, "default");
     return *fallback;
   }

@@ -71,6 +71,7 @@ class YamlCursor {
   std::vector<double> list(const std::string& unit, const Range& range) const;
 
  private:
+  void check_unique_keys() const;  // throws on a key given twice
   void record(const std::string& path, double v, const std::string& unit, const std::string& source) const;
   std::string source() const;
   YAML::Node node_;
