@@ -48,13 +48,20 @@ void NeighborSearch::setup_grid(const double* x, std::size_t n) {
   }
 }
 
+// Cell coordinate along axis a: wrapped along a periodic axis (positions need not lie in the box,
+// distances use the shortest image), clamped to the grid otherwise.
+int NeighborSearch::cell_coord(int a, double xa) const {
+  const double c = std::floor((xa - origin_[a]) / cell_size_[a]);
+  if (domain_.periodic[a]) {
+    const double w = c - ncell_[a] * std::floor(c / ncell_[a]);
+    return std::clamp(static_cast<int>(w), 0, ncell_[a] - 1);
+  }
+  return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(ncell_[a] - 1)));
+}
+
 std::int64_t NeighborSearch::cell_of(const double* xi) const {
   std::int64_t idx = 0;
-  for (int a = domain_.dim - 1; a >= 0; --a) {
-    int c = static_cast<int>(std::floor((xi[a] - origin_[a]) / cell_size_[a]));
-    c = std::clamp(c, 0, ncell_[a] - 1);
-    idx = idx * ncell_[a] + c;
-  }
+  for (int a = domain_.dim - 1; a >= 0; --a) idx = idx * ncell_[a] + cell_coord(a, xi[a]);
   return idx;
 }
 
@@ -80,7 +87,7 @@ void NeighborSearch::for_each_candidate(std::size_t i, const double* x, Visit&& 
   for (int a = 0; a < 3; ++a) {
     cells[a][0] = 0;
     if (a >= dim) continue;
-    int c = std::clamp(static_cast<int>(std::floor((xi[a] - origin_[a]) / cell_size_[a])), 0, ncell_[a] - 1);
+    int c = cell_coord(a, xi[a]);
     count[a] = 0;
     for (int o = -1; o <= 1; ++o) {
       int cc = c + o;

@@ -39,6 +39,7 @@ class NeighborSearch {
 
  private:
   void setup_grid(const double* x, std::size_t n);
+  int cell_coord(int a, double xa) const;
   std::int64_t cell_of(const double* xi) const;
   template <class Visit>
   void for_each_candidate(std::size_t i, const double* x, Visit&& visit) const;
