@@ -48,7 +48,9 @@ std::vector<Vec3> fill_walls(const Lattice& L, const Vec3& lo, const Vec3& hi, c
                              int layers, std::vector<Vec3>* normals) {
   if (layers < 1) throw std::invalid_argument("walls: layers must be >= 1");
   const double tol = 1e-9 * L.spacing;
-  const double depth = (layers - 1) * L.spacing;
+  // Layers span (face − layers·Δx, face]: three lattice rows whether the lattice is aligned with
+  // the face or offset from it.
+  const double depth = layers * L.spacing - 2 * tol;
   bool closed[3][2] = {{false, false}, {false, false}, {false, false}};
   for (const auto& s : sides) {
     if (s.size() != 2 || s[0] < 'x' || s[0] > 'z' || (s[1] != '-' && s[1] != '+') || s[0] - 'x' >= L.dim)

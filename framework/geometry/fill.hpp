@@ -18,7 +18,7 @@ struct Lattice {
 std::vector<Vec3> fill_region(const Lattice& lattice, const Shape& shape, const std::vector<const Shape*>& minus);
 
 // Wall layers around an axis-aligned inner box: the lattice points on or outside the faces named
-// in `sides` ("x-", "x+", "y-", ...), up to `layers` deep. Open faces (not named) leave the
+// in `sides` ("x-", "x+", "y-", ...), less than `layers` spacings beyond them. Open faces (not named) leave the
 // interior open. `normals` receives the unit normal into the box for each point.
 std::vector<Vec3> fill_walls(const Lattice& lattice, const Vec3& lo, const Vec3& hi, const std::vector<std::string>& sides,
                              int layers, std::vector<Vec3>* normals);

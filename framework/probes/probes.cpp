@@ -142,55 +142,65 @@ class HydrostaticProbe final : public Probe {
     settle_ = a.number("settle", 0.5);
     g_ = gravity_magnitude(s);
     rho0_ = s.materials[0].density;
+    tait_b_ = s.sph.sound_speed * s.sph.sound_speed * rho0_ / 7;
   }
-  std::vector<std::string> columns() const override { return {"t", "pressure_error", "density_error", "surface", "surface_drift"}; }
+  std::vector<std::string> columns() const override {
+    return {"t", "pressure_error", "density_error", "density_deviation", "surface", "surface_drift"};
+  }
   void sample(const ParticleStore& store, std::size_t n_fluid, double t) override {
     const double* x = store.f64("position");
     const double* p = store.f64("pressure");
     const double* rho = store.f64("density");
     const int up = dim_ - 1;
-    double top = -1e300, bottom = 1e300, rho_err = 0;
+    double top = -1e300, bottom = 1e300, deviation = 0;
     for (std::size_t i = 0; i < n_fluid; ++i) {
       top = std::max(top, x[i * dim_ + up]);
       bottom = std::min(bottom, x[i * dim_ + up]);
-      rho_err = std::max(rho_err, std::abs(rho[i] / rho0_ - 1));
+      deviation = std::max(deviation, std::abs(rho[i] / rho0_ - 1));
     }
     if (rows_.empty()) surface0_ = top;
     // The free surface lies half a spacing above the top particles; depth is measured from it.
     const double surface = top + 0.5 * dx_, depth = surface - bottom + 0.5 * dx_;
-    double sum = 0;
+    double sum = 0, rho_err = 0;
     for (std::size_t i = 0; i < n_fluid; ++i) {
-      double e = p[i] - rho0_ * g_ * (surface - x[i * dim_ + up]);
-      sum += e * e;
+      const double p_exact = rho0_ * g_ * (surface - x[i * dim_ + up]);
+      sum += (p[i] - p_exact) * (p[i] - p_exact);
+      // The density the equation of state needs for the hydrostatic pressure at this depth.
+      const double rho_exact = rho0_ * std::pow(1 + p_exact / tait_b_, 1.0 / 7);
+      rho_err = std::max(rho_err, std::abs(rho[i] / rho_exact - 1));
     }
     const double p_err = std::sqrt(sum / n_fluid) / (rho0_ * g_ * depth);
-    rows_.push_back({t, p_err, rho_err, top, (top - surface0_) / dx_});
+    rows_.push_back({t, p_err, rho_err, deviation, top, (top - surface0_) / dx_});
   }
   void finish(nlohmann::json& metrics, nlohmann::json& errors) const override {
-    double p_sum = 0, rho_max = 0, drift = 0;
+    double p_sum = 0, rho_max = 0, deviation = 0, drift = 0;
     int count = 0;
     for (const auto& r : rows_) {
       rho_max = std::max(rho_max, r[2]);
-      drift = std::max(drift, std::abs(r[4]));
+      deviation = std::max(deviation, r[3]);
+      drift = std::max(drift, std::abs(r[5]));
       if (r[0] >= settle_) p_sum += r[1], ++count;
     }
     const double p_err = count ? p_sum / count : std::nan("");
     metrics["pressure_error"] = p_err;
     metrics["max_density_error"] = rho_max;
+    metrics["max_density_deviation"] = deviation;
     metrics["max_surface_drift_spacings"] = drift;
     errors.push_back({{"name", "pressure_vs_hydrostatic"},
                       {"norm", fmt::format("RMS over fluid particles of p - rho0 g depth, / (rho0 g H), mean over t >= {:g} s", settle_)},
                       {"value", p_err},
                       {"reference", "p = rho0 g (z_surface - z)"}});
-    errors.push_back({{"name", "density_error"}, {"norm", "max over particles and time of |rho/rho0 - 1|"}, {"value", rho_max},
-                      {"reference", "rho0"}});
+    errors.push_back({{"name", "density_error"},
+                      {"norm", "max over particles and time of |rho/rho_hydrostatic - 1|"},
+                      {"value", rho_max},
+                      {"reference", "Tait density of the hydrostatic pressure at the particle's depth"}});
     errors.push_back({{"name", "surface_drift"}, {"norm", "max over time of |z_top(t) - z_top(0)| / dx"}, {"value", drift},
                       {"reference", "initial free surface"}});
   }
 
  private:
   int dim_;
-  double dx_, settle_ = 0.5, g_ = 9.81, rho0_ = 1000, surface0_ = 0;
+  double dx_, settle_ = 0.5, g_ = 9.81, rho0_ = 1000, tait_b_ = 1, surface0_ = 0;
 };
 
 // Velocity across a channel against plane Poiseuille flow: Newtonian start-up (Morris et al.
@@ -212,6 +222,7 @@ class ProfileProbe final : public Probe {
       eta_ = a.number("viscosity");
       tau0_ = a.number("yield_stress");
       steady_after_ = a.number("steady_after", 0.0);
+      tabulate_law_solution(*s.materials[0].law.constitutive);
     } else {
       nu_ = a.number("viscosity");
       times_ = a.list("times");
@@ -222,32 +233,76 @@ class ProfileProbe final : public Probe {
     return analytic::poiseuille_transient(y - wall_, t, force_, nu_, width_);
   }
   double scale() const { return bingham_ ? exact(wall_ + 0.5 * width_, 0) : force_ * width_ * width_ / (8 * nu_); }
-  std::vector<std::string> columns() const override { return {"t", "rms_error", "max_velocity"}; }
+  // Steady solution for the material's own (regularised) law: the shear stress is G |y| from the
+  // centre line whatever the law, so γ̇(y) follows by inverting τ(γ̇) = μ_app(γ̇) γ̇ and u by
+  // integrating γ̇ from the wall. Against it the SPH error is discretisation error alone; against
+  // the ideal plug flow it also holds the regularisation error.
+  void tabulate_law_solution(const ConstitutiveLaw& law) {
+    auto stress = [&](double rate) {
+      double mu = 0;
+      std::uint8_t yielded = 0;
+      ConstitutiveBatch b;
+      b.n = 1, b.shear_rate = &rate, b.mu_app = &mu, b.yielded = &yielded;
+      law.evaluate(b);
+      return mu * rate;
+    };
+    const double G = density_ * force_, h = 0.5 * width_;
+    const int n = 4000;
+    law_u_.assign(n + 1, 0.0);
+    double prev_rate = 0;
+    for (int k = n; k >= 0; --k) {  // from the wall (k = n) to the centre line (k = 0)
+      const double tau = G * h * k / n;
+      double lo = 0, hi = 1;
+      while (stress(hi) < tau) hi *= 2;
+      for (int it = 0; it < 200 && hi - lo > 1e-14 * hi; ++it) (stress(0.5 * (lo + hi)) < tau ? lo : hi) = 0.5 * (lo + hi);
+      const double rate = 0.5 * (lo + hi);
+      if (k < n) law_u_[k] = law_u_[k + 1] + 0.5 * (rate + prev_rate) * h / n;
+      prev_rate = rate;
+    }
+  }
+  double law_exact(double y) const {
+    const double s = std::min(1.0, std::abs(y - wall_ - 0.5 * width_) / (0.5 * width_)) * (law_u_.size() - 1);
+    const std::size_t k = std::min(static_cast<std::size_t>(s), law_u_.size() - 2);
+    return law_u_[k] + (s - k) * (law_u_[k + 1] - law_u_[k]);
+  }
+  std::vector<std::string> columns() const override {
+    if (bingham_) return {"t", "rms_error", "max_velocity", "rms_error_vs_law"};
+    return {"t", "rms_error", "max_velocity"};
+  }
   void sample(const ParticleStore& store, std::size_t n_fluid, double t) override {
     const double* x = store.f64("position");
     const double* v = store.f64("velocity");
-    double sum = 0, vmax = 0;
+    double sum = 0, sum_law = 0, vmax = 0;
     for (std::size_t i = 0; i < n_fluid; ++i) {
-      double e = v[i * dim_ + comp_] - exact(x[i * dim_ + across_], t);
-      sum += e * e;
-      vmax = std::max(vmax, v[i * dim_ + comp_]);
+      const double u = v[i * dim_ + comp_], y = x[i * dim_ + across_];
+      sum += (u - exact(y, t)) * (u - exact(y, t));
+      if (bingham_) sum_law += (u - law_exact(y)) * (u - law_exact(y));
+      vmax = std::max(vmax, u);
     }
     rows_.push_back({t, std::sqrt(sum / n_fluid) / scale(), vmax});
+    if (bingham_) rows_.back().push_back(std::sqrt(sum_law / n_fluid) / scale());
   }
   void finish(nlohmann::json& metrics, nlohmann::json& errors) const override {
     if (rows_.empty()) return;
     const std::string norm = bingham_ ? "RMS over fluid particles of u - u_exact, / u_plug"
                                       : "RMS over fluid particles of u - u_exact(t), / u_max(steady)";
     if (bingham_) {
-      double worst = 0;
+      double worst = 0, worst_law = 0;
       for (const auto& r : rows_)
-        if (r[0] >= steady_after_) worst = std::max(worst, r[1]);
+        if (r[0] >= steady_after_) worst = std::max(worst, r[1]), worst_law = std::max(worst_law, r[3]);
       metrics[name_ + "_error"] = worst;
+      metrics[name_ + "_error_vs_law"] = worst_law;
       metrics[name_ + "_plug_velocity"] = scale();
+      metrics[name_ + "_law_centre_velocity"] = law_u_.front();
+      const std::string when = fmt::format(", max over t >= {:g} s", steady_after_);
       errors.push_back({{"name", name_ + "_vs_bingham_plug_flow"},
-                        {"norm", norm + fmt::format(", max over t >= {:g} s", steady_after_)},
+                        {"norm", norm + when},
                         {"value", worst},
-                        {"reference", "steady Bingham plane Poiseuille flow (SPEC 5.8)"}});
+                        {"reference", "steady ideal-Bingham plane Poiseuille flow (SPEC 5.8): discretisation + regularisation"}});
+      errors.push_back({{"name", name_ + "_vs_law_steady_flow"},
+                        {"norm", norm + when},
+                        {"value", worst_law},
+                        {"reference", "steady flow of the material's own regularised law (stress G|y| inverted): discretisation alone"}});
       return;
     }
     double worst = 0;
@@ -270,6 +325,7 @@ class ProfileProbe final : public Probe {
   bool bingham_ = false;
   double wall_ = 0, width_ = 1, force_ = 0, nu_ = 1, eta_ = 1, tau0_ = 0, density_ = 1, steady_after_ = 0;
   std::vector<double> times_;
+  std::vector<double> law_u_;  // steady u of the material's law, from the centre line (0) to the wall
 };
 
 }  // namespace

@@ -37,7 +37,11 @@ double CubicSpline::dw_dr(double r) const {
 namespace {
 
 constexpr double kTaitGamma = 7;  // pressures() expands the power by hand
-constexpr std::size_t kBlock = 512;  // particles per plugin batch
+constexpr std::size_t kBlock = 512;
+// Cap of the no-slip mirror factor 1 + d_B/d_A: within the kernel support of a lattice next to its
+// wall it stays ≤ 4, so the mirror is exact there; the cap only bounds it for particles that come
+// closer to the wall. (Morris et al. used 1.5, which makes the wall first-order accurate.)
+constexpr double kNoSlipCap = 4;  // particles per plugin batch
 
 struct MaterialSpan {
   std::size_t begin = 0, end = 0;
@@ -99,6 +103,7 @@ class Sph final : public Method {
   template <bool Periodic, bool Viscous>
   double pair_pass();
   void shear_rates();
+  double no_slip_factor(std::size_t j, const double* d) const;
   void laws(bool commit, double dt);
   void boundary_forces();
   void pressures();
@@ -118,12 +123,13 @@ class Sph final : public Method {
   std::vector<MaterialSpan> spans_;  // per material
   std::vector<BoundaryGroup> groups_;
   bool viscous_ = false, needs_normal_stress_ = false, any_boundary_law_ = false;
+  bool wall_geometry_ = false;  // boundary particles know their wall's normal and distance
   std::vector<std::vector<std::string>> law_fields_;  // per material: store names of its state
 
   // Field pointers, rebound after every reorder.
   double *x_, *v_, *rho_, *p_, *m_, *xn_, *vn_, *rhon_, *acc_, *drho_;
   double* p_rho2_;
-  double *gamma_ = nullptr, *mu_ = nullptr, *sigma_n_ = nullptr, *normal_ = nullptr;
+  double *gamma_ = nullptr, *mu_ = nullptr, *sigma_n_ = nullptr, *normal_ = nullptr, *wall_dist_ = nullptr;
   std::uint8_t* yielded_ = nullptr;
   std::int32_t* group_;
   std::int64_t* id_;
@@ -153,6 +159,7 @@ Sph<D>::Sph(Scene& scene)
     groups_.push_back(g);
   }
   for (double r0 : rho0_) tait_b_.push_back(c0_ * c0_ * r0 / kTaitGamma);
+  wall_geometry_ = !scene.boundaries.empty() && (viscous_ || any_boundary_law_);
 }
 
 template <int D>
@@ -179,7 +186,10 @@ void Sph<D>::declare(ParticleStore& s) {
     f("yielded", 1, true, false, FieldType::u8);
   }
   if (needs_normal_stress_) f("normal_stress", 1, true, false);
-  if (any_boundary_law_) f("wall_normal", D, false, true);
+  if (wall_geometry_) {
+    f("wall_normal", D, false, true);
+    f("wall_distance", 1, false, true);
+  }
   law_fields_.assign(scene_.materials.size(), {});
   for (size_t m = 0; m < scene_.materials.size(); ++m) {
     const auto& info = scene_.materials[m].law.plugin->info;
@@ -200,7 +210,7 @@ void Sph<D>::bind(ParticleStore& s) {
   group_ = s.i32("group"), id_ = s.ids();
   if (viscous_) gamma_ = s.f64("shear_rate"), mu_ = s.f64("mu_app"), yielded_ = s.u8("yielded");
   if (needs_normal_stress_) sigma_n_ = s.f64("normal_stress");
-  if (any_boundary_law_) normal_ = s.f64("wall_normal");
+  if (wall_geometry_) normal_ = s.f64("wall_normal"), wall_dist_ = s.f64("wall_distance");
   state_ptr_.assign(scene_.materials.size(), {});
   for (size_t m = 0; m < law_fields_.size(); ++m)
     for (const auto& name : law_fields_[m]) state_ptr_[m].push_back(s.f64(name));
@@ -232,6 +242,7 @@ void Sph<D>::setup(ParticleStore& store) {
   const int auto_layers = static_cast<int>(std::ceil(2 * h_ / dx_ - 1e-9));
   struct Seed {
     Vec3 x, v, n;
+    double wall_distance = 0;
     std::int32_t group;
     int region;
   };
@@ -256,6 +267,16 @@ void Sph<D>::setup(ParticleStore& store) {
       Seed sd;
       sd.x = pts[k];
       sd.n = normals.empty() ? Vec3{0, 0, 0} : normals[k];
+      if (reg.walls) {
+        // Distance beyond the closed faces: 0 on a face, k·Δx in the k-th layer behind it.
+        double d2 = 0;
+        for (const auto& side : reg.walls_sides) {
+          const int a = side[0] - 'x';
+          const double beyond = side[1] == '-' ? reg.walls_lo[a] - sd.x[a] : sd.x[a] - reg.walls_hi[a];
+          if (beyond > 0) d2 += beyond * beyond;
+        }
+        sd.wall_distance = std::sqrt(d2);
+      }
       sd.group = reg.material >= 0 ? reg.material : nm + reg.boundary;
       sd.v = reg.material >= 0 ? reg.velocity : scene_.boundaries[reg.boundary].motion.at(0);
       sd.region = static_cast<int>(r);
@@ -291,8 +312,10 @@ void Sph<D>::setup(ParticleStore& store) {
       double depth = along_g(sd.x) - surface[sd.region];
       rho_[i] = r0 * std::pow(1 + r0 * g * depth / tait_b_[sd.group], 1 / kTaitGamma);
     }
-    if (normal_)
+    if (normal_) {
       for (int a = 0; a < D; ++a) normal_[i * D + a] = sd.n[a];
+      wall_dist_[i] = sd.wall_distance;
+    }
   }
   auto order = search_.sorted_order(x_, n_, group_);
   store.reorder(order);
@@ -374,6 +397,20 @@ void Sph<D>::pressures() {
 // γ̇ from the corrected velocity gradient ∇v = G B⁻¹ with B = Σ V_j (x_j − x_i) ⊗ ∇W and
 // G = Σ V_j (v_j − v_i) ⊗ ∇W: exact for any linear velocity field, also at a free surface.
 // The trace is removed so that compression adds no shear rate and no bulk viscosity.
+// No-slip walls (Morris et al. 1997): the wall particle takes the velocity mirrored across the wall
+// face, v_B = v_w − (d_B/d_A)(v_A − v_w), so that the velocity is zero at the face itself rather
+// than somewhere inside the wall layers; this returns the factor 1 + d_B/d_A on v_A − v_w, capped
+// by kNoSlipCap (and 1 where the wall's geometry is unknown).
+template <int D>
+double Sph<D>::no_slip_factor(std::size_t j, const double* d) const {
+  if (!normal_) return 1;
+  double along = 0, n2 = 0;
+  for (int a = 0; a < D; ++a) along += d[a] * normal_[j * D + a], n2 += normal_[j * D + a] * normal_[j * D + a];
+  if (n2 == 0) return 1;
+  const double d_fluid = along - wall_dist_[j];
+  return d_fluid > 0 ? std::min(kNoSlipCap, 1 + wall_dist_[j] / d_fluid) : kNoSlipCap;
+}
+
 template <int D>
 void Sph<D>::shear_rates() {
   using Mat = Eigen::Matrix<double, D, D>;
@@ -397,11 +434,16 @@ void Sph<D>::shear_rates() {
         const double fr = kernel_.dw_dr(r) / r;  // ∇_i W = fr (x_i − x_j) = −∇_j W
         const double fi = m_[j] / rho_[j] * fr, fj = m_[i] / rho_[i] * fr;
         const bool j_fluid = j < n_fluid_;
+        double wall = 1;  // a no-slip wall particle carries the mirrored velocity
+        if (!j_fluid) {
+          if (groups_[group_[j] - scene_.materials.size()].spec->no_slip) wall = no_slip_factor(j, d);
+          else continue;  // free slip: the wall does not shear the fluid
+        }
         for (int a = 0; a < D; ++a)
           for (int b = 0; b < D; ++b) {
             // Both sides get V (x_other − x_self) ⊗ ∇_self W = −V d ⊗ (fr d), and likewise for v.
             const double bb = -d[a] * d[b];
-            const double gg = (v_[j * D + a] - v_[i * D + a]) * d[b];
+            const double gg = wall * (v_[j * D + a] - v_[i * D + a]) * d[b];
             acc[i * W + a * D + b] += fi * bb;
             acc[i * W + D * D + a * D + b] += fi * gg;
             if (j_fluid) acc[j * W + a * D + b] += fj * bb, acc[j * W + D * D + a * D + b] += fj * gg;
@@ -539,9 +581,11 @@ double Sph<D>::pair_pass() {
           if (mui > 0) {
             double muj = mui;  // a no-slip wall takes the fluid's own viscosity
             bool coupled = true;
+            double wall = 1;
             if (j_fluid) muj = mu_[j];
-            else coupled = groups_[group_[j] - nm].spec->no_slip;  // free slip: no tangential coupling
-            if (coupled && muj > 0) visc = 4 * mui * muj / (mui + muj) / (rhoi * rho_[j]) * (r2 * fr) / (r2 + eta2);
+            else if ((coupled = groups_[group_[j] - nm].spec->no_slip)) wall = no_slip_factor(j, d);
+            // (free slip: no tangential coupling)
+            if (coupled && muj > 0) visc = wall * 4 * mui * muj / (mui + muj) / (rhoi * rho_[j]) * (r2 * fr) / (r2 + eta2);
           }
         }
         for (int a = 0; a < D; ++a) {
