@@ -1,0 +1,68 @@
+// Restart: a deterministic run killed with SIGKILL mid-way and resumed from its checkpoint ends
+// bit-identical to an uninterrupted run; checkpoints are written atomically beside the previous one.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "support/support.hpp"
+
+namespace cf::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kScene = source_path("configs/verification/dam_break.yaml");
+const std::string kSmall =
+    " --set sph.spacing=0.04 --set time.end=0.5 --set run.deterministic=true --set output.vtk_interval=0.1"
+    " --set output.checkpoint_interval=0.2 -q";
+
+TEST(Restart, DeterministicRunsAreBitIdentical) {
+  const std::string a = scratch_dir("restart_det_a"), b = scratch_dir("restart_det_b");
+  ASSERT_EQ(run_cfsim("run " + kScene + " -o " + a + kSmall + " --set time.end=0.1").exit_code, 0);
+  ASSERT_EQ(run_cfsim("run " + kScene + " -o " + b + kSmall + " --set time.end=0.1").exit_code, 0);
+  EXPECT_EQ(read_json(a + "/summary.json")["state_hash"], read_json(b + "/summary.json")["state_hash"]);
+  EXPECT_EQ(read_text(a + "/front.csv"), read_text(b + "/front.csv"));
+}
+
+TEST(Restart, KilledAndResumedEndsBitIdentical) {
+  const std::string ref = scratch_dir("restart_ref");
+  Result r = run_cfsim("run " + kScene + " -o " + ref + kSmall);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const double full_wall = read_json(ref + "/summary.json")["wall_s"].get<double>();
+  ASSERT_GT(full_wall, 1.0) << "the reference run must last long enough to be killed mid-way";
+
+  // Kill the second run once it has written a checkpoint and before it ends.
+  std::string run;
+  bool killed_mid_way = false;
+  for (int attempt = 0; attempt < 5 && !killed_mid_way; ++attempt) {
+    run = scratch_dir("restart_killed");
+    const double delay = 0.5 * full_wall * (1 + 0.2 * attempt);
+    Result k = run_shell(std::string(CFSIM_BINARY) + " run " + kScene + " -o " + run + kSmall + " & pid=$!; sleep " +
+                         std::to_string(delay) + "; kill -9 $pid; wait $pid; echo exit=$?");
+    killed_mid_way = fs::exists(run + "/checkpoint.bin") && !fs::exists(run + "/summary.json") &&
+                     k.output.find("exit=137") != std::string::npos;
+  }
+  ASSERT_TRUE(killed_mid_way) << "could not kill the run between its first checkpoint and its end";
+  for (const auto& f : fs::directory_iterator(run)) EXPECT_NE(f.path().extension(), ".tmp") << "a half-written file was left";
+
+  Result resumed = run_cfsim("run --resume " + run + " -q");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  const auto a = read_json(ref + "/summary.json"), b = read_json(run + "/summary.json");
+  EXPECT_EQ(a["steps"], b["steps"]);
+  EXPECT_EQ(a["state_hash"], b["state_hash"]);
+  EXPECT_EQ(a["metrics"], b["metrics"]);
+  EXPECT_EQ(read_text(ref + "/front.csv"), read_text(run + "/front.csv"));
+  EXPECT_EQ(read_text(ref + "/particles.pvd"), read_text(run + "/particles.pvd"));
+}
+
+TEST(Restart, ResumeWithoutCheckpointIsAnInputError) {
+  const std::string empty = scratch_dir("restart_empty");
+  Result r = run_cfsim("run --resume " + empty);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("not a run folder"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace cf::test
