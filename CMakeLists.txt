@@ -59,6 +59,7 @@ include(CMakePackageConfigHelpers)
 install(TARGETS cfsim_plugin_api EXPORT cfsimTargets)
 install(EXPORT cfsimTargets NAMESPACE cfsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cfsim)
 install(FILES framework/plugin/plugin_api.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cfsim/plugin)
+install(FILES framework/testing/conformance.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cfsim/testing)
 configure_package_config_file(cmake/cfsimConfig.cmake.in ${CMAKE_BINARY_DIR}/cfsimConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cfsim)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/cfsimConfigVersion.cmake COMPATIBILITY SameMinorVersion)

@@ -47,9 +47,7 @@ CF_PLUGIN_ENTRY(registrar) {
   info.summary = "Monaghan (1994) repulsive force from boundary particles";
   info.formula = "f = D [(r0/r)^p1 - (r0/r)^p2] / r along the pair, for r < r0";
   auto param = [](const char* name, const char* unit, const char* what, double def, double min, bool incl) {
-    cf::ParamSpec p;
-    p.name = name, p.unit = unit, p.description = what, p.default_value = def, p.min = min, p.min_inclusive = incl;
-    return p;
+    return cf::ParamSpec{.name = name, .unit = unit, .description = what, .default_value = def, .min = min, .min_inclusive = incl, .choices = {}};
   };
   info.params = {param("strength", "m^2/s^2", "D; 0: g times the fluid height", 0, 0, true),
                  param("cutoff", "m", "r0; 0: the initial particle spacing", 0, 0, true),

@@ -40,13 +40,13 @@ CF_PLUGIN_ENTRY(registrar) {
   info.version = "1.0";
   info.summary = "Bingham plastic, Papanastasiou exponential regularisation";
   info.formula = "mu_app = eta_b + tau0 (1 - exp(-beta gamma_dot)) / gamma_dot; eta_b + tau0 beta at rest";
-  cf::ParamSpec beta;
-  beta.name = "beta";
-  beta.unit = "s";
-  beta.description = "regularisation time (larger: closer to the ideal law, stiffer)";
-  beta.default_value = 1000;
-  beta.min = 0;
-  beta.min_inclusive = false;
+  const cf::ParamSpec beta{.name = "beta",
+                           .unit = "s",
+                           .description = "regularisation time (larger: closer to the ideal law, stiffer)",
+                           .default_value = 1000,
+                           .min = 0,
+                           .min_inclusive = false,
+                           .choices = {}};
   info.params = {cf::bingham_family::yield_stress(), cf::bingham_family::plastic_viscosity(), beta};
   info.make_constitutive = [](const cf::ParamValues& p) {
     return std::make_unique<Papanastasiou>(p["yield_stress"], p["plastic_viscosity"], p["beta"]);
