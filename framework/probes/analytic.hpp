@@ -6,8 +6,9 @@
 namespace cf::analytic {
 
 // Start-up of plane Poiseuille flow between walls at y = 0 and y = L, driven by a body force F
-// (m/s²), kinematic viscosity ν, from rest (Morris et al. 1997, eq. 21).
-double poiseuille_transient(double y, double t, double F, double nu, double L, int terms = 200);
+// (m/s²), kinematic viscosity ν, from rest (Morris et al. 1997, eq. 21); the series stops once
+// its terms fall below 1e-14 of the steady maximum (or after `terms` terms).
+double poiseuille_transient(double y, double t, double F, double nu, double L, int terms = 100000);
 
 // Steady plane Poiseuille flow of a Bingham fluid, pressure gradient G (Pa/m), half-width h,
 // plastic viscosity μ_p, yield stress τ0; y measured from the centre line.
