@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+
+#include <omp.h>
 #include <stdexcept>
 
 namespace cf {
@@ -125,23 +127,31 @@ void NeighborSearch::build(const double* x, std::size_t n, std::size_t passive_f
   std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) cell_items_[fill[cell[i]]++] = static_cast<std::uint32_t>(i);
 
+  // One pass over the candidates: each thread gathers the lists of its contiguous block of
+  // particles, then copies them into place once the offsets are known.
   offsets_.assign(n + 1, 0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t c = 0;
-    const bool passive = i >= passive_from;
-    for_each_candidate(i, x, [&](std::uint32_t j) { c += !(passive && j >= passive_from); });
-    offsets_[i + 1] = c;
-  }
-  std::partial_sum(offsets_.begin(), offsets_.end(), offsets_.begin());
-  neighbors_.resize(offsets_[n]);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t* out = neighbors_.data() + offsets_[i];
-    const bool passive = i >= passive_from;
-    for_each_candidate(i, x, [&](std::uint32_t j) {
-      if (!(passive && j >= passive_from)) *out++ = j;
-    });
+  if (local_.size() < static_cast<std::size_t>(omp_get_max_threads())) local_.resize(omp_get_max_threads());
+#pragma omp parallel
+  {
+    const std::size_t threads = omp_get_num_threads(), t = omp_get_thread_num();
+    const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
+    std::vector<std::uint32_t>& mine = local_[t];
+    mine.clear();
+    for (std::size_t i = lo; i < hi; ++i) {
+      const std::size_t before = mine.size();
+      const bool passive = i >= passive_from;
+      for_each_candidate(i, x, [&](std::uint32_t j) {
+        if (!(passive && j >= passive_from)) mine.push_back(j);
+      });
+      offsets_[i + 1] = static_cast<std::uint32_t>(mine.size() - before);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      std::partial_sum(offsets_.begin(), offsets_.end(), offsets_.begin());
+      neighbors_.resize(offsets_[n]);
+    }
+    std::copy(mine.begin(), mine.end(), neighbors_.begin() + offsets_[lo]);
   }
   x_at_build_.assign(x, x + n * domain_.dim);
   ++builds_;
@@ -163,7 +173,9 @@ bool NeighborSearch::needs_rebuild(const double* x, std::size_t n) const {
 }
 
 std::size_t NeighborSearch::allocated_bytes() const {
-  return 4 * (cell_start_.capacity() + cell_items_.capacity() + offsets_.capacity() + neighbors_.capacity()) +
+  std::size_t local = 0;
+  for (const auto& v : local_) local += v.capacity();
+  return 4 * (cell_start_.capacity() + cell_items_.capacity() + offsets_.capacity() + neighbors_.capacity() + local) +
          8 * x_at_build_.capacity();
 }
 

@@ -54,6 +54,7 @@ class NeighborSearch {
   std::vector<std::uint32_t> cell_items_;
   std::vector<std::uint32_t> offsets_;
   std::vector<std::uint32_t> neighbors_;
+  std::vector<std::vector<std::uint32_t>> local_;  // per-thread lists during a build
   std::vector<double> x_at_build_;
   std::size_t builds_ = 0;
 };
