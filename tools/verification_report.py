@@ -122,7 +122,17 @@ def main():
              "wall times are from each run's summary.json. Coarsest resolution of each scene runs in the test "
              "suite (`ctest -L verification`), the finer ones are `slow`." % (args.threads, time.strftime("%Y-%m-%d"),
                                                                              os.cpu_count()), "",
-             "![error against wall time](verification_error_vs_time.png)", ""]
+             "![error against wall time](verification_error_vs_time.png)", "",
+             "## Tolerances of the test suite (coarsest resolution) and why", "",
+             "* Still water 2D, 25 x 25 particles: density within 1 % of the hydrostatic Tait density (the issue's bound); "
+             "pressure RMS error < 6 % of rho0 g H (WCSPH pressure noise with dynamic boundary particles, about 4.5 % "
+             "here and falling with resolution); surface drift < 0.1 spacing. 3D, 8 x 8 x 12: density < 2 %, pressure < 7 %.",
+             "* Newtonian Poiseuille, 10 across: < 2 % at every listed time (second-order scheme: 1.4 % measured).",
+             "* Bingham plug flow, 10 across, mu_max = 11 eta_b: < 11 % against the law's own steady flow "
+             "(discretisation alone, 8.5 % measured, order ~1.5) and < 12 % against the ideal plug flow.",
+             "* Dam break, dx = 0.02: front within 20 % of Martin & Moyce at T = 1, 2, 3 (SPH runs ahead of the "
+             "experiment by 5-15 % in every code; the experiment's gate opened in finite time).",
+             "Each bound is about 1.3x the measured value: a regression or a loss of convergence fails.", ""]
     for name, (scene, metric, desc, rows) in results.items():
         lines += [f"## {name} (`configs/verification/{scene}`)", "", f"Error: `{metric}` = {desc}.", "",
                   "| spacing (m) | particles (fluid) | steps | wall s | particle-steps/s | error | observed order |",
