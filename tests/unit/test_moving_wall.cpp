@@ -1,0 +1,93 @@
+// Moving boundary particles follow their velocity program exactly (a gate lifted at 0.1 m/s), and
+// a repulsive wall keeps the fluid on its side.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "core/particle_store.hpp"
+#include "methods/sph/sph.hpp"
+#include "plugin/registry.hpp"
+#include "scene/scene.hpp"
+
+namespace {
+
+const char* kScene = R"(
+name: gate
+method: sph
+dimension: 2
+domain: {min: [-0.1, -0.1], max: [0.5, 0.6]}
+gravity: [0, -9.81]
+sph: {spacing: 0.01, sound_speed: 15}
+materials:
+  water: {law: newtonian, density: 1000, viscosity: 0}
+boundaries:
+  tank: {law: repulsive}
+  gate: {motion: [{until: 0.05, velocity: [0, 0.1]}, {until: 0.08, velocity: [0.05, -0.02]}]}
+regions:
+  - {name: column, material: water, box: {min: [0.01, 0.01], max: [0.1, 0.2]}}
+  - {name: tank, boundary: tank, walls: {min: [0, 0], max: [0.4, 0.4], sides: [x-, x+, y-]}}
+  - {name: gate, boundary: gate, box: {min: [0.12, 0.01], max: [0.14, 0.3]}}
+time: {end: 0.1}
+)";
+
+struct GateRun {
+  cf::Scene scene;
+  cf::PluginLoader loader{{CFSIM_PLUGIN_DIR}};
+  std::unique_ptr<cf::Method> method;
+  cf::ParticleStore store;
+  GateRun() {
+    scene = cf::parse_scene_text(kScene, "gate.yaml");
+    cf::resolve_plugins(scene, loader);
+    method = cf::make_sph(scene);
+    method->setup(store);
+  }
+  std::map<std::int64_t, std::array<double, 2>> positions(std::int32_t group) const {
+    std::map<std::int64_t, std::array<double, 2>> out;
+    const double* x = store.f64("position");
+    const std::int32_t* g = store.i32("group");
+    for (std::size_t i = 0; i < store.size(); ++i)
+      if (g[i] == group) out[store.ids()[i]] = {x[2 * i], x[2 * i + 1]};
+    return out;
+  }
+};
+
+TEST(MovingWall, GateFollowsItsVelocityProgram) {
+  GateRun r;
+  const std::int32_t gate = 2;  // groups: material 0, then boundaries tank (1) and gate (2)
+  auto start = r.positions(gate);
+  ASSERT_FALSE(start.empty());
+  while (r.method->clock().time < r.scene.time.end) {
+    r.method->prepare(r.store);
+    r.method->advance(r.store);
+  }
+  const double t = r.method->clock().time;
+  ASSERT_NEAR(t, 0.1, 1e-12);
+  // 0.05 s up at 0.1 m/s, 0.03 s at (0.05, -0.02) m/s, then at rest.
+  const double dx = 0.03 * 0.05, dy = 0.05 * 0.1 - 0.03 * 0.02;
+  auto end = r.positions(gate);
+  for (const auto& [id, p] : start) {
+    EXPECT_NEAR(end[id][0] - p[0], dx, 1e-12) << "id " << id;
+    EXPECT_NEAR(end[id][1] - p[1], dy, 1e-12) << "id " << id;
+  }
+  const double* v = r.store.f64("velocity");
+  const std::int32_t* g = r.store.i32("group");
+  for (std::size_t i = 0; i < r.store.size(); ++i)
+    if (g[i] == gate) {
+      EXPECT_EQ(v[2 * i + 1], 0.0) << "at rest after the program";
+    }
+}
+
+TEST(MovingWall, RepulsiveWallKeepsTheFluidInside) {
+  GateRun r;
+  while (r.method->clock().time < r.scene.time.end) {
+    r.method->prepare(r.store);
+    r.method->advance(r.store);
+  }
+  const double* x = r.store.f64("position");
+  for (std::size_t i = 0; i < r.method->fluid_count(); ++i) {
+    EXPECT_GT(x[2 * i], 0.0) << "fluid particle behind the left wall";
+    EXPECT_GT(x[2 * i + 1], 0.0) << "fluid particle below the floor";
+  }
+}
+
+}  // namespace
