@@ -61,7 +61,8 @@ class PairSlabs {
   void prepare(std::size_t n, int width) {
     threads_ = omp_get_max_threads();
     n_ = n, width_ = width;
-    data_.assign(static_cast<std::size_t>(threads_) * n * width, 0.0);
+    // Each thread zeroes its own slab (clear_own): here only the size is set.
+    data_.resize(static_cast<std::size_t>(threads_) * n * width);
   }
   double* slab() { return data_.data() + static_cast<std::size_t>(omp_get_thread_num()) * n_ * width_; }
   // Inside a parallel region: zero this thread's slab.
