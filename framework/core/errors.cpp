@@ -12,8 +12,16 @@ std::string SourceLocation::str() const {
   return key_path.empty() ? where : fmt::format("{}: {}", where, key_path);
 }
 
+namespace {
+// A message with nowhere to point to (no file, line or key) is shown as it is, without "<input>: ".
+std::string located(const SourceLocation& where, const std::string& what) {
+  if (where.file.empty() && where.line == 0 && where.key_path.empty()) return what;
+  return where.str() + ": " + what;
+}
+}  // namespace
+
 InputError::InputError(SourceLocation where, const std::string& what)
-    : std::runtime_error(where.str() + ": " + what), where_(std::move(where)) {}
+    : std::runtime_error(located(where, what)), where_(std::move(where)) {}
 
 int edit_distance(const std::string& a, const std::string& b) {
   std::vector<int> prev(b.size() + 1), cur(b.size() + 1);

@@ -1,10 +1,12 @@
 #include "core/units.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-#include <map>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -21,10 +23,9 @@ constexpr Dimension kForce{1, 1, -2, 0, 0};
 constexpr Dimension kPressure{-1, 1, -2, 0, 0};
 constexpr Dimension kEnergy{2, 1, -2, 0, 0};
 
-const std::map<std::string, Unit>& symbols() {
-  static const std::map<std::string, Unit> table = {
-      {"1", {1, 0, kNone}},          {"rad", {1, 0, kNone}},
-      {"deg", {M_PI / 180, 0, kNone}}, {"%", {0.01, 0, kNone}},
+// In the order the unknown-unit message lists them.
+const std::vector<std::pair<std::string, Unit>>& symbols() {
+  static const std::vector<std::pair<std::string, Unit>> table = {
       {"m", {1, 0, kLength}},        {"cm", {1e-2, 0, kLength}},
       {"mm", {1e-3, 0, kLength}},    {"um", {1e-6, 0, kLength}},
       {"km", {1e3, 0, kLength}},     {"kg", {1, 0, kMass}},
@@ -36,7 +37,9 @@ const std::map<std::string, Unit>& symbols() {
       {"Pa", {1, 0, kPressure}},     {"mPa", {1e-3, 0, kPressure}},
       {"kPa", {1e3, 0, kPressure}},  {"MPa", {1e6, 0, kPressure}},
       {"GPa", {1e9, 0, kPressure}},  {"J", {1, 0, kEnergy}},
-      {"kJ", {1e3, 0, kEnergy}},
+      {"kJ", {1e3, 0, kEnergy}},     {"rad", {1, 0, kNone}},
+      {"deg", {M_PI / 180, 0, kNone}}, {"%", {0.01, 0, kNone}},
+      {"1", {1, 0, kNone}},
   };
   return table;
 }
@@ -67,11 +70,13 @@ Unit parse_unit(const std::string& text) {
       power = static_cast<int>(v);
       token = token.substr(0, caret);
     }
-    auto it = symbols().find(token);
-    if (it == symbols().end())
-      throw std::invalid_argument(fmt::format("unknown unit '{}' in '{}' (known: m, mm, cm, s, min, h, kg, g, "
-                                              "N, Pa, kPa, MPa, J, mol, K, degC, rad, deg, %, combined "
-                                              "with '.', '/' and '^')", token, text));
+    auto it = std::find_if(symbols().begin(), symbols().end(), [&](const auto& s) { return s.first == token; });
+    if (it == symbols().end()) {
+      std::vector<std::string> known;
+      for (const auto& s : symbols()) known.push_back(s.first);
+      throw std::invalid_argument(fmt::format("unknown unit '{}'{} (known: {}, degC, combined with '.', '/' and '^')", token,
+                                              token == text ? "" : fmt::format(" in '{}'", text), fmt::join(known, ", ")));
+    }
     accumulate(u, it->second, sign * power);
     if (end < text.size()) sign = text[end] == '/' ? -1 : 1;
     pos = end + 1;
@@ -83,7 +88,7 @@ std::string dimension_str(const Dimension& d) {
   static const char* names[] = {"m", "kg", "s", "K", "mol"};
   std::string s;
   for (size_t i = 0; i < d.size(); ++i)
-    if (d[i] != 0) s += fmt::format("{}{}{}", s.empty() ? "" : ".", names[i], d[i] == 1 ? "" : "^" + std::to_string(d[i]));
+    if (d[i] != 0) s += fmt::format("{}{}{}", s.empty() ? "" : ".", names[i], d[i] == 1 ? std::string() : fmt::format("^{}", d[i]));
   return s.empty() ? "dimensionless" : s;
 }
 

@@ -18,13 +18,16 @@
 namespace cf {
 namespace {
 
+// Writes `width` components per particle, the field's own followed by zeros.
 template <class Array, class T>
-void add_array(vtkPolyData* poly, const FieldDecl& d, const T* data, std::size_t n) {
+void add_array(vtkPolyData* poly, const FieldDecl& d, const T* data, std::size_t n, int width) {
   vtkNew<Array> arr;
   arr->SetName(d.name.c_str());
-  arr->SetNumberOfComponents(d.components);
+  arr->SetNumberOfComponents(width);
   arr->SetNumberOfTuples(static_cast<vtkIdType>(n));
-  for (std::size_t k = 0; k < n * d.components; ++k) arr->SetValue(static_cast<vtkIdType>(k), data[k]);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < width; ++c)
+      arr->SetValue(static_cast<vtkIdType>(i * width + c), c < d.components ? data[i * d.components + c] : T(0));
   poly->GetPointData()->AddArray(arr);
 }
 
@@ -48,11 +51,13 @@ void write_vtp(const std::string& path, const ParticleStore& store, int dim) {
   poly->SetVerts(verts);
   for (const auto& d : store.fields()) {
     if (!d.output || d.name == "position") continue;
+    // ParaView's Glyph and Stream Tracer filters take 3-component vectors: a 2D run's vectors get z = 0.
+    const int width = dim == 2 && d.components == 2 ? 3 : d.components;
     switch (d.type) {
-      case FieldType::f64: add_array<vtkDoubleArray>(poly, d, static_cast<const double*>(store.raw(d.name)), n); break;
-      case FieldType::i64: add_array<vtkTypeInt64Array>(poly, d, static_cast<const std::int64_t*>(store.raw(d.name)), n); break;
-      case FieldType::i32: add_array<vtkIntArray>(poly, d, static_cast<const std::int32_t*>(store.raw(d.name)), n); break;
-      case FieldType::u8: add_array<vtkUnsignedCharArray>(poly, d, static_cast<const std::uint8_t*>(store.raw(d.name)), n); break;
+      case FieldType::f64: add_array<vtkDoubleArray>(poly, d, static_cast<const double*>(store.raw(d.name)), n, width); break;
+      case FieldType::i64: add_array<vtkTypeInt64Array>(poly, d, static_cast<const std::int64_t*>(store.raw(d.name)), n, width); break;
+      case FieldType::i32: add_array<vtkIntArray>(poly, d, static_cast<const std::int32_t*>(store.raw(d.name)), n, width); break;
+      case FieldType::u8: add_array<vtkUnsignedCharArray>(poly, d, static_cast<const std::uint8_t*>(store.raw(d.name)), n, width); break;
     }
   }
   produce_file_atomic(path, [&](const std::string& tmp) {

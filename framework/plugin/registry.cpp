@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -19,22 +21,36 @@ std::string file_name(PluginKind kind, const std::string& name) {
   return kPrefix + to_string(kind) + "_" + name + ".so";
 }
 
+// The plugin a library's file name promises (cfplugin_<kind>_<name>.so); nullopt for other files.
+std::optional<std::pair<PluginKind, std::string>> plugin_of(const std::string& file) {
+  for (PluginKind kind : {PluginKind::constitutive, PluginKind::contact, PluginKind::boundary}) {
+    const std::string prefix = kPrefix + to_string(kind) + "_";
+    if (file.rfind(prefix, 0) == 0 && file.size() > prefix.size() + 3 && file.ends_with(".so"))
+      return std::pair{kind, file.substr(prefix.size(), file.size() - prefix.size() - 3)};
+  }
+  return std::nullopt;
+}
+
 class RecordingRegistrar final : public Registrar {
  public:
   RecordingRegistrar(std::vector<RegisteredPlugin>& all, std::string library) : all_(all), library_(std::move(library)) {}
   void add(PluginInfo info) override {
     for (const auto& p : all_)
       if (p.info.kind == info.kind && p.info.name == info.name)
-        throw InputError(fmt::format("two plugins register {} '{}': {} and {}", to_string(info.kind), info.name,
-                                     p.library, library_));
+        fail(fmt::format("two plugins register {} '{}': {} and {}", to_string(info.kind), info.name, p.library, library_));
     for (const auto& p : added_)
       if (p.info.kind == info.kind && p.info.name == info.name)
-        throw InputError(fmt::format("{} registers {} '{}' twice", library_, to_string(info.kind), info.name));
+        fail(fmt::format("{} registers {} '{}' twice", library_, to_string(info.kind), info.name));
     added_.push_back({std::move(info), library_});
   }
   std::vector<RegisteredPlugin> added_;
+  std::string error_;  // kept in case the library catches the exception and goes on
 
  private:
+  [[noreturn]] void fail(const std::string& message) {
+    if (error_.empty()) error_ = message;
+    throw InputError(message);
+  }
   std::vector<RegisteredPlugin>& all_;
   std::string library_;
 };
@@ -90,6 +106,14 @@ void PluginLoader::load_library(const std::string& path) {
   }
   RecordingRegistrar r(plugins_, path);
   reg(r);
+  if (!r.error_.empty()) throw InputError(r.error_);
+  // A library is taken whole or not at all: one without the plugin its file name promises adds
+  // nothing, so it cannot stand in for a plugin of another library.
+  const auto promised = *plugin_of(fs::path(path).filename().string());
+  if (std::none_of(r.added_.begin(), r.added_.end(), [&](const RegisteredPlugin& p) {
+        return p.info.kind == promised.first && p.info.name == promised.second;
+      }))
+    throw InputError(fmt::format("{} does not register {} plugin '{}'", path, to_string(promised.first), promised.second));
   // The handle stays open for the process: the registered factories live in the library.
   opened_.push_back(path);
   for (auto& p : r.added_) plugins_.push_back(std::move(p));
@@ -106,8 +130,7 @@ const RegisteredPlugin& PluginLoader::require(PluginKind kind, const std::string
     } catch (const InputError& e) {
       throw InputError(where, e.what());
     }
-    if (const auto* p = find(kind, name)) return *p;
-    throw InputError(where, fmt::format("{} does not register {} plugin '{}'", candidate.string(), to_string(kind), name));
+    return *find(kind, name);
   }
   auto names = available(kind);
   std::string list = names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "));
@@ -118,16 +141,13 @@ const RegisteredPlugin& PluginLoader::require(PluginKind kind, const std::string
 }
 
 std::vector<std::string> PluginLoader::available(PluginKind kind) const {
-  const std::string prefix = kPrefix + to_string(kind) + "_";
   std::vector<std::string> names;
   for (const auto& dir : dirs_) {
     std::error_code ec;
     for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-      std::string f = it->path().filename().string();
-      if (f.rfind(prefix, 0) == 0 && f.size() > prefix.size() + 3 && f.substr(f.size() - 3) == ".so") {
-        std::string n = f.substr(prefix.size(), f.size() - prefix.size() - 3);
-        if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
-      }
+      auto plugin = plugin_of(it->path().filename().string());
+      if (plugin && plugin->first == kind && std::find(names.begin(), names.end(), plugin->second) == names.end())
+        names.push_back(plugin->second);
     }
   }
   std::sort(names.begin(), names.end());
@@ -135,14 +155,27 @@ std::vector<std::string> PluginLoader::available(PluginKind kind) const {
 }
 
 void PluginLoader::load_all(std::vector<std::string>* problems) {
-  for (PluginKind kind : {PluginKind::constitutive, PluginKind::contact, PluginKind::boundary})
-    for (const auto& name : available(kind)) {
+  // Folder by folder in search-path order, as require() looks, so that a library registering a name
+  // already taken earlier on the path is the one refused. A file name found in an earlier folder
+  // shadows the later file, which require() would never open either.
+  std::set<std::string> seen;
+  for (const auto& dir : dirs_) {
+    std::vector<std::pair<PluginKind, std::string>> files;  // (kind, file name), to list by kind, then name
+    std::error_code ec;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+      std::string f = it->path().filename().string();
+      if (auto plugin = plugin_of(f)) files.emplace_back(plugin->first, f);
+    }
+    std::sort(files.begin(), files.end());
+    for (const auto& [kind, f] : files) {
+      if (!seen.insert(f).second) continue;
       try {
-        require(kind, name, {});
+        load_library((fs::path(dir) / f).string());
       } catch (const InputError& e) {
         if (problems) problems->push_back(e.what());
       }
     }
+  }
 }
 
 }  // namespace cf

@@ -29,12 +29,10 @@ class ProbeArgs {
         if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
         bool elsewhere = std::find(all.begin(), all.end(), k) != all.end();
         std::string near = nearest(k, all);
-        SourceLocation l = spec.where;
-        l.key_path += "." + k;
-        throw InputError(l, elsewhere ? fmt::format("expected {} for '{}'", what, k)
-                                      : fmt::format("unknown key '{}' of a {} probe{}; valid keys: type, name, {}", k, spec.type,
-                                                    near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near),
-                                                    fmt::join(all, ", ")));
+        throw InputError(where(k), elsewhere ? fmt::format("expected {} for '{}'", what, k)
+                                             : fmt::format("unknown key '{}' of a {} probe{}; valid keys: type, name, {}", k,
+                                                           spec.type, near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near),
+                                                           fmt::join(all, ", ")));
       }
     };
     check(spec.numbers, numbers, "a number");
@@ -44,21 +42,14 @@ class ProbeArgs {
   double number(const std::string& k, std::optional<double> fallback = std::nullopt) const {
     auto it = spec_.numbers.find(k);
     if (it != spec_.numbers.end()) return it->second;
-    if (!fallback) {
-      SourceLocation l = spec_.where;
-      l.key_path += "." + k;
-      throw InputError(l, fmt::format("a {} probe with this reference needs '{}'", spec_.type, k));
-    }
+    if (!fallback) throw InputError(where(k), fmt::format("a {} probe with this reference needs '{}'", spec_.type, k));
     return *fallback;
   }
   std::string word(const std::string& k, const std::vector<std::string>& choices, const std::string& fallback) const {
     auto it = spec_.words.find(k);
     if (it == spec_.words.end()) return fallback;
-    if (std::find(choices.begin(), choices.end(), it->second) == choices.end()) {
-      SourceLocation l = spec_.where;
-      l.key_path += "." + k;
-      throw InputError(l, fmt::format("'{}' is not one of {}", it->second, fmt::join(choices, ", ")));
-    }
+    if (std::find(choices.begin(), choices.end(), it->second) == choices.end())
+      throw InputError(where(k), fmt::format("'{}' is not one of {}", it->second, fmt::join(choices, ", ")));
     return it->second;
   }
   std::vector<double> list(const std::string& k) const {
@@ -72,6 +63,13 @@ class ProbeArgs {
   }
 
  private:
+  // Where key `k` is written; for a key the probe lacks, the probe itself.
+  SourceLocation where(const std::string& k) const {
+    if (auto it = spec_.key_where.find(k); it != spec_.key_where.end()) return it->second;
+    SourceLocation l = spec_.where;
+    l.key_path += "." + k;
+    return l;
+  }
   const ProbeSpec& spec_;
 };
 

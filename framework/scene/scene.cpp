@@ -155,6 +155,7 @@ ProbeSpec parse_probe(const YamlCursor& c) {
   p.name = c.text("name", p.type);
   for (const auto& k : c.keys()) {
     if (k == "type" || k == "name") continue;
+    p.key_where[k] = c.key_loc(k);
     YamlCursor v = c.child(k);
     if (v.is_sequence()) {
       p.lists[k] = v.list("", Range{});

@@ -80,6 +80,7 @@ struct ProbeSpec {
   std::string type;
   std::string name;
   SourceLocation where;
+  std::map<std::string, SourceLocation> key_where;  // where each given key is written, for its errors
   std::map<std::string, double> numbers;
   std::map<std::string, std::string> words;
   std::map<std::string, std::vector<double>> lists;

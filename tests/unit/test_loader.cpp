@@ -144,13 +144,25 @@ TEST(Loader, LibraryThatRegistersAnotherNameIsNotTakenForTheOneAsked) {
   PluginLoader loader({kFixtures});
   EXPECT_EQ(require_error(loader, PluginKind::constitutive, "dupe"),
             kWhereStr + fixture("dupe") + " does not register constitutive plugin 'dupe'");
+  // Refused whole: none of its registrations stays.
+  EXPECT_TRUE(loader.loaded().empty());
 }
 
-// Known defect of PluginLoader::load_all (what `cfsim plugins` uses), left to registry.cpp's owner:
-// it opens the libraries in name order across all folders, so cfplugin_constitutive_dupe.so (on a
-// user's path) is opened before the shipped newtonian, its 'newtonian' is then taken as the real
-// one, and the conflict is never reported. Enable this test with the fix.
-TEST(Loader, DISABLED_ListingAllReportsADuplicateAndKeepsTheShippedPlugin) {
+TEST(Loader, RefusedLibraryLeavesNothingBehind) {
+  // Asked first, the impostor is refused and its 'newtonian' must not shadow the shipped one.
+  PluginLoader loader({kPlugins, kFixtures});
+  EXPECT_EQ(require_error(loader, PluginKind::constitutive, "dupe"),
+            kWhereStr + fixture("dupe") + " does not register constitutive plugin 'dupe'");
+  EXPECT_TRUE(loader.loaded().empty());
+  ASSERT_EQ(require_error(loader, PluginKind::constitutive, "newtonian"), "");
+  ASSERT_EQ(loader.loaded().size(), 1u);
+  EXPECT_EQ(loader.loaded()[0].library, kPlugins + "/cfplugin_constitutive_newtonian.so");
+  EXPECT_EQ(loader.loaded()[0].info.version, "1.0");
+}
+
+// `cfsim plugins` opens the folders in search-path order: the shipped newtonian comes first, and the
+// impostor on the user's path is the one reported.
+TEST(Loader, ListingAllReportsADuplicateAndKeepsTheShippedPlugin) {
   PluginLoader loader({kPlugins, kFixtures});
   std::vector<std::string> problems;
   loader.load_all(&problems);
@@ -163,6 +175,17 @@ TEST(Loader, DISABLED_ListingAllReportsADuplicateAndKeepsTheShippedPlugin) {
     if (rp.info.name == "newtonian") {
       EXPECT_EQ(rp.library, shipped);
     }
+}
+
+TEST(Loader, CfsimPluginsWarnsWithoutALocation) {
+  // A message with no location is shown as it is.
+  EXPECT_EQ(std::string(cf::InputError(cf::SourceLocation{}, "no place").what()), "no place");
+  auto r = cf::test::run_shell("CFSIM_PLUGIN_PATH=" + kFixtures + " " CFSIM_BINARY " plugins");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: two plugins register constitutive 'newtonian': "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" and " + fixture("dupe") + "\n"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("<input>"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("(version 0-dupe)"), std::string::npos) << r.output;
 }
 
 // ---- unknown names ------------------------------------------------------------------------------

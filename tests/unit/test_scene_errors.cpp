@@ -10,6 +10,7 @@
 
 #include "core/errors.hpp"
 #include "plugin/registry.hpp"
+#include "probes/probes.hpp"
 #include "scene/scene.hpp"
 #include "support/support.hpp"
 
@@ -65,12 +66,14 @@ std::string constitutive_plugins() {
   return s;
 }
 
-// Parses and resolves the plugins as `cfsim validate` does; returns the error message ("" if none).
+// Parses, resolves the plugins and makes the probes as `cfsim validate` does; returns the error
+// message ("" if none).
 std::string error_of(const std::string& file, const cf::Overrides& overrides) {
   try {
     cf::Scene scene = cf::parse_scene_file(file, overrides);
     cf::PluginLoader loader({CFSIM_PLUGIN_DIR});
     cf::resolve_plugins(scene, loader);
+    cf::make_probes(scene);
   } catch (const cf::InputError& e) {
     return e.what();
   }
@@ -98,8 +101,13 @@ const std::vector<BadScene>& bad_scenes() {
       {"negative_spacing", "spacing: 0.02", "spacing: -0.02", {},
        "{file}:7:12: sph.spacing: expected a value > 0 (m), got -0.02"},
       {"bad_unit", "spacing: 0.02", "spacing: \"2 furlong\"", {},
-       "{file}:7:12: sph.spacing: unknown unit 'furlong' in 'furlong' (known: m, mm, cm, s, min, h, kg, g, N, Pa, kPa, "
-       "MPa, J, mol, K, degC, rad, deg, %, combined with '.', '/' and '^'); expected a number or a quantity in m, > 0"},
+       "{file}:7:12: sph.spacing: unknown unit 'furlong' (known: m, cm, mm, um, km, kg, g, mg, s, ms, min, h, K, mol, N, "
+       "kN, Pa, mPa, kPa, MPa, GPa, J, kJ, rad, deg, %, 1, degC, combined with '.', '/' and '^'); expected a number or a "
+       "quantity in m, > 0"},
+      {"bad_unit_in_product", "spacing: 0.02", "spacing: \"2 mm.furlong^2\"", {},
+       "{file}:7:12: sph.spacing: unknown unit 'furlong' in 'mm.furlong^2' (known: m, cm, mm, um, km, kg, g, mg, s, ms, min, "
+       "h, K, mol, N, kN, Pa, mPa, kPa, MPa, GPa, J, kJ, rad, deg, %, 1, degC, combined with '.', '/' and '^'); expected a "
+       "number or a quantity in m, > 0"},
       {"time_for_length", "spacing: 0.02", "spacing: \"4 s\"", {},
        "{file}:7:12: sph.spacing: '4 s' has dimension s, expected m (a quantity in m)"},
       {"unknown_method", "method: sph", "method: sphh", {},
@@ -123,6 +131,12 @@ const std::vector<BadScene>& bad_scenes() {
        "{file}:15:88: regions.1.walls.sides.2: 'w-' is not a side; use x-, x+, y-, y+"},
       {"unknown_probe_type", "time:", "probes:\n  - {type: fornt, name: f}\ntime:", {},
        "{file}:17:12: probes.0.type: 'fornt' is not one of front, hydrostatic, velocity_profile (did you mean 'front'?)"},
+      // A probe's own keys (make_probes) are reported where the key is, not where the probe starts.
+      {"unknown_probe_key", "time:", "probes:\n  - {type: front, name: f, axiss: x}\ntime:", {},
+       "{file}:17:28: probes.0.axiss: unknown key 'axiss' of a front probe (did you mean 'axis'?); valid keys: type, name, "
+       "origin, column_width, axis, reference"},
+      {"bad_probe_axis", "time:", "probes:\n  - {type: front, axis: w}\ntime:", {},
+       "{file}:17:19: probes.0.axis: 'w' is not one of x, y"},
       {"missing_law", "law: newtonian, ", "", {},
        "{file}:10:10: materials.water.law: missing key: the name of the constitutive law (a plugin; `cfsim plugins` "
        "lists them)"},

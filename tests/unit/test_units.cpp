@@ -114,6 +114,17 @@ TEST(Units, DimensionMismatchNamesExpectedUnit) {
 
 TEST(Units, UnknownUnit) {
   expect_invalid([] { parse_quantity("4 furlong", "m"); }, {"unknown unit", "furlong"});
+  // A unit that is one unknown token is named once; the known units listed are all of the table's.
+  std::string message;
+  try {
+    parse_quantity("4 furlong", "m");
+  } catch (const std::invalid_argument& e) {
+    message = e.what();
+  }
+  EXPECT_EQ(message.rfind("unknown unit 'furlong' (known: ", 0), 0u) << message;
+  for (const char* known : {"mPa", "ms", "km", "kN", "GPa", "mg", "um", "kJ", "degC"})
+    EXPECT_NE(message.find(std::string(" ") + known + ","), std::string::npos) << known << ": " << message;
+  expect_invalid([] { parse_quantity("4 mm/furlong", "m"); }, {"unknown unit 'furlong' in 'mm/furlong'"});
   expect_invalid([] { parse_quantity("4 mm/fortnight", "m/s"); }, {"fortnight"});
   expect_invalid([] { parse_quantity("4 MM", "m"); }, {"MM"});  // symbols are case-sensitive
   expect_invalid([] { parse_quantity("4 mm extra", "m"); }, {"unknown unit"});

@@ -83,7 +83,8 @@ void check_snapshot(vtkPolyData* poly, vtkIdType n, int dim) {
     const char* name;
     int components;
   };
-  for (Expected e : {Expected{"velocity", dim}, Expected{"density", 1}, Expected{"pressure", 1}, Expected{"id", 1},
+  // Vectors have 3 components in 2D too (z = 0), as ParaView's Glyph and Stream Tracer filters expect.
+  for (Expected e : {Expected{"velocity", 3}, Expected{"density", 1}, Expected{"pressure", 1}, Expected{"id", 1},
                      Expected{"group", 1}}) {
     vtkDataArray* a = pd->GetArray(e.name);
     ASSERT_NE(a, nullptr) << "no array '" << e.name << "'";
@@ -98,6 +99,7 @@ void check_snapshot(vtkPolyData* poly, vtkIdType n, int dim) {
   std::vector<long long> ids;
   vtkDataArray* id = pd->GetArray("id");
   vtkDataArray* rho = pd->GetArray("density");
+  vtkDataArray* v = pd->GetArray("velocity");
   for (vtkIdType i = 0; i < n; ++i) {
     ids.push_back(static_cast<long long>(id->GetTuple1(i)));
     EXPECT_TRUE(std::isfinite(rho->GetTuple1(i)) && rho->GetTuple1(i) > 0) << "density of point " << i;
@@ -106,6 +108,7 @@ void check_snapshot(vtkPolyData* poly, vtkIdType n, int dim) {
     EXPECT_TRUE(std::isfinite(x[0]) && std::isfinite(x[1]));
     if (dim == 2) {
       EXPECT_EQ(x[2], 0.0);
+      EXPECT_EQ(v->GetComponent(i, 2), 0.0) << "velocity of point " << i;
     }
   }
   std::sort(ids.begin(), ids.end());
