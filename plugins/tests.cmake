@@ -6,6 +6,8 @@
 file(GLOB cfsim_plugin_test_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/plugins/*/*/test_*.cpp)
 if(cfsim_plugin_test_sources)
   cfsim_test(plugin_tests LABEL unit SOURCES ${cfsim_plugin_test_sources})
+  # The helpers the plugin tests share: #include "testing/law_testing.hpp" (plugins/testing/).
+  target_include_directories(plugin_tests PRIVATE ${CMAKE_SOURCE_DIR}/plugins)
 endif()
 
 # The out-of-tree plugin test (tests/unit/test_external_plugin.cpp) configures and builds

@@ -26,6 +26,9 @@
 // A law exempt from a check declares {"check", "why"}; the kit skips exactly that check and prints
 // why. An exemption naming no check of this list fails the DeclaredExemptionsAreKnown test.
 //
+// For a law's own unit tests the kit also evaluates a law the plugin's factory built, directly:
+// evaluate_law(law, rates) (mu_app and yielded over a batch of shear rates) and mu_at(law, rate).
+//
 // The engine check runs the engine in-process and therefore needs the engine's headers and library
 // (cfsim's own tree: link cfcore). Built against the installed package alone, which ships only the
 // plugin API, the kit cannot run it and reports the test as skipped, saying so; define
@@ -228,33 +231,56 @@ struct Sample {
   std::vector<std::vector<double>> state_before;
 };
 
+namespace detail {
+
+// A batch over `rates` whose outputs are s.mu and s.yielded, pre-filled with values the law must
+// overwrite (NaN, and 0xAB where 0 or 1 belongs); commit = false, dt = 0, no normal stress, no state.
+inline ConstitutiveBatch output_batch(const std::vector<double>& rates, Sample& s) {
+  s.mu.assign(rates.size(), std::numeric_limits<double>::quiet_NaN());
+  s.yielded.assign(rates.size(), 0xAB);
+  ConstitutiveBatch b;
+  b.n = rates.size();
+  b.shear_rate = rates.data();
+  b.mu_app = s.mu.data();
+  b.yielded = s.yielded.data();
+  return b;
+}
+
+}  // namespace detail
+
 // Evaluates the law on `rates`, each particle with a fresh state from init_state().
 inline Sample evaluate(const LoadedLaw& L, const std::vector<double>& rates, double sigma_n, bool commit = false,
                        double dt = 0) {
   const std::size_t n = rates.size();
   Sample s;
-  s.mu.assign(n, std::numeric_limits<double>::quiet_NaN());
-  s.yielded.assign(n, 0xAB);  // must be overwritten with 0 or 1
+  ConstitutiveBatch b = detail::output_batch(rates, s);
   for (const auto& f : L.info.fields) s.state.emplace_back(n * static_cast<std::size_t>(f.components), 0.0);
   std::vector<double*> ptr;
   for (auto& st : s.state) ptr.push_back(st.data());
   if (!ptr.empty()) L.law->init_state(n, ptr.data());
   s.state_before = s.state;
   std::vector<double> sn(n, sigma_n);
-  ConstitutiveBatch b;
-  b.n = n;
   b.dt = dt;
   b.commit = commit;
-  b.shear_rate = rates.data();
   b.normal_stress = L.info.needs_normal_stress ? sn.data() : nullptr;
-  b.mu_app = s.mu.data();
-  b.yielded = s.yielded.data();
   b.state = ptr.empty() ? nullptr : ptr.data();
   L.law->evaluate(b);
   return s;
 }
 
 inline double mu_at(const LoadedLaw& L, double rate, double sigma_n) { return evaluate(L, {rate}, sigma_n).mu[0]; }
+
+// For a law's own unit tests, on a law its factory built (no LawCase, no loading): `law` evaluated
+// on `rates` in one batch, with commit = false, dt = 0, no normal stress and no state fields (a law
+// that declares state fields or asks for sigma_n goes through evaluate(LoadedLaw, ...)). mu and
+// yielded start as NaN and 0xAB, so a value the law does not write cannot pass for one it did.
+inline Sample evaluate_law(const ConstitutiveLaw& law, const std::vector<double>& rates) {
+  Sample s;
+  law.evaluate(detail::output_batch(rates, s));
+  return s;
+}
+
+inline double mu_at(const ConstitutiveLaw& law, double rate) { return evaluate_law(law, {rate}).mu[0]; }
 
 // gamma_dot = 1e-6 .. 1e6 1/s, `per_decade` points per decade.
 inline std::vector<double> sweep(int per_decade = 20) {

@@ -6,15 +6,13 @@
 #include <string>
 #include <vector>
 
-#include "plugin/registry.hpp"
-#include "scene/scene.hpp"
+#include "testing/law_testing.hpp"
 
 namespace {
 
-const cf::RegisteredPlugin& plugin() {
-  static cf::PluginLoader loader({CFSIM_PLUGIN_DIR});
-  return loader.require(cf::PluginKind::boundary, "repulsive", {});
-}
+using namespace cf::plugin_testing;
+
+const cf::RegisteredPlugin& plugin() { return load_plugin(cf::PluginKind::boundary, "repulsive"); }
 
 std::unique_ptr<cf::BoundaryLaw> make(double strength, double cutoff, double p1 = 12, double p2 = 4) {
   return plugin().info.make_boundary(cf::ParamValues({{"strength", strength}, {"cutoff", cutoff}, {"p1", p1}, {"p2", p2}}));
@@ -155,11 +153,7 @@ TEST(RepulsivePlugin, ParameterSchemaHasUnitsDefaultsAndRanges) {
   const auto& info = plugin().info;
   EXPECT_EQ(info.kind, cf::PluginKind::boundary);
   ASSERT_EQ(info.params.size(), 4u);
-  auto find = [&](const std::string& n) -> const cf::ParamSpec& {
-    for (const auto& p : info.params)
-      if (p.name == n) return p;
-    throw std::runtime_error("no parameter " + n);
-  };
+  const auto find = param_lookup(info);
   EXPECT_EQ(find("strength").unit, "m^2/s^2");  // D / r is an acceleration
   EXPECT_EQ(find("strength").default_value, 0);
   EXPECT_EQ(find("cutoff").unit, "m");
@@ -184,10 +178,7 @@ TEST(RepulsivePlugin, RejectsExponentsThatWouldAttract) {
         params +
         "}\nregions:\n  - {material: water, box: {min: [0.2, 0.2], max: [0.5, 0.5]}}\n"
         "  - {boundary: tank, walls: {min: [0, 0], max: [1, 1], sides: [y-]}}\ntime: {end: 0.1}\n";
-    cf::Scene s = cf::parse_scene_text(text, "repulsive_test.yaml");
-    cf::PluginLoader loader({CFSIM_PLUGIN_DIR});
-    cf::resolve_plugins(s, loader);
-    return s;
+    return resolve_scene(text, "repulsive_test.yaml");
   };
   EXPECT_NO_THROW(resolve(", strength: 20"));
   EXPECT_DOUBLE_EQ(resolve(", cutoff: \"4 mm\"").boundaries[0].law->values["cutoff"], 0.004);

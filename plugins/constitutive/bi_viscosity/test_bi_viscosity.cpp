@@ -8,45 +8,17 @@
 #include <string>
 #include <vector>
 
-#include "plugin/registry.hpp"
-#include "scene/scene.hpp"
+#include "testing/law_testing.hpp"
 
 namespace {
 
-const cf::RegisteredPlugin& plugin() {
-  static cf::PluginLoader loader({CFSIM_PLUGIN_DIR});
-  return loader.require(cf::PluginKind::constitutive, "bi_viscosity", {});
-}
+using namespace cf::plugin_testing;
+
+const cf::RegisteredPlugin& plugin() { return load_plugin(cf::PluginKind::constitutive, "bi_viscosity"); }
 
 std::unique_ptr<cf::ConstitutiveLaw> make(double tau0, double eta, double ratio) {
   return plugin().info.make_constitutive(
       cf::ParamValues({{"yield_stress", tau0}, {"plastic_viscosity", eta}, {"viscosity_ratio", ratio}}));
-}
-
-struct Curve {
-  std::vector<double> mu;
-  std::vector<std::uint8_t> yielded;
-};
-
-Curve evaluate(const cf::ConstitutiveLaw& law, const std::vector<double>& rates) {
-  Curve c;
-  c.mu.assign(rates.size(), -1);
-  c.yielded.assign(rates.size(), 7);
-  cf::ConstitutiveBatch b;
-  b.n = rates.size();
-  b.shear_rate = rates.data();
-  b.mu_app = c.mu.data();
-  b.yielded = c.yielded.data();
-  law.evaluate(b);
-  return c;
-}
-
-double mu_at(const cf::ConstitutiveLaw& law, double rate) { return evaluate(law, {rate}).mu[0]; }
-
-std::vector<double> rates_with_zero() {
-  std::vector<double> r{0.0};
-  for (int k = -80; k <= 80; ++k) r.push_back(std::pow(10.0, k / 10.0));
-  return r;
 }
 
 constexpr double kTau0 = 379, kEta = 5.6, kRatio = 1000;
@@ -58,7 +30,7 @@ TEST(BiViscosityPlugin, FlowCurveMatchesTheFormulaAtEveryRate) {
   auto law = make(kTau0, kEta, kRatio);
   auto rates = rates_with_zero();
   for (double f : {0.5, 0.999, 1.0, 1.001, 2.0}) rates.push_back(f * kRateC);
-  const Curve c = evaluate(*law, rates);
+  const Curve c = evaluate_law(*law, rates);
   for (size_t k = 0; k < rates.size(); ++k) {
     const double g = rates[k];
     const double ref = g < kRateC ? kMuY : static_cast<double>(kEta + static_cast<long double>(kTau0) / g);
@@ -122,7 +94,7 @@ TEST(BiViscosityPlugin, ConvergesToIdealBinghamAsTheRatioGrows) {
 TEST(BiViscosityPlugin, ZeroYieldStressIsNewtonian) {
   auto law = make(0.0, kEta, kRatio);
   const auto rates = rates_with_zero();
-  const Curve c = evaluate(*law, rates);
+  const Curve c = evaluate_law(*law, rates);
   for (size_t k = 0; k < rates.size(); ++k) {
     EXPECT_EQ(c.mu[k], kEta) << "gamma_dot = " << rates[k];
     EXPECT_EQ(c.yielded[k], 1);
@@ -133,7 +105,7 @@ TEST(BiViscosityPlugin, ZeroYieldStressIsNewtonian) {
 TEST(BiViscosityPlugin, YieldedFlagMarksTheFlowingBranch) {
   auto law = make(kTau0, kEta, kRatio);
   auto rates = rates_with_zero();
-  const Curve c = evaluate(*law, rates);
+  const Curve c = evaluate_law(*law, rates);
   for (size_t k = 0; k < rates.size(); ++k) {
     ASSERT_TRUE(c.yielded[k] == 0 || c.yielded[k] == 1);
     EXPECT_EQ(c.yielded[k], rates[k] >= kRateC ? 1 : 0) << "gamma_dot = " << rates[k];
@@ -142,18 +114,14 @@ TEST(BiViscosityPlugin, YieldedFlagMarksTheFlowingBranch) {
       EXPECT_EQ(c.yielded[k], c.mu[k] * rates[k] >= kTau0 ? 1 : 0);
     }
   }
-  EXPECT_EQ(evaluate(*law, {kRateC * (1 - 1e-9)}).yielded[0], 0);
-  EXPECT_EQ(evaluate(*law, {kRateC * (1 + 1e-9)}).yielded[0], 1);
+  EXPECT_EQ(evaluate_law(*law, {kRateC * (1 - 1e-9)}).yielded[0], 0);
+  EXPECT_EQ(evaluate_law(*law, {kRateC * (1 + 1e-9)}).yielded[0], 1);
 }
 
 TEST(BiViscosityPlugin, ParameterSchemaHasUnitsDefaultsAndRanges) {
   const auto& info = plugin().info;
   ASSERT_EQ(info.params.size(), 3u);
-  auto find = [&](const std::string& n) -> const cf::ParamSpec& {
-    for (const auto& p : info.params)
-      if (p.name == n) return p;
-    throw std::runtime_error("no parameter " + n);
-  };
+  const auto find = param_lookup(info);
   EXPECT_EQ(find("yield_stress").unit, "Pa");
   EXPECT_EQ(find("plastic_viscosity").unit, "Pa.s");
   const auto& ratio = find("viscosity_ratio");
@@ -166,14 +134,7 @@ TEST(BiViscosityPlugin, ParameterSchemaHasUnitsDefaultsAndRanges) {
 
 TEST(BiViscosityPlugin, SceneRejectsARatioOfOneOrLess) {
   auto resolve = [](const std::string& params) {
-    const std::string text =
-        "name: t\nmethod: sph\ndimension: 2\ndomain: {min: [0, 0], max: [1, 1]}\nsph: {spacing: 0.1, sound_speed: 10}\n"
-        "materials:\n  m: {law: bi_viscosity, density: 1000, " +
-        params + "}\nregions:\n  - {material: m, box: {min: [0.2, 0.2], max: [0.5, 0.5]}}\ntime: {end: 0.1}\n";
-    cf::Scene s = cf::parse_scene_text(text, "biviscosity_test.yaml");
-    cf::PluginLoader loader({CFSIM_PLUGIN_DIR});
-    cf::resolve_plugins(s, loader);
-    return s;
+    return resolve_scene(one_material_scene("bi_viscosity", ", " + params), "biviscosity_test.yaml");
   };
   const std::string base = "yield_stress: 379, plastic_viscosity: 5.6";
   EXPECT_EQ(resolve(base).materials[0].law.values["viscosity_ratio"], 1000);

@@ -8,45 +8,16 @@
 #include <string>
 #include <vector>
 
-#include "plugin/registry.hpp"
-#include "scene/scene.hpp"
+#include "testing/law_testing.hpp"
 
 namespace {
 
-const cf::RegisteredPlugin& plugin() {
-  static cf::PluginLoader loader({CFSIM_PLUGIN_DIR});
-  return loader.require(cf::PluginKind::constitutive, "bingham", {});
-}
+using namespace cf::plugin_testing;
+
+const cf::RegisteredPlugin& plugin() { return load_plugin(cf::PluginKind::constitutive, "bingham"); }
 
 std::unique_ptr<cf::ConstitutiveLaw> make(double tau0, double eta, double eps) {
   return plugin().info.make_constitutive(cf::ParamValues({{"yield_stress", tau0}, {"plastic_viscosity", eta}, {"epsilon", eps}}));
-}
-
-struct Curve {
-  std::vector<double> mu;
-  std::vector<std::uint8_t> yielded;
-};
-
-Curve evaluate(const cf::ConstitutiveLaw& law, const std::vector<double>& rates) {
-  Curve c;
-  c.mu.assign(rates.size(), -1);
-  c.yielded.assign(rates.size(), 7);
-  cf::ConstitutiveBatch b;
-  b.n = rates.size();
-  b.shear_rate = rates.data();
-  b.mu_app = c.mu.data();
-  b.yielded = c.yielded.data();
-  law.evaluate(b);
-  return c;
-}
-
-double mu_at(const cf::ConstitutiveLaw& law, double rate) { return evaluate(law, {rate}).mu[0]; }
-
-// 0, then 1e-8 .. 1e8 with 10 points per decade.
-std::vector<double> rates_with_zero() {
-  std::vector<double> r{0.0};
-  for (int k = -80; k <= 80; ++k) r.push_back(std::pow(10.0, k / 10.0));
-  return r;
 }
 
 // The formula in long double, as the reference.
@@ -62,7 +33,7 @@ constexpr double kTau0 = 379, kEta = 5.6, kEps = 0.01;
 TEST(BinghamPlugin, FlowCurveMatchesTheFormulaAtEveryRate) {
   auto law = make(kTau0, kEta, kEps);
   const auto rates = rates_with_zero();
-  const Curve c = evaluate(*law, rates);
+  const Curve c = evaluate_law(*law, rates);
   for (size_t k = 0; k < rates.size(); ++k) {
     const double ref = reference_mu(kTau0, kEta, kEps, rates[k]);
     EXPECT_NEAR(c.mu[k], ref, 1e-15 * ref) << "gamma_dot = " << rates[k];
@@ -117,7 +88,7 @@ TEST(BinghamPlugin, ConvergesToIdealBinghamAsEpsilonShrinks) {
 TEST(BinghamPlugin, ZeroYieldStressIsNewtonian) {
   auto law = make(0.0, kEta, kEps);
   const auto rates = rates_with_zero();
-  const Curve c = evaluate(*law, rates);
+  const Curve c = evaluate_law(*law, rates);
   for (size_t k = 0; k < rates.size(); ++k) {
     EXPECT_EQ(c.mu[k], kEta) << "gamma_dot = " << rates[k];
     EXPECT_EQ(c.yielded[k], 1) << "with tau0 = 0 every rate is past yield";
@@ -127,7 +98,7 @@ TEST(BinghamPlugin, ZeroYieldStressIsNewtonian) {
 TEST(BinghamPlugin, YieldedFlagMarksStressAtOrAboveTheYieldStress) {
   auto law = make(kTau0, kEta, kEps);
   const auto rates = rates_with_zero();
-  const Curve c = evaluate(*law, rates);
+  const Curve c = evaluate_law(*law, rates);
   int yielded = 0, unyielded = 0;
   for (size_t k = 0; k < rates.size(); ++k) {
     ASSERT_TRUE(c.yielded[k] == 0 || c.yielded[k] == 1);
@@ -146,11 +117,7 @@ TEST(BinghamPlugin, ParameterSchemaHasUnitsDefaultsAndRanges) {
   EXPECT_TRUE(info.needs_shear_rate);
   EXPECT_TRUE(info.fields.empty());
   ASSERT_EQ(info.params.size(), 3u);
-  auto find = [&](const std::string& n) -> const cf::ParamSpec& {
-    for (const auto& p : info.params)
-      if (p.name == n) return p;
-    throw std::runtime_error("no parameter " + n);
-  };
+  const auto find = param_lookup(info);
   const auto& tau0 = find("yield_stress");
   EXPECT_EQ(tau0.unit, "Pa");
   EXPECT_TRUE(tau0.required());
@@ -170,17 +137,8 @@ TEST(BinghamPlugin, ParameterSchemaHasUnitsDefaultsAndRanges) {
 }
 
 TEST(BinghamPlugin, SceneRejectsValuesOutsideTheDeclaredRanges) {
-  auto scene_with = [](const std::string& params) {
-    return "name: t\nmethod: sph\ndimension: 2\ndomain: {min: [0, 0], max: [1, 1]}\n"
-           "sph: {spacing: 0.1, sound_speed: 10}\n"
-           "materials:\n  m: {law: bingham, density: 1000, " +
-           params + "}\nregions:\n  - {material: m, box: {min: [0.2, 0.2], max: [0.5, 0.5]}}\ntime: {end: 0.1}\n";
-  };
-  auto resolve = [&](const std::string& extra, const std::string& base = "yield_stress: 10, plastic_viscosity: 1") {
-    cf::Scene s = cf::parse_scene_text(scene_with(base + extra), "bingham_test.yaml");
-    cf::PluginLoader loader({CFSIM_PLUGIN_DIR});
-    cf::resolve_plugins(s, loader);
-    return s;
+  auto resolve = [](const std::string& extra, const std::string& base = "yield_stress: 10, plastic_viscosity: 1") {
+    return resolve_scene(one_material_scene("bingham", ", " + base + extra), "bingham_test.yaml");
   };
   cf::Scene ok = resolve(", epsilon: \"0.5 1/s\"");
   EXPECT_EQ(ok.materials[0].law.values["epsilon"], 0.5);

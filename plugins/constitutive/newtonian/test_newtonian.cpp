@@ -5,23 +5,15 @@
 #include <string>
 #include <vector>
 
-#include "plugin/registry.hpp"
-#include "scene/scene.hpp"
+#include "testing/law_testing.hpp"
 
 namespace {
 
-const cf::RegisteredPlugin& plugin() {
-  static cf::PluginLoader loader({CFSIM_PLUGIN_DIR});
-  return loader.require(cf::PluginKind::constitutive, "newtonian", {});
-}
+using namespace cf::plugin_testing;
+
+const cf::RegisteredPlugin& plugin() { return load_plugin(cf::PluginKind::constitutive, "newtonian"); }
 
 std::unique_ptr<cf::ConstitutiveLaw> make(double mu) { return plugin().info.make_constitutive(cf::ParamValues({{"viscosity", mu}})); }
-
-std::vector<double> rates_with_zero() {
-  std::vector<double> r{0.0};
-  for (int k = -80; k <= 80; ++k) r.push_back(std::pow(10.0, k / 10.0));
-  return r;
-}
 
 }  // namespace
 
@@ -29,14 +21,9 @@ TEST(NewtonianPlugin, ConstantViscosityAndLinearStressAtEveryRate) {
   for (double mu : {1e-3, 0.8, 560.0}) {
     auto law = make(mu);
     const auto rates = rates_with_zero();
-    std::vector<double> out(rates.size(), -1);
-    std::vector<std::uint8_t> yielded(rates.size(), 7);
-    cf::ConstitutiveBatch b;
-    b.n = rates.size();
-    b.shear_rate = rates.data();
-    b.mu_app = out.data();
-    b.yielded = yielded.data();
-    law->evaluate(b);
+    const Curve c = evaluate_law(*law, rates);
+    const std::vector<double>& out = c.mu;
+    const std::vector<std::uint8_t>& yielded = c.yielded;
     for (size_t k = 0; k < rates.size(); ++k) {
       EXPECT_EQ(out[k], mu) << "gamma_dot = " << rates[k];  // finite at rest: mu itself
       EXPECT_EQ(out[k] * rates[k], mu * rates[k]);          // tau = mu gamma_dot
@@ -68,16 +55,7 @@ TEST(NewtonianPlugin, ParameterSchemaHasUnitsAndRange) {
 }
 
 TEST(NewtonianPlugin, SceneConvertsUnitsAndRejectsNegativeViscosity) {
-  auto resolve = [](const std::string& params) {
-    const std::string text =
-        "name: t\nmethod: sph\ndimension: 2\ndomain: {min: [0, 0], max: [1, 1]}\nsph: {spacing: 0.1, sound_speed: 10}\n"
-        "materials:\n  water: {law: newtonian, density: 1000" +
-        params + "}\nregions:\n  - {material: water, box: {min: [0.2, 0.2], max: [0.5, 0.5]}}\ntime: {end: 0.1}\n";
-    cf::Scene s = cf::parse_scene_text(text, "newtonian_test.yaml");
-    cf::PluginLoader loader({CFSIM_PLUGIN_DIR});
-    cf::resolve_plugins(s, loader);
-    return s;
-  };
+  auto resolve = [](const std::string& params) { return resolve_scene(one_material_scene("newtonian", params), "newtonian_test.yaml"); };
   EXPECT_DOUBLE_EQ(resolve(", viscosity: \"800 mPa.s\"").materials[0].law.values["viscosity"], 0.8);
   EXPECT_EQ(resolve(", viscosity: 0").materials[0].law.values["viscosity"], 0.0);
   EXPECT_THROW(resolve(", viscosity: -1"), cf::InputError);

@@ -7,45 +7,17 @@
 #include <string>
 #include <vector>
 
-#include "plugin/registry.hpp"
-#include "scene/scene.hpp"
 #include "scene/yaml_cursor.hpp"
+#include "testing/law_testing.hpp"
 
 namespace {
 
-const cf::RegisteredPlugin& plugin() {
-  static cf::PluginLoader loader({CFSIM_PLUGIN_DIR});
-  return loader.require(cf::PluginKind::constitutive, "regularized_bingham", {});
-}
+using namespace cf::plugin_testing;
+
+const cf::RegisteredPlugin& plugin() { return load_plugin(cf::PluginKind::constitutive, "regularized_bingham"); }
 
 std::unique_ptr<cf::ConstitutiveLaw> make(double tau0, double eta, double beta) {
   return plugin().info.make_constitutive(cf::ParamValues({{"yield_stress", tau0}, {"plastic_viscosity", eta}, {"beta", beta}}));
-}
-
-struct Curve {
-  std::vector<double> mu;
-  std::vector<std::uint8_t> yielded;
-};
-
-Curve evaluate(const cf::ConstitutiveLaw& law, const std::vector<double>& rates) {
-  Curve c;
-  c.mu.assign(rates.size(), -1);
-  c.yielded.assign(rates.size(), 7);
-  cf::ConstitutiveBatch b;
-  b.n = rates.size();
-  b.shear_rate = rates.data();
-  b.mu_app = c.mu.data();
-  b.yielded = c.yielded.data();
-  law.evaluate(b);
-  return c;
-}
-
-double mu_at(const cf::ConstitutiveLaw& law, double rate) { return evaluate(law, {rate}).mu[0]; }
-
-std::vector<double> rates_with_zero() {
-  std::vector<double> r{0.0};
-  for (int k = -80; k <= 80; ++k) r.push_back(std::pow(10.0, k / 10.0));
-  return r;
 }
 
 // (1 - e^-x)/x in long double: the alternating series sum_k (-x)^k/(k+1)! for small x (exact to
@@ -73,7 +45,7 @@ constexpr double kTau0 = 379, kEta = 5.6, kBeta = 1000;
 TEST(RegularizedBinghamPlugin, FlowCurveMatchesTheFormulaAtEveryRate) {
   auto law = make(kTau0, kEta, kBeta);
   const auto rates = rates_with_zero();
-  const Curve c = evaluate(*law, rates);
+  const Curve c = evaluate_law(*law, rates);
   for (size_t k = 0; k < rates.size(); ++k) {
     const double ref = reference_mu(kTau0, kEta, kBeta, rates[k]);
     EXPECT_NEAR(c.mu[k], ref, 1e-15 * ref) << "gamma_dot = " << rates[k];
@@ -164,7 +136,7 @@ TEST(RegularizedBinghamPlugin, ConvergesToIdealBinghamAsBetaGrows) {
 TEST(RegularizedBinghamPlugin, ZeroYieldStressIsNewtonian) {
   auto law = make(0.0, kEta, kBeta);
   const auto rates = rates_with_zero();
-  const Curve c = evaluate(*law, rates);
+  const Curve c = evaluate_law(*law, rates);
   for (size_t k = 0; k < rates.size(); ++k) {
     EXPECT_EQ(c.mu[k], kEta) << "gamma_dot = " << rates[k];
     EXPECT_EQ(c.yielded[k], 1);
@@ -174,7 +146,7 @@ TEST(RegularizedBinghamPlugin, ZeroYieldStressIsNewtonian) {
 TEST(RegularizedBinghamPlugin, YieldedFlagMarksStressAtOrAboveTheYieldStress) {
   auto law = make(kTau0, kEta, kBeta);
   const auto rates = rates_with_zero();
-  const Curve c = evaluate(*law, rates);
+  const Curve c = evaluate_law(*law, rates);
   for (size_t k = 0; k < rates.size(); ++k) {
     ASSERT_TRUE(c.yielded[k] == 0 || c.yielded[k] == 1);
     EXPECT_EQ(c.yielded[k], c.mu[k] * rates[k] >= kTau0 ? 1 : 0) << "gamma_dot = " << rates[k];
@@ -187,18 +159,14 @@ TEST(RegularizedBinghamPlugin, YieldedFlagMarksStressAtOrAboveTheYieldStress) {
     const double mid = 0.5 * (lo + hi);
     (kEta * mid >= kTau0 * std::exp(-kBeta * mid) ? hi : lo) = mid;
   }
-  EXPECT_EQ(evaluate(*law, {lo * (1 - 1e-6)}).yielded[0], 0);
-  EXPECT_EQ(evaluate(*law, {hi * (1 + 1e-6)}).yielded[0], 1);
+  EXPECT_EQ(evaluate_law(*law, {lo * (1 - 1e-6)}).yielded[0], 0);
+  EXPECT_EQ(evaluate_law(*law, {hi * (1 + 1e-6)}).yielded[0], 1);
 }
 
 TEST(RegularizedBinghamPlugin, ParameterSchemaHasUnitsDefaultsAndRanges) {
   const auto& info = plugin().info;
   ASSERT_EQ(info.params.size(), 3u);
-  auto find = [&](const std::string& n) -> const cf::ParamSpec& {
-    for (const auto& p : info.params)
-      if (p.name == n) return p;
-    throw std::runtime_error("no parameter " + n);
-  };
+  const auto find = param_lookup(info);
   EXPECT_EQ(find("yield_stress").unit, "Pa");
   EXPECT_TRUE(find("yield_stress").required());
   EXPECT_EQ(find("plastic_viscosity").unit, "Pa.s");
@@ -217,14 +185,7 @@ TEST(RegularizedBinghamPlugin, ParameterSchemaHasUnitsDefaultsAndRanges) {
 
 TEST(RegularizedBinghamPlugin, SceneRejectsBetaOutsideItsRange) {
   auto resolve = [](const std::string& params) {
-    const std::string text =
-        "name: t\nmethod: sph\ndimension: 2\ndomain: {min: [0, 0], max: [1, 1]}\nsph: {spacing: 0.1, sound_speed: 10}\n"
-        "materials:\n  m: {law: regularized_bingham, density: 1000, " +
-        params + "}\nregions:\n  - {material: m, box: {min: [0.2, 0.2], max: [0.5, 0.5]}}\ntime: {end: 0.1}\n";
-    cf::Scene s = cf::parse_scene_text(text, "papanastasiou_test.yaml");
-    cf::PluginLoader loader({CFSIM_PLUGIN_DIR});
-    cf::resolve_plugins(s, loader);
-    return s;
+    return resolve_scene(one_material_scene("regularized_bingham", ", " + params), "papanastasiou_test.yaml");
   };
   const std::string base = "yield_stress: 379, plastic_viscosity: 5.6";
   EXPECT_EQ(resolve(base + ", beta: \"2 min\"").materials[0].law.values["beta"], 120);  // units convert
