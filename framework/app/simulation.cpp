@@ -89,21 +89,17 @@ class Runner {
     }
     std::string status = "completed", diagnostic;
     int code = 0;
-    bool checkpoint_due = false;
     try {
       while (clock.time < s.time.end && (s.time.max_steps == 0 || clock.step < s.time.max_steps)) {
-        const bool rebuilt = p_.method->prepare(p_.store);
+        p_.method->prepare(p_.store);
         if (s.output.checkpoint_interval > 0 &&
-            std::chrono::duration<double>(Clock::now() - last_ckpt).count() >= s.output.checkpoint_interval)
-          checkpoint_due = true;
-        if (checkpoint_due && rebuilt) {
+            std::chrono::duration<double>(Clock::now() - last_ckpt).count() >= s.output.checkpoint_interval) {
           checkpoint(wall(start));
           last_ckpt = Clock::now();
-          checkpoint_due = false;
         }
         StepStats st = p_.method->advance(p_.store);
-        dt_min_ = std::min(dt_min_, st.dt), dt_max_ = std::max(dt_max_, st.dt);
-        ++limiters_[st.limiter];
+        if (st.limiter != "end") stats_.dt_min = std::min(stats_.dt_min, st.dt), stats_.dt_max = std::max(stats_.dt_max, st.dt);
+        ++stats_.limiter_steps[st.limiter];
         if (s.output.probe_interval <= 0 || clock.time >= probe_samples_ * s.output.probe_interval - 1e-12) sample_probes();
         if (s.output.vtk_interval > 0 && clock.time >= vtk_written_ * s.output.vtk_interval - 1e-12) write_vtk();
         if (progress && std::chrono::duration<double>(Clock::now() - last_progress).count() > 0.5) {
@@ -134,6 +130,7 @@ class Runner {
     vtk_written_ = st.vtk_written;
     probe_samples_ = st.probe_samples;
     wall_before_ = st.wall_before;
+    stats_.dt_min = st.dt_min, stats_.dt_max = st.dt_max, stats_.limiter_steps = st.limiter_steps;
     for (size_t k = 0; k < p_.probes.size() && k < st.probe_rows.size(); ++k) p_.probes[k]->rows() = st.probe_rows[k];
     vtk_.entries() = st.vtk_entries;
   }
@@ -159,6 +156,7 @@ class Runner {
     st.vtk_written = vtk_written_;
     st.probe_samples = probe_samples_;
     st.wall_before = wall_now;
+    st.dt_min = stats_.dt_min, st.dt_max = stats_.dt_max, st.limiter_steps = stats_.limiter_steps;
     for (const auto& pr : p_.probes) st.probe_rows.push_back(pr->rows());
     st.vtk_entries = vtk_.entries();
     write_checkpoint(opts_.out_dir, p_.store, st);
@@ -199,9 +197,9 @@ class Runner {
     j["threads"] = omp_get_max_threads();
     j["particle_steps_per_second"] = wall_s > 0 ? double(n) * double(c.step) / wall_s : 0.0;
     j["bytes_per_particle"] = p_.store.bytes_per_particle();
-    j["dt_min_s"] = c.step ? dt_min_ : 0.0;
-    j["dt_max_s"] = dt_max_;
-    j["dt_limiter_steps"] = limiters_;
+    j["dt_min_s"] = stats_.dt_max > 0 ? stats_.dt_min : 0.0;
+    j["dt_max_s"] = stats_.dt_max;
+    j["dt_limiter_steps"] = stats_.limiter_steps;
     j["deterministic"] = s.deterministic;
     j["seed"] = s.seed;
     j["state_hash"] = fmt::format("{:016x}", state_hash(p_.store));
@@ -220,11 +218,11 @@ class Runner {
   VtkSeries vtk_;
   std::int64_t vtk_written_ = 0, probe_samples_ = 0;
   double wall_before_ = 0;
-  double dt_min_ = 1e300, dt_max_ = 0;
-  std::map<std::string, long> limiters_;
+  RunState stats_;  // only its time-step statistics are used here
 };
 
 void set_threads(const Scene& scene, int requested) {
+  omp_set_dynamic(0);  // every parallel region has the full team: the per-thread slabs rely on it
   if (requested > 0) omp_set_num_threads(requested);
   else if (scene.deterministic) omp_set_num_threads(1);  // fixed count unless the user names one
 }
@@ -236,7 +234,8 @@ int run_scene(const std::string& scene_file, const RunOptions& opts) {
   set_threads(p->scene, opts.threads);
   fs::create_directories(opts.out_dir);
   // What a resumed run needs: the scene as resolved (overrides applied) and where it came from.
-  nlohmann::json origin = {{"scene_file", fs::absolute(scene_file).string()}, {"threads", opts.threads}};
+  // The thread count is recorded as used: the per-thread sums of a resumed run must be the same.
+  nlohmann::json origin = {{"scene_file", fs::absolute(scene_file).string()}, {"threads", omp_get_max_threads()}};
   write_file_atomic(opts.out_dir + "/scene.yaml", p->scene.text + "\n");
   write_file_atomic(opts.out_dir + "/run.json", origin.dump(2) + "\n");
   Runner runner(*p, opts);
@@ -246,7 +245,9 @@ int run_scene(const std::string& scene_file, const RunOptions& opts) {
 int resume_run(const std::string& dir, const RunOptions& opts_in) {
   std::ifstream origin_in(dir + "/run.json"), scene_in(dir + "/scene.yaml");
   if (!origin_in || !scene_in) throw InputError(SourceLocation{dir, 0, 0, ""}, "not a run folder: needs scene.yaml, run.json and checkpoint.bin");
-  nlohmann::json origin = nlohmann::json::parse(origin_in);
+  nlohmann::json origin = nlohmann::json::parse(origin_in, nullptr, false);
+  if (origin.is_discarded() || !origin.contains("scene_file") || !origin.contains("threads"))
+    throw InputError(SourceLocation{dir + "/run.json", 0, 0, ""}, "not a cfsim run.json (needs scene_file and threads)");
   std::stringstream text;
   text << scene_in.rdbuf();
   // Relative plugin paths and file names resolve as in the original scene file.
@@ -256,7 +257,11 @@ int resume_run(const std::string& dir, const RunOptions& opts_in) {
   if (opts.threads == 0) opts.threads = origin["threads"].get<int>();
   set_threads(p->scene, opts.threads);
   RunState st;
-  read_checkpoint(dir, p->store, st);
+  try {
+    read_checkpoint(dir, p->store, st);
+  } catch (const std::runtime_error& e) {
+    throw InputError(SourceLocation{dir, 0, 0, ""}, e.what());
+  }
   p->method->clock() = st.clock;
   p->method->resume(p->store);
   Runner runner(*p, opts);

@@ -14,7 +14,7 @@
 namespace cf {
 namespace {
 
-constexpr char kMagic[8] = {'C', 'F', 'S', 'I', 'M', 'C', 'K', '1'};
+constexpr char kMagic[8] = {'C', 'F', 'S', 'I', 'M', 'C', 'K', '2'};
 
 class Writer {
  public:
@@ -68,6 +68,9 @@ void write_checkpoint(const std::string& dir, const ParticleStore& store, const 
   w.bytes(kMagic, sizeof kMagic);
   w.put(st.clock.time), w.put(st.clock.dt), w.put(st.clock.step);
   w.put(st.vtk_written), w.put(st.probe_samples), w.put(st.wall_before);
+  w.put(st.dt_min), w.put(st.dt_max);
+  w.put<std::uint64_t>(st.limiter_steps.size());
+  for (const auto& [k, v] : st.limiter_steps) w.str(k), w.put<std::int64_t>(v);
   w.put<std::uint64_t>(store.size());
   std::uint64_t nfields = 0;
   for (const auto& d : store.fields()) nfields += d.restart;
@@ -89,16 +92,22 @@ void write_checkpoint(const std::string& dir, const ParticleStore& store, const 
   }
   w.put<std::uint64_t>(st.vtk_entries.size());
   for (const auto& [t, f] : st.vtk_entries) w.put(t), w.str(f);
-  const std::string path = dir + "/checkpoint.bin";
+  // The new checkpoint is complete on disk before the current one becomes the previous one: a kill
+  // at any moment leaves at least one whole checkpoint.
+  const std::string path = dir + "/checkpoint.bin", fresh = dir + "/checkpoint.new.bin";
+  write_file_atomic(fresh, w.data());
   std::error_code ec;
   if (std::filesystem::exists(path, ec)) std::filesystem::rename(path, dir + "/checkpoint.prev.bin", ec);
-  write_file_atomic(path, w.data());
+  std::filesystem::rename(fresh, path, ec);
+  if (ec) throw std::runtime_error("cannot rename " + fresh + " to " + path + ": " + ec.message());
 }
 
 void read_checkpoint(const std::string& dir, ParticleStore& store, RunState& st) {
-  const std::string path = dir + "/checkpoint.bin";
+  // A kill between the two renames of write_checkpoint leaves only the previous checkpoint.
+  std::string path = dir + "/checkpoint.bin";
+  if (!std::filesystem::exists(path)) path = dir + "/checkpoint.prev.bin";
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("no checkpoint in " + dir + " (expected " + path + ")");
+  if (!in) throw std::runtime_error("no checkpoint in " + dir + " (expected checkpoint.bin)");
   std::stringstream ss;
   ss << in.rdbuf();
   Reader r(ss.str());
@@ -107,6 +116,12 @@ void read_checkpoint(const std::string& dir, ParticleStore& store, RunState& st)
   if (std::memcmp(magic, kMagic, 8) != 0) throw std::runtime_error(path + " is not a cfsim checkpoint");
   st.clock.time = r.get<double>(), st.clock.dt = r.get<double>(), st.clock.step = r.get<std::int64_t>();
   st.vtk_written = r.get<std::int64_t>(), st.probe_samples = r.get<std::int64_t>(), st.wall_before = r.get<double>();
+  st.dt_min = r.get<double>(), st.dt_max = r.get<double>();
+  st.limiter_steps.clear();
+  for (auto k = r.get<std::uint64_t>(); k > 0; --k) {
+    std::string name = r.str();
+    st.limiter_steps[name] = r.get<std::int64_t>();
+  }
   const auto n = r.get<std::uint64_t>();
   store.resize(n);
   const auto nfields = r.get<std::uint64_t>();

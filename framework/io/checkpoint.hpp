@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,6 +18,8 @@ struct RunState {
   std::int64_t vtk_written = 0;
   std::int64_t probe_samples = 0;
   double wall_before = 0;  // wall seconds spent before this (resumed) sitting
+  double dt_min = 1e300, dt_max = 0;  // over the steps so far (the final, shortened step excluded)
+  std::map<std::string, std::int64_t> limiter_steps;  // which condition limited how many steps
   std::vector<std::vector<std::vector<double>>> probe_rows;
   std::vector<std::pair<double, std::string>> vtk_entries;
 };

@@ -28,8 +28,8 @@ class Method {
   // Declares the fields, creates the particles, initialises them.
   virtual void setup(ParticleStore& store) = 0;
   // Start of a step: rebuilds the neighbour list (reordering the particles) if they moved too far.
-  // Returns true if it did. Checkpoints are written only right after a rebuild, so that a resumed
-  // run, which builds its list from the checkpointed order, continues bit for bit.
+  // Returns true if it did. The positions the list was built from are a restart field, so a
+  // resumed run rebuilds the same list and continues bit for bit from any step.
   virtual bool prepare(ParticleStore& store) = 0;
   // Advances one step; throws UnstableError with a diagnostic naming the step, the particle and
   // the quantity, with the store put back to the last good state.

@@ -21,7 +21,7 @@
 
 namespace cf {
 
-inline constexpr int kPluginAbiVersion = 1;
+inline constexpr int kPluginAbiVersion = 2;  // 2: BoundaryLaw lost keeps_viscous_coupling()
 
 enum class PluginKind { constitutive, contact, boundary };
 
@@ -86,7 +86,9 @@ class ParamValues {
 };
 
 // ------------------------------------------------------------------------------------------------
-// Constitutive laws (SPH). One call per batch of particles of one material.
+// Constitutive laws (SPH). One call per batch of particles of one material. evaluate() runs
+// inside the engine's parallel regions, on several batches at once: it must not throw, and must
+// not write anything but its outputs and its own state.
 struct ConstitutiveBatch {
   std::size_t n = 0;
   double dt = 0;                       // step size the state advances by (when commit)
@@ -103,8 +105,8 @@ class ConstitutiveLaw {
  public:
   virtual ~ConstitutiveLaw() = default;
   virtual void evaluate(const ConstitutiveBatch& batch) const = 0;
-  // Largest μ_app the law can return for the given parameters; the explicit viscous step limit
-  // uses it only when no particle has been evaluated yet.
+  // Largest μ_app the law can return for the given parameters (0: inviscid, and then, with
+  // needs_shear_rate false, the engine skips the viscous pass).
   virtual double max_viscosity() const = 0;
   // Sets initial values of the declared state fields for n particles.
   virtual void init_state(std::size_t /*n*/, double* const* /*state*/) const {}
@@ -140,8 +142,6 @@ class BoundaryLaw {
   // Largest distance at which the law acts; pairs beyond it are never passed.
   virtual double range() const = 0;
   virtual void evaluate(const BoundaryPairBatch& batch) const = 0;
-  // Whether the wall's ordinary viscous (no-slip) coupling stays on beside this law.
-  virtual bool keeps_viscous_coupling() const { return true; }
 };
 
 // ------------------------------------------------------------------------------------------------

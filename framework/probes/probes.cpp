@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "plugin/registry.hpp"
 #include "probes/analytic.hpp"
 
 namespace cf {
@@ -156,7 +157,6 @@ class HydrostaticProbe final : public Probe {
       bottom = std::min(bottom, x[i * dim_ + up]);
       deviation = std::max(deviation, std::abs(rho[i] / rho0_ - 1));
     }
-    if (rows_.empty()) surface0_ = top;
     // The free surface lies half a spacing above the top particles; depth is measured from it.
     const double surface = top + 0.5 * dx_, depth = surface - bottom + 0.5 * dx_;
     double sum = 0, rho_err = 0;
@@ -168,7 +168,9 @@ class HydrostaticProbe final : public Probe {
       rho_err = std::max(rho_err, std::abs(rho[i] / rho_exact - 1));
     }
     const double p_err = std::sqrt(sum / n_fluid) / (rho0_ * g_ * depth);
-    rows_.push_back({t, p_err, rho_err, deviation, top, (top - surface0_) / dx_});
+    // Drift from the first sample (kept in the rows, so a resumed run measures from the same start).
+    const double top0 = rows_.empty() ? top : rows_.front()[4];
+    rows_.push_back({t, p_err, rho_err, deviation, top, (top - top0) / dx_});
   }
   void finish(nlohmann::json& metrics, nlohmann::json& errors) const override {
     double p_sum = 0, rho_max = 0, deviation = 0, drift = 0;
@@ -198,7 +200,7 @@ class HydrostaticProbe final : public Probe {
 
  private:
   int dim_;
-  double dx_, settle_ = 0.5, g_ = 9.81, rho0_ = 1000, tait_b_ = 1, surface0_ = 0;
+  double dx_, settle_ = 0.5, g_ = 9.81, rho0_ = 1000, tait_b_ = 1;
 };
 
 // Velocity across a channel against plane Poiseuille flow: Newtonian start-up (Morris et al.
@@ -220,6 +222,10 @@ class ProfileProbe final : public Probe {
       eta_ = a.number("viscosity");
       tau0_ = a.number("yield_stress");
       steady_after_ = a.number("steady_after", 0.0);
+      const auto& info = s.materials[0].law.plugin->info;
+      if (!info.fields.empty() || info.needs_normal_stress)
+        throw InputError(spec.where, fmt::format("the bingham_poiseuille reference needs a law without state or normal "
+                                                 "stress; '{}' has them", info.name));
       tabulate_law_solution(*s.materials[0].law.constitutive);
     } else {
       nu_ = a.number("viscosity");

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 
 const std::string kScene = source_path("configs/verification/dam_break.yaml");
 const std::string kSmall =
-    " --set sph.spacing=0.04 --set time.end=0.5 --set run.deterministic=true --set output.vtk_interval=0.1"
+    " --set sph.spacing=0.04 --set time.end=1.0 --set run.deterministic=true --set output.vtk_interval=0.1"
     " --set output.checkpoint_interval=0.2 -q";
 
 TEST(Restart, DeterministicRunsAreBitIdentical) {
@@ -26,9 +26,11 @@ TEST(Restart, DeterministicRunsAreBitIdentical) {
   EXPECT_EQ(read_text(a + "/front.csv"), read_text(b + "/front.csv"));
 }
 
-TEST(Restart, KilledAndResumedEndsBitIdentical) {
+// Runs `scene` once through, once killed with SIGKILL after its first checkpoint and resumed; the
+// two must end bit-identical, with the same probe rows and VTK index.
+void kill_and_resume(const std::string& scene, const std::string& args, const std::string& csv) {
   const std::string ref = scratch_dir("restart_ref");
-  Result r = run_cfsim("run " + kScene + " -o " + ref + kSmall);
+  Result r = run_cfsim("run " + scene + " -o " + ref + args);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const double full_wall = read_json(ref + "/summary.json")["wall_s"].get<double>();
   ASSERT_GT(full_wall, 1.0) << "the reference run must last long enough to be killed mid-way";
@@ -39,7 +41,7 @@ TEST(Restart, KilledAndResumedEndsBitIdentical) {
   for (int attempt = 0; attempt < 5 && !killed_mid_way; ++attempt) {
     run = scratch_dir("restart_killed");
     const double delay = 0.5 * full_wall * (1 + 0.2 * attempt);
-    Result k = run_shell(std::string(CFSIM_BINARY) + " run " + kScene + " -o " + run + kSmall + " & pid=$!; sleep " +
+    Result k = run_shell(std::string(CFSIM_BINARY) + " run " + scene + " -o " + run + args + " & pid=$!; sleep " +
                          std::to_string(delay) + "; kill -9 $pid; wait $pid; echo exit=$?");
     killed_mid_way = fs::exists(run + "/checkpoint.bin") && !fs::exists(run + "/summary.json") &&
                      k.output.find("exit=137") != std::string::npos;
@@ -53,8 +55,20 @@ TEST(Restart, KilledAndResumedEndsBitIdentical) {
   EXPECT_EQ(a["steps"], b["steps"]);
   EXPECT_EQ(a["state_hash"], b["state_hash"]);
   EXPECT_EQ(a["metrics"], b["metrics"]);
-  EXPECT_EQ(read_text(ref + "/front.csv"), read_text(run + "/front.csv"));
+  EXPECT_EQ(a["dt_min_s"], b["dt_min_s"]);
+  EXPECT_EQ(a["dt_limiter_steps"], b["dt_limiter_steps"]);
+  EXPECT_EQ(read_text(ref + "/" + csv), read_text(run + "/" + csv));
   EXPECT_EQ(read_text(ref + "/particles.pvd"), read_text(run + "/particles.pvd"));
+}
+
+TEST(Restart, KilledAndResumedEndsBitIdentical) { kill_and_resume(kScene, kSmall, "front.csv"); }
+
+// A column at rest hardly ever rebuilds its neighbour list, and its probe measures drift from its
+// first sample: the checkpoint must carry both.
+TEST(Restart, KilledAndResumedAtRestEndsBitIdentical) {
+  kill_and_resume(source_path("configs/verification/still_water.yaml"),
+                  " --set time.end=3 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q",
+                  "hydrostatic.csv");
 }
 
 TEST(Restart, ResumeWithoutCheckpointIsAnInputError) {

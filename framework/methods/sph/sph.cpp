@@ -37,11 +37,11 @@ double CubicSpline::dw_dr(double r) const {
 namespace {
 
 constexpr double kTaitGamma = 7;  // pressures() expands the power by hand
-constexpr std::size_t kBlock = 512;
+constexpr std::size_t kBlock = 512;  // particles per plugin batch
 // Cap of the no-slip mirror factor 1 + d_B/d_A: within the kernel support of a lattice next to its
-// wall it stays ≤ 4, so the mirror is exact there; the cap only bounds it for particles that come
+// wall it stays ≤ 4 for H/Δx ≤ 1.5 (the default is 1.3), so the mirror is exact there; the cap only bounds it for particles that come
 // closer to the wall. (Morris et al. used 1.5, which makes the wall first-order accurate.)
-constexpr double kNoSlipCap = 4;  // particles per plugin batch
+constexpr double kNoSlipCap = 4;
 
 struct MaterialSpan {
   std::size_t begin = 0, end = 0;
@@ -97,6 +97,7 @@ class Sph final : public Method {
   void declare(ParticleStore& store);
   void bind(ParticleStore& store);
   void update_spans(const ParticleStore& store);
+  void build_list();
   struct Rates {
     double max_accel = 0, max_vterm = 0, max_mu = 0;
   };
@@ -130,6 +131,7 @@ class Sph final : public Method {
   // Field pointers, rebound after every reorder.
   double *x_, *v_, *rho_, *p_, *m_, *xn_, *vn_, *rhon_, *acc_, *drho_;
   double* p_rho2_;
+  double* x_build_;
   double *gamma_ = nullptr, *mu_ = nullptr, *sigma_n_ = nullptr, *normal_ = nullptr, *wall_dist_ = nullptr;
   std::uint8_t* yielded_ = nullptr;
   std::int32_t* group_;
@@ -181,7 +183,11 @@ void Sph<D>::declare(ParticleStore& s) {
   f("acceleration", D, false, false);
   f("density_rate", 1, false, false);
   f("pressure_over_density2", 1, false, false);
+  // Where the neighbour list was built: a resumed run rebuilds the very same list from it, so a
+  // checkpoint can be taken at any step.
+  f("position_at_build", D, false, true);
   if (viscous_) {
+    // Every viscous law reports γ̇ with μ_app (also a Newtonian one, whose μ does not need it).
     f("shear_rate", 1, true, false);
     f("mu_app", 1, true, false);
     f("yielded", 1, true, false, FieldType::u8);
@@ -208,6 +214,7 @@ void Sph<D>::bind(ParticleStore& s) {
   m_ = s.f64("mass"), xn_ = s.f64("position_n"), vn_ = s.f64("velocity_n"), rhon_ = s.f64("density_n");
   acc_ = s.f64("acceleration"), drho_ = s.f64("density_rate");
   p_rho2_ = s.f64("pressure_over_density2");
+  x_build_ = s.f64("position_at_build");
   group_ = s.i32("group"), id_ = s.ids();
   if (viscous_) gamma_ = s.f64("shear_rate"), mu_ = s.f64("mu_app"), yielded_ = s.u8("yielded");
   if (needs_normal_stress_) sigma_n_ = s.f64("normal_stress");
@@ -253,12 +260,17 @@ void Sph<D>::setup(ParticleStore& store) {
     const RegionSpec& reg = scene_.regions[r];
     lattice.offset = reg.offset;
     std::vector<Vec3> pts, normals;
-    if (reg.walls) {
-      pts = fill_walls(lattice, reg.walls_lo, reg.walls_hi, reg.walls_sides, reg.walls_layers ? reg.walls_layers : auto_layers, &normals);
-    } else {
-      std::vector<const Shape*> minus;
-      for (const auto& m : reg.minus) minus.push_back(m.get());
-      pts = fill_region(lattice, *reg.shape, minus);
+    try {
+      if (reg.walls) {
+        pts = fill_walls(lattice, reg.walls_lo, reg.walls_hi, reg.walls_sides, reg.walls_layers ? reg.walls_layers : auto_layers,
+                         &normals);
+      } else {
+        std::vector<const Shape*> minus;
+        for (const auto& m : reg.minus) minus.push_back(m.get());
+        pts = fill_region(lattice, *reg.shape, minus);
+      }
+    } catch (const std::invalid_argument& e) {
+      throw InputError(reg.where, fmt::format("region '{}': {}", reg.name, e.what()));
     }
     if (pts.empty())
       throw InputError(reg.where, fmt::format("region '{}' holds no particle at spacing {:g} m: it is empty or smaller than "
@@ -331,7 +343,7 @@ void Sph<D>::setup(ParticleStore& store) {
     }
     scene_.materials[m].law.constitutive->init_state(spans_[m].end - spans_[m].begin, st.data());
   }
-  search_.build(x_, n_, n_fluid_);
+  build_list();
   // Two particles closer than half a spacing: regions overlap (a fluid region reaching into a wall).
   for (std::size_t i = 0; i < n_; ++i)
     for (const std::uint32_t* it = search_.begin(i); it != search_.end(i); ++it) {
@@ -372,8 +384,14 @@ bool Sph<D>::prepare(ParticleStore& store) {
   auto order = search_.sorted_order(x_, n_, group_);
   store.reorder(order);
   bind(store);
-  search_.build(x_, n_, n_fluid_);
+  build_list();
   return true;
+}
+
+template <int D>
+void Sph<D>::build_list() {
+  std::copy(x_, x_ + n_ * D, x_build_);
+  search_.build(x_build_, n_, n_fluid_);
 }
 
 template <int D>
@@ -381,7 +399,7 @@ void Sph<D>::resume(ParticleStore& store) {
   n_ = store.size();
   bind(store);
   update_spans(store);
-  search_.build(x_, n_, n_fluid_);
+  search_.build(x_build_, n_, n_fluid_);
   pressures();
 }
 
@@ -458,8 +476,8 @@ void Sph<D>::shear_rates() {
       for (int a = 0; a < D; ++a)
         for (int b = 0; b < D; ++b) B(a, b) = slabs_.sum(i, a * D + b), G(a, b) = slabs_.sum(i, D * D + a * D + b);
       // ∇v = G B⁻¹ is exact for any linear velocity field, also at a free surface; a particle with
-      // too few neighbours for B to be invertible keeps the plain sum (B ≈ −I in the bulk).
-      Mat grad = std::abs(B.determinant()) > 1e-3 ? Mat(G * B.inverse()) : Mat(-G);
+      // too few neighbours for B to be invertible keeps the plain sum (B ≈ I in the bulk).
+      Mat grad = std::abs(B.determinant()) > 1e-3 ? Mat(G * B.inverse()) : Mat(G);
       Mat strain = grad + grad.transpose();
       // Deviatoric: compression adds no shear rate and no bulk viscosity.
       strain.diagonal().array() -= strain.trace() / D;
@@ -497,7 +515,8 @@ void Sph<D>::laws(bool commit, double dt) {
 
 template <int D>
 typename Sph<D>::Rates Sph<D>::evaluate(ParticleStore&, bool commit, double dt) {
-  pressures();
+  // The predictor's state is the step's start, whose pressures the previous step left current.
+  if (commit) pressures();
   if (viscous_) {
     shear_rates();
     if (sigma_n_)
@@ -798,8 +817,12 @@ void Sph<D>::explain(std::ostream& out) const {
 }  // namespace
 
 std::unique_ptr<Method> make_sph(Scene& scene) {
-  if (scene.domain.dim == 2) return std::make_unique<Sph<2>>(scene);
-  return std::make_unique<Sph<3>>(scene);
+  try {
+    if (scene.domain.dim == 2) return std::make_unique<Sph<2>>(scene);
+    return std::make_unique<Sph<3>>(scene);
+  } catch (const std::invalid_argument& e) {  // the neighbour search refuses the domain
+    throw InputError(SourceLocation{scene.file, 0, 0, "domain"}, e.what());
+  }
 }
 
 }  // namespace cf

@@ -66,7 +66,6 @@ TEST(RepulsivePlugin, DefaultsComeFromTheBoundaryContext) {
   const auto a = accel(*law, {0.0, r});
   EXPECT_NEAR(a[1], formula(D, ctx.spacing, 12, 4, r), 1e-13 * std::abs(a[1]));
   EXPECT_EQ(a[0], 0.0);
-  EXPECT_TRUE(law->keeps_viscous_coupling());
 }
 
 TEST(RepulsivePlugin, GivenValuesOverrideTheContext) {
