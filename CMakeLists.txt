@@ -38,13 +38,14 @@ set_target_properties(cfsim_plugin_api PROPERTIES EXPORT_NAME plugin_api)
 
 include(cmake/cfsimPlugin.cmake)
 
-execute_process(COMMAND git describe --always --dirty --abbrev=12
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE CFSIM_GIT_REVISION
-                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT CFSIM_GIT_REVISION)
-  set(CFSIM_GIT_REVISION "unknown")
-endif()
-configure_file(framework/app/version.hpp.in ${CMAKE_BINARY_DIR}/generated/version.hpp @ONLY)
+# summary.json records the git revision of the build: regenerated at every build, not only at
+# configure time.
+add_custom_target(cfsim_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}
+          -DINPUT=${CMAKE_SOURCE_DIR}/framework/app/version.hpp.in -DOUTPUT=${CMAKE_BINARY_DIR}/generated/version.hpp
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/version.hpp
+  COMMENT "git revision")
 
 add_subdirectory(framework)
 add_subdirectory(plugins)
