@@ -122,6 +122,7 @@ class Sph final : public Method {
   std::size_t n_ = 0, n_fluid_ = 0;
   std::vector<double> rho0_;  // per group (materials, then boundaries)
   std::vector<double> tait_b_;
+  double rho0_min_ = 0;  // for the viscous step limit
   std::vector<MaterialSpan> spans_;  // per material
   std::vector<BoundaryGroup> groups_;
   bool viscous_ = false, needs_normal_stress_ = false, any_boundary_law_ = false;
@@ -163,6 +164,7 @@ Sph<D>::Sph(Scene& scene)
   }
   for (double r0 : rho0_) tait_b_.push_back(c0_ * c0_ * r0 / kTaitGamma);
   wall_geometry_ = !scene.boundaries.empty() && (viscous_ || any_boundary_law_);
+  rho0_min_ = *std::min_element(rho0_.begin(), rho0_.end());
 }
 
 template <int D>
@@ -592,7 +594,8 @@ double Sph<D>::pair_pass() {
         drho += mj * vr * fr;
         out[j * W + D] += mi * vr * fr;
         max_vterm = std::max(max_vterm, std::abs(vr) * inv_r * inv_r);
-        // The pair's symmetric part: −(P_i + P_j) + Π_ij, with the masses applied per side.
+        // The pair's symmetric part: −(P_i + P_j) + Π_ij, with the masses applied per side. Π uses
+        // c̄_ij = c0: the Tait sound speed c0 (ρ/ρ0)³ differs from it by 3δ, about 3 % at δ = 1 %.
         double common = -(pi + p_rho2_[j]);
         if (vr < 0) common += 2 * alpha_c0_h * vr / ((r2 + eta2) * (rhoi + rho_[j]));
         common *= fr;
@@ -700,9 +703,11 @@ void Sph<D>::move_boundaries(double t0, double t1, double* x, const double* x_st
 template <int D>
 StepStats Sph<D>::advance(ParticleStore& store) {
   const double t = clock_.time;
-  std::copy(x_, x_ + n_ * D, xn_);
-  std::copy(v_, v_ + n_ * D, vn_);
-  std::copy(rho_, rho_ + n_, rhon_);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n_; ++i) {
+    for (int a = 0; a < D; ++a) xn_[i * D + a] = x_[i * D + a], vn_[i * D + a] = v_[i * D + a];
+    rhon_[i] = rho_[i];
+  }
   Rates r = evaluate(store, false, 0);
 
   // Time step (SPEC §1, 5-17/5-18) and, with explicit viscosity, Morris's viscous limit.
@@ -712,8 +717,7 @@ StepStats Sph<D>::advance(ParticleStore& store) {
   st.dt = scene_.sph.cfl * dt_cv, st.limiter = "acoustic";
   if (scene_.sph.cfl * dt_f < st.dt) st.dt = scene_.sph.cfl * dt_f, st.limiter = "force";
   if (viscous_ && r.max_mu > 0) {
-    double rho_min = *std::min_element(rho0_.begin(), rho0_.end());
-    double dt_nu = 0.125 * h_ * h_ * rho_min / r.max_mu;
+    const double dt_nu = 0.125 * h_ * h_ * rho0_min_ / r.max_mu;
     if (dt_nu < st.dt) st.dt = dt_nu, st.limiter = "viscous";
   }
   if (scene_.time.dt_max > 0 && scene_.time.dt_max < st.dt) st.dt = scene_.time.dt_max, st.limiter = "dt_max";
