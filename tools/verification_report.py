@@ -132,7 +132,11 @@ def main():
              "(discretisation alone, 8.5 % measured, order ~1.5) and < 12 % against the ideal plug flow.",
              "* Dam break, dx = 0.02: front within 20 % of Martin & Moyce at T = 1, 2, 3 (SPH runs ahead of the "
              "experiment by 5-15 % in every code; the experiment's gate opened in finite time).",
-             "Each bound is about 1.3x the measured value: a regression or a loss of convergence fails.", ""]
+             "Each bound is about 1.3x the measured value: a regression or a loss of convergence fails.", "",
+             "Reading the plot: the dam break's error is against the experiment, which is not the converged SPH "
+             "solution (finite gate opening, rough bed): it need not fall with resolution; its self-convergence "
+             "(|Z_h - Z_h/2|) is in its own table below. The still-water error is the pressure noise of weakly "
+             "compressible SPH with dynamic boundary particles, which falls only slowly with resolution.", ""]
     for name, (scene, metric, desc, rows) in results.items():
         lines += [f"## {name} (`configs/verification/{scene}`)", "", f"Error: `{metric}` = {desc}.", "",
                   "| spacing (m) | particles (fluid) | steps | wall s | particle-steps/s | error | observed order |",
