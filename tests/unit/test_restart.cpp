@@ -28,8 +28,9 @@ TEST(Restart, DeterministicRunsAreBitIdentical) {
 
 // Runs `scene` once through, once killed with SIGKILL after its first checkpoint and resumed; the
 // two must end bit-identical, with the same probe rows and VTK index.
-void kill_and_resume(const std::string& scene, const std::string& args, const std::string& csv) {
-  const std::string ref = scratch_dir("restart_ref");
+// `tag` keeps the scratch folders of tests that ctest runs at the same time apart.
+void kill_and_resume(const std::string& tag, const std::string& scene, const std::string& args, const std::string& csv) {
+  const std::string ref = scratch_dir("restart_ref_" + tag);
   Result r = run_cfsim("run " + scene + " -o " + ref + args);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const double full_wall = read_json(ref + "/summary.json")["wall_s"].get<double>();
@@ -39,7 +40,7 @@ void kill_and_resume(const std::string& scene, const std::string& args, const st
   std::string run;
   bool killed_mid_way = false;
   for (int attempt = 0; attempt < 5 && !killed_mid_way; ++attempt) {
-    run = scratch_dir("restart_killed");
+    run = scratch_dir("restart_killed_" + tag);
     const double delay = 0.5 * full_wall * (1 + 0.2 * attempt);
     Result k = run_shell(std::string(CFSIM_BINARY) + " run " + scene + " -o " + run + args + " & pid=$!; sleep " +
                          std::to_string(delay) + "; kill -9 $pid; wait $pid; echo exit=$?");
@@ -61,12 +62,12 @@ void kill_and_resume(const std::string& scene, const std::string& args, const st
   EXPECT_EQ(read_text(ref + "/particles.pvd"), read_text(run + "/particles.pvd"));
 }
 
-TEST(Restart, KilledAndResumedEndsBitIdentical) { kill_and_resume(kScene, kSmall, "front.csv"); }
+TEST(Restart, KilledAndResumedEndsBitIdentical) { kill_and_resume("dam_break", kScene, kSmall, "front.csv"); }
 
 // A column at rest hardly ever rebuilds its neighbour list, and its probe measures drift from its
 // first sample: the checkpoint must carry both.
 TEST(Restart, KilledAndResumedAtRestEndsBitIdentical) {
-  kill_and_resume(source_path("configs/verification/still_water.yaml"),
+  kill_and_resume("at_rest", source_path("configs/verification/still_water.yaml"),
                   " --set time.end=3 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q",
                   "hydrostatic.csv");
 }
