@@ -125,8 +125,8 @@ def main():
              "![error against wall time](verification_error_vs_time.png)", "",
              "## Tolerances of the test suite (coarsest resolution) and why", "",
              "* Still water 2D, 25 x 25 particles: density within 1 % of the hydrostatic Tait density (the issue's bound); "
-             "pressure RMS error < 6 % of rho0 g H (WCSPH pressure noise with dynamic boundary particles, about 4.5 % "
-             "here and falling with resolution); surface drift < 0.1 spacing. 3D, 8 x 8 x 12: density < 2 %, pressure < 7 %.",
+             "pressure RMS error < 1.25 % of rho0 g H; surface drift < 0.01 spacing. 3D, 8 x 8 x 12: density < 1 %, "
+             "pressure < 1.8 %, drift < 0.02 spacing. Fluid and wall particles start hydrostatic.",
              "* Newtonian Poiseuille, 10 across: < 2 % at every listed time (second-order scheme: 1.4 % measured).",
              "* Bingham plug flow, 10 across, mu_max = 11 eta_b: < 11 % against the law's own steady flow "
              "(discretisation alone, 8.5 % measured, order ~1.5) and < 12 % against the ideal plug flow.",
@@ -135,8 +135,7 @@ def main():
              "Each bound is about 1.3x the measured value: a regression or a loss of convergence fails.", "",
              "Reading the plot: the dam break's error is against the experiment, which is not the converged SPH "
              "solution (finite gate opening, rough bed): it need not fall with resolution; its self-convergence "
-             "(|Z_h - Z_h/2|) is in its own table below. The still-water error is the pressure noise of weakly "
-             "compressible SPH with dynamic boundary particles, which falls only slowly with resolution.", ""]
+             "(|Z_h - Z_h/2|) is in its own table below.", ""]
     for name, (scene, metric, desc, rows) in results.items():
         lines += [f"## {name} (`configs/verification/{scene}`)", "", f"Error: `{metric}` = {desc}.", "",
                   "| spacing (m) | particles (fluid) | steps | wall s | particle-steps/s | error | observed order |",

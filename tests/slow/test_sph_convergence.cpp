@@ -46,8 +46,8 @@ INSTANTIATE_TEST_SUITE_P(Laws, SlowBingham, ::testing::Values("bingham", "regula
 TEST(SlowConvergence, StillWaterFiner) {
   auto m = run_at("still_water.yaml", "still_water", 0.01);
   EXPECT_LT(m["max_density_error"].get<double>(), 0.01);
-  EXPECT_LT(m["pressure_error"].get<double>(), 0.045);
-  EXPECT_LT(m["max_surface_drift_spacings"].get<double>(), 0.1);
+  EXPECT_LT(m["pressure_error"].get<double>(), 0.0125);
+  EXPECT_LT(m["max_surface_drift_spacings"].get<double>(), 0.01);
 }
 
 // At dx = 0.01 (the benchmark's fine size) the front stays within 15 % of Martin & Moyce.

@@ -22,25 +22,25 @@ nlohmann::json run_scene(const std::string& scene, const std::string& name, cons
   return s;
 }
 
-// Still water, 2D, 25 x 25 particles, 2 s: the WCSPH pressure noise with dynamic boundary
-// particles is ~4.5 % of rho0 g H here (falling with resolution); the density must stay within 1 %
-// of the hydrostatic Tait density (the bound) and the surface must not drift.
+// Still water, 2D, 25 x 25 particles, 2 s, fluid and wall particles starting hydrostatic: the
+// pressure RMS error is 0.93 % of rho0 g H here, the density within 0.1 % of the hydrostatic Tait
+// density (the bound is 1 %), the surface drift 0.003 spacings.
 TEST(Verification, StillWater2D) {
   auto s = run_scene("still_water.yaml", "still_water_2d");
   const auto& m = s["metrics"];
   EXPECT_LT(m["max_density_error"].get<double>(), 0.01);
-  EXPECT_LT(m["pressure_error"].get<double>(), 0.06);
-  EXPECT_LT(m["max_surface_drift_spacings"].get<double>(), 0.1);
+  EXPECT_LT(m["pressure_error"].get<double>(), 0.0125);
+  EXPECT_LT(m["max_surface_drift_spacings"].get<double>(), 0.01);
 }
 
-// The same in 3D, 8 x 8 x 12 particles, 1 s: the 3D method runs and balances gravity.
+// The same in 3D, 8 x 8 x 12 particles, 1 s: pressure 1.3 %, density 0.05 %, drift 0.007 spacings.
 TEST(Verification, StillWater3D) {
   auto s = run_scene("still_water_3d.yaml", "still_water_3d");
   const auto& m = s["metrics"];
   EXPECT_EQ(s["dimension"], 3);
-  EXPECT_LT(m["max_density_error"].get<double>(), 0.02);
-  EXPECT_LT(m["pressure_error"].get<double>(), 0.07);
-  EXPECT_LT(m["max_surface_drift_spacings"].get<double>(), 0.1);
+  EXPECT_LT(m["max_density_error"].get<double>(), 0.01);
+  EXPECT_LT(m["pressure_error"].get<double>(), 0.018);
+  EXPECT_LT(m["max_surface_drift_spacings"].get<double>(), 0.02);
 }
 
 // Newtonian Poiseuille start-up, 10 particles across: with the mirrored no-slip wall the scheme is

@@ -346,6 +346,24 @@ void Sph<D>::setup(ParticleStore& store) {
     scene_.materials[m].law.constitutive->init_state(spans_[m].end - spans_[m].begin, st.data());
   }
   build_list();
+  {
+    // Boundary particles within the kernel support of a column that starts hydrostatic start at
+    // the pressure of their own depth below that column's surface: the wall then carries the
+    // column from the first step instead of being pressed in (which costs a transient of several
+    // per cent of rho0 g H in the pressure). Walls out of the column's reach start at rho0.
+    std::vector<double> column_surface(n_, std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < n_fluid_; ++i) {
+      const Seed& sd = seeds[order[i]];
+      if (!scene_.regions[sd.region].hydrostatic) continue;
+      for (const std::uint32_t* it = search_.begin(i); it != search_.end(i); ++it)
+        if (*it >= n_fluid_) column_surface[*it] = std::min(column_surface[*it], surface[sd.region]);
+    }
+    for (std::size_t j = n_fluid_; j < n_; ++j) {
+      if (!std::isfinite(column_surface[j])) continue;
+      const double depth = along_g({x_[j * D], x_[j * D + 1], D == 3 ? x_[j * D + 2] : 0}) - column_surface[j];
+      if (depth > 0) rho_[j] = rho0_[group_[j]] * std::pow(1 + rho0_[group_[j]] * g * depth / tait_b_[group_[j]], 1 / kTaitGamma);
+    }
+  }
   // Two particles closer than half a spacing: regions overlap (a fluid region reaching into a wall).
   for (std::size_t i = 0; i < n_; ++i)
     for (const std::uint32_t* it = search_.begin(i); it != search_.end(i); ++it) {
