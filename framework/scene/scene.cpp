@@ -470,11 +470,7 @@ void resolve_plugins(Scene& scene, PluginLoader& loader) {
         if (it == spec->choices.end()) v.fail(fmt::format("'{}' is not one of {}", w, fmt::join(spec->choices, ", ")));
         value = static_cast<double>(it - spec->choices.begin());
       } else {
-        try {
-          value = v.quantity(spec->unit, Range{});
-        } catch (const InputError&) {
-          throw;
-        }
+        value = v.quantity(spec->unit, Range{});
         if (!Range{spec->min, spec->max, spec->min_inclusive, spec->max_inclusive}.contains(value))
           v.fail(fmt::format("{} must be {}{}, got {} ({})", key, quote_range(*spec),
                              spec->unit.empty() ? "" : " " + spec->unit, v.node().Scalar(), spec->description));
