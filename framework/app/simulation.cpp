@@ -256,6 +256,10 @@ int resume_run(const std::string& dir, const RunOptions& opts_in) {
   opts.out_dir = dir;
   if (opts.threads == 0) opts.threads = origin["threads"].get<int>();
   set_threads(p->scene, opts.threads);
+  // A kill while a file was being written leaves its <name>.tmp beside the intact previous file;
+  // the resumed run rewrites it, so the leftover goes.
+  for (const auto& f : fs::directory_iterator(dir))
+    if (f.is_regular_file() && f.path().extension() == ".tmp") fs::remove(f.path());
   RunState st;
   try {
     read_checkpoint(dir, p->store, st);
