@@ -100,6 +100,14 @@ class Runner {
         StepStats st = p_.method->advance(p_.store);
         if (st.limiter != "end") stats_.dt_min = std::min(stats_.dt_min, st.dt), stats_.dt_max = std::max(stats_.dt_max, st.dt);
         ++stats_.limiter_steps[st.limiter];
+        if (st.viscous_solves > 0) {
+          auto& c = stats_.solver_counters;
+          c["steps"] += 1;
+          c["linear_solves"] += st.viscous_solves;
+          c["linear_iterations"] += st.linear_iterations;
+          c["linear_iterations_max"] = std::max<std::int64_t>(c["linear_iterations_max"], st.linear_iterations_max);
+          c["unconverged_steps"] += !st.converged;
+        }
         if (s.output.probe_interval <= 0 || clock.time >= probe_samples_ * s.output.probe_interval - 1e-12) sample_probes();
         if (s.output.vtk_interval > 0 && clock.time >= vtk_written_ * s.output.vtk_interval - 1e-12) write_vtk();
         if (progress && std::chrono::duration<double>(Clock::now() - last_progress).count() > 0.5) {
@@ -131,6 +139,7 @@ class Runner {
     probe_samples_ = st.probe_samples;
     wall_before_ = st.wall_before;
     stats_.dt_min = st.dt_min, stats_.dt_max = st.dt_max, stats_.limiter_steps = st.limiter_steps;
+    stats_.solver_counters = st.solver_counters;
     for (size_t k = 0; k < p_.probes.size() && k < st.probe_rows.size(); ++k) p_.probes[k]->rows() = st.probe_rows[k];
     vtk_.entries() = st.vtk_entries;
   }
@@ -157,6 +166,7 @@ class Runner {
     st.probe_samples = probe_samples_;
     st.wall_before = wall_now;
     st.dt_min = stats_.dt_min, st.dt_max = stats_.dt_max, st.limiter_steps = stats_.limiter_steps;
+    st.solver_counters = stats_.solver_counters;
     for (const auto& pr : p_.probes) st.probe_rows.push_back(pr->rows());
     st.vtk_entries = vtk_.entries();
     write_checkpoint(opts_.out_dir, p_.store, st);
@@ -200,6 +210,21 @@ class Runner {
     j["dt_min_s"] = stats_.dt_max > 0 ? stats_.dt_min : 0.0;
     j["dt_max_s"] = stats_.dt_max;
     j["dt_limiter_steps"] = stats_.limiter_steps;
+    if (const auto& c = stats_.solver_counters; !c.empty()) {
+      const ImplicitViscositySpec& iv = s.sph.implicit;
+      const double solves = double(c.at("linear_solves"));
+      j["implicit_viscosity"] = {{"method", "backward Euler, conjugate gradients, Jacobi preconditioner"},
+                                 {"tolerance", iv.tolerance},
+                                 {"max_iterations", iv.max_iterations},
+                                 {"picard_iterations", iv.picard_iterations},
+                                 {"picard_tolerance", iv.picard_tolerance},
+                                 {"steps", c.at("steps")},
+                                 {"linear_solves", c.at("linear_solves")},
+                                 {"linear_iterations_mean", double(c.at("linear_iterations")) / solves},
+                                 {"linear_iterations_max", c.at("linear_iterations_max")},
+                                 {"picard_iterations_mean", solves / double(c.at("steps"))},
+                                 {"unconverged_steps", c.at("unconverged_steps")}};
+    }
     j["deterministic"] = s.deterministic;
     j["seed"] = s.seed;
     j["state_hash"] = fmt::format("{:016x}", state_hash(p_.store));
@@ -218,7 +243,7 @@ class Runner {
   VtkSeries vtk_;
   std::int64_t vtk_written_ = 0, probe_samples_ = 0;
   double wall_before_ = 0;
-  RunState stats_;  // only its time-step statistics are used here
+  RunState stats_;  // only its time-step and solver statistics are used here
 };
 
 void set_threads(const Scene& scene, int requested) {

@@ -20,6 +20,10 @@ struct MethodClock {
 struct StepStats {
   double dt = 0;
   std::string limiter;  // which condition set the step: "acoustic", "force", "viscous", "dt_max", "end"
+  // Implicit viscous solve of this step (viscous_solves 0: none): linear iterations summed over its
+  // Picard iterations, and whether every linear solve reached its tolerance.
+  int viscous_solves = 0, linear_iterations = 0, linear_iterations_max = 0;
+  bool converged = true;
 };
 
 class Method {

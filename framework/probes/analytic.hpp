@@ -17,5 +17,7 @@ double bingham_poiseuille(double y, double G, double tau0, double mu_p, double h
 // Martin & Moyce (1952) n² = 2, a = 2.25 in, as digitised in PySPH, interpolated at T = 1, 2, 3
 // (Z = x_front / a, T = t·sqrt(2g/a); shared/bench/peers/sph/SCENE.md).
 inline constexpr std::array<double, 3> kMartinMoyceZ = {1.33, 2.30, 3.64};
+// Huppert (1982), planar current of constant area: η_N = [(3/10)^{1/3} ∫₀¹ (1 − y²)^{1/3} dy]^{-3/5}.
+inline constexpr double kHuppertEtaN = 1.411;
 
 }  // namespace cf::analytic

@@ -77,17 +77,25 @@ class ProbeArgs {
 // Farthest fluid particle along an axis: the surge front of a dam break, the L-flow front.
 class FrontProbe final : public Probe {
  public:
-  FrontProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim) {
-    ProbeArgs a(spec, {"origin", "column_width"}, {"axis", "reference"}, {});
+  FrontProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), dx_(s.sph.spacing) {
+    ProbeArgs a(spec, {"origin", "column_width", "viscosity", "density", "fit_after"}, {"axis", "reference"}, {});
     name_ = spec.name;
     axis_ = a.axis("axis", 0, dim_);
     origin_ = a.number("origin", 0.0);
-    martin_moyce_ = a.word("reference", {"none", "martin_moyce"}, "none") == "martin_moyce";
-    if (martin_moyce_) width_ = a.number("column_width");
+    const std::string ref = a.word("reference", {"none", "martin_moyce", "huppert"}, "none");
+    reference_ = ref == "martin_moyce" ? Reference::martin_moyce : ref == "huppert" ? Reference::huppert : Reference::none;
+    if (reference_ == Reference::martin_moyce) width_ = a.number("column_width");
+    if (reference_ == Reference::huppert) {
+      if (dim_ != 2) throw InputError(spec.where, "reference huppert is the 2D (planar) similarity solution: use dimension 2");
+      viscosity_ = a.number("viscosity");
+      density_ = a.number("density");
+      fit_after_ = a.number("fit_after");
+    }
     g_ = gravity_magnitude(s);
   }
   std::vector<std::string> columns() const override {
-    if (martin_moyce_) return {"t", "front", "T", "Z"};
+    if (reference_ == Reference::martin_moyce) return {"t", "front", "T", "Z"};
+    if (reference_ == Reference::huppert) return {"t", "front", "area"};
     return {"t", "front"};
   }
   void sample(const ParticleStore& store, std::size_t n_fluid, double t) override {
@@ -95,8 +103,18 @@ class FrontProbe final : public Probe {
     double front = -1e300;
     for (std::size_t i = 0; i < n_fluid; ++i) front = std::max(front, x[i * dim_ + axis_]);
     front -= origin_;
-    if (martin_moyce_) rows_.push_back({t, front, t * std::sqrt(2 * g_ / width_), front / width_});
-    else rows_.push_back({t, front});
+    if (reference_ == Reference::martin_moyce) {
+      rows_.push_back({t, front, t * std::sqrt(2 * g_ / width_), front / width_});
+    } else if (reference_ == Reference::huppert) {
+      // The current's edge is half a spacing beyond its last particle; its area per unit width is
+      // the particles' volume at the reference density.
+      const double* m = store.f64("mass");
+      double area = 0;
+      for (std::size_t i = 0; i < n_fluid; ++i) area += m[i] / density_;
+      rows_.push_back({t, front + 0.5 * dx_, area});
+    } else {
+      rows_.push_back({t, front});
+    }
   }
   std::string status() const override {
     return rows_.empty() ? std::string() : fmt::format("{} {:.1f} mm", name_, rows_.back()[1] * 1e3);
@@ -104,7 +122,12 @@ class FrontProbe final : public Probe {
   void finish(nlohmann::json& metrics, nlohmann::json& errors) const override {
     if (rows_.empty()) return;
     metrics[name_ + "_distance_mm"] = rows_.back()[1] * 1e3;
-    if (!martin_moyce_) return;
+    if (reference_ == Reference::martin_moyce) finish_martin_moyce(metrics, errors);
+    if (reference_ == Reference::huppert) finish_huppert(metrics, errors);
+  }
+
+ private:
+  void finish_martin_moyce(nlohmann::json& metrics, nlohmann::json& errors) const {
     double worst = 0;
     for (int k = 0; k < 3; ++k) {
       const double T = k + 1.0;
@@ -126,10 +149,38 @@ class FrontProbe final : public Probe {
                       {"reference", "Martin & Moyce (1952), n^2 = 2, a = 2.25 in: Z = 1.33, 2.30, 3.64"}});
   }
 
- private:
+  // Huppert (1982), planar current of area q on a rigid floor: x_N = η_N (ρ g q³ t / 3μ)^{1/5}
+  // once the release has been forgotten, i.e. x_N⁵ grows linearly in time from a virtual origin.
+  // The least-squares slope of x_N⁵ over t ≥ fit_after gives the measured η_N.
+  void finish_huppert(nlohmann::json& metrics, nlohmann::json& errors) const {
+    double n = 0, st = 0, sy = 0, stt = 0, sty = 0, syy = 0;
+    for (const auto& r : rows_) {
+      if (r[0] < fit_after_) continue;
+      const double y = std::pow(r[1], 5);
+      n += 1, st += r[0], sy += y, stt += r[0] * r[0], sty += r[0] * y, syy += y * y;
+    }
+    if (n < 3) {
+      errors.push_back({{"name", name_ + "_vs_huppert"}, {"value", std::nan("")}, {"reference", "fewer than 3 samples after fit_after"}});
+      return;
+    }
+    const double slope = (n * sty - st * sy) / (n * stt - st * st);
+    const double r2 = (n * sty - st * sy) * (n * sty - st * sy) / ((n * stt - st * st) * (n * syy - sy * sy));
+    const double q = rows_.back()[2];
+    const double eta = std::pow(slope * 3 * viscosity_ / (density_ * g_ * q * q * q), 0.2);
+    metrics[name_ + "_eta_N"] = eta;
+    metrics[name_ + "_fit_r2"] = r2;
+    metrics[name_ + "_virtual_origin_s"] = (st * slope - sy) / (n * slope);
+    errors.push_back({{"name", name_ + "_vs_huppert"},
+                      {"norm", "|eta_N / 1.411 - 1|, eta_N from the slope of x_N^5 over t >= fit_after"},
+                      {"value", std::abs(eta / analytic::kHuppertEtaN - 1)},
+                      {"reference", "Huppert (1982) planar viscous gravity current, x_N = 1.411 (rho g q^3 t / 3 mu)^(1/5)"}});
+  }
+
+  enum class Reference { none, martin_moyce, huppert };
   int dim_, axis_ = 0;
-  double origin_ = 0, width_ = 1, g_ = 9.81;
-  bool martin_moyce_ = false;
+  double dx_, origin_ = 0, width_ = 1, g_ = 9.81;
+  double viscosity_ = 0, density_ = 0, fit_after_ = 0;
+  Reference reference_ = Reference::none;
 };
 
 // A column at rest: pressure against ρ0 g depth, density error, free-surface drift.

@@ -86,6 +86,17 @@ struct ProbeSpec {
   std::map<std::string, std::vector<double>> lists;
 };
 
+// Backward-Euler viscous solve (sph.viscosity: implicit): conjugate gradients with a Jacobi
+// preconditioner, stopped at |r| <= tolerance |b|; Picard iterations re-evaluate the laws at the new
+// velocities (1: viscosity lagged from the corrector), stopped early when the velocity changes by
+// less than picard_tolerance, relative.
+struct ImplicitViscositySpec {
+  double tolerance = 1e-6;
+  int max_iterations = 2000;
+  int picard_iterations = 1;
+  double picard_tolerance = 1e-3;
+};
+
 struct SphSpec {
   double spacing = 0;
   double smoothing_ratio = 1.3;
@@ -95,6 +106,7 @@ struct SphSpec {
   double max_density_error = 0.2;
   double skin = 0.25;  // fraction of the support radius (0.25 was fastest on the dam break)
   bool implicit_viscosity = false;
+  ImplicitViscositySpec implicit;
 };
 
 struct TimeSpec {

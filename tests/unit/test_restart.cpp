@@ -50,7 +50,7 @@ void kill_and_resume(const std::string& tag, const std::string& scene, const std
   ASSERT_TRUE(killed_mid_way) << "could not kill the run between its first checkpoint and its end";
   // A kill may land while a file is written: only its .tmp can be cut short, never the file itself.
   // Plant one as such a kill would leave it, so that case is tried on every run.
-  write_text(run + "/checkpoint.bin.tmp", "CFSIMCK2 cut short");
+  write_text(run + "/checkpoint.bin.tmp", "CFSIMCK3 cut short");
   Result resumed = run_cfsim("run --resume " + run + " -q");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
   for (const auto& f : fs::directory_iterator(run)) EXPECT_NE(f.path().extension(), ".tmp") << "a half-written file was left";

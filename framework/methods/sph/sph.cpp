@@ -90,7 +90,7 @@ class Sph final : public Method {
   void resume(ParticleStore& store) override;
   MethodClock& clock() override { return clock_; }
   void explain(std::ostream& out) const override;
-  std::size_t auxiliary_bytes() const override { return search_.allocated_bytes() + slabs_.bytes(); }
+  std::size_t auxiliary_bytes() const override;
   std::size_t fluid_count() const override { return n_fluid_; }
 
  private:
@@ -107,6 +107,11 @@ class Sph final : public Method {
   void shear_rates();
   double no_slip_factor(std::size_t j, const double* d) const;
   void laws(bool commit, double dt);
+  void viscous_solve(double dt, StepStats& st);
+  void assemble_viscous_matrix(double dt);
+  void apply_viscous_matrix(const double* x, double* y) const;
+  int conjugate_gradients(const double* b, double* x, bool& converged);
+  void component_dots(const double* a, const double* b, double* out) const;
   void boundary_forces();
   void pressures();
   void check(ParticleStore& store, double dt);
@@ -127,6 +132,7 @@ class Sph final : public Method {
   std::vector<BoundaryGroup> groups_;
   bool viscous_ = false, needs_normal_stress_ = false, any_boundary_law_ = false;
   bool wall_geometry_ = false;  // boundary particles know their wall's normal and distance
+  bool implicit_ = false;        // backward-Euler viscous solve instead of the explicit term
   std::vector<std::vector<std::string>> law_fields_;  // per material: store names of its state
 
   // Field pointers, rebound after every reorder.
@@ -138,6 +144,16 @@ class Sph final : public Method {
   std::int32_t* group_;
   std::int64_t* id_;
   std::vector<std::vector<double*>> state_ptr_;  // per material
+  double* visc_acc_ = nullptr;  // implicit: the last solve's viscous acceleration (v − v*)/Δt
+  // Law state at the start of the step, put back with x, v and ρ when a step goes unstable.
+  std::vector<double> law_state_backup_;
+
+  // Implicit viscosity: (M + Δt L) v = M v* + Δt (wall terms), L the Morris operator as a weighted
+  // graph Laplacian over fluid pairs; one matrix for all D components, stored as CSR rows over the
+  // fluid particles. pair_w_ is per entry of the half neighbour list.
+  std::vector<double> pair_w_, diag_, wall_rhs_, vals_;
+  std::vector<std::uint32_t> row_start_, cols_, row_fill_;
+  std::vector<double> vstar_, rhs_, cg_r_, cg_z_, cg_p_, cg_ap_, picard_prev_;
 };
 
 template <int D>
@@ -164,6 +180,7 @@ Sph<D>::Sph(Scene& scene)
   }
   for (double r0 : rho0_) tait_b_.push_back(c0_ * c0_ * r0 / kTaitGamma);
   wall_geometry_ = !scene.boundaries.empty() && (viscous_ || any_boundary_law_);
+  implicit_ = viscous_ && scene.sph.implicit_viscosity;
   rho0_min_ = *std::min_element(rho0_.begin(), rho0_.end());
 }
 
@@ -195,6 +212,8 @@ void Sph<D>::declare(ParticleStore& s) {
     f("yielded", 1, true, false, FieldType::u8);
   }
   if (needs_normal_stress_) f("normal_stress", 1, true, false);
+  // The predictor of the next step applies it: a resumed run needs it to continue bit for bit.
+  if (implicit_) f("viscous_acceleration", D, false, true);
   if (wall_geometry_) {
     f("wall_normal", D, false, true);
     f("wall_distance", 1, false, true);
@@ -221,6 +240,7 @@ void Sph<D>::bind(ParticleStore& s) {
   if (viscous_) gamma_ = s.f64("shear_rate"), mu_ = s.f64("mu_app"), yielded_ = s.u8("yielded");
   if (needs_normal_stress_) sigma_n_ = s.f64("normal_stress");
   if (wall_geometry_) normal_ = s.f64("wall_normal"), wall_dist_ = s.f64("wall_distance");
+  if (implicit_) visc_acc_ = s.f64("viscous_acceleration");
   state_ptr_.assign(scene_.materials.size(), {});
   for (size_t m = 0; m < law_fields_.size(); ++m)
     for (const auto& name : law_fields_[m]) state_ptr_[m].push_back(s.f64(name));
@@ -537,7 +557,9 @@ template <int D>
 typename Sph<D>::Rates Sph<D>::evaluate(ParticleStore&, bool commit, double dt) {
   // The predictor's state is the step's start, whose pressures the previous step left current.
   if (commit) pressures();
-  if (viscous_) {
+  // Implicit viscosity needs μ only for the corrector's solve; the predictor applies the last
+  // solve's viscous acceleration instead.
+  if (viscous_ && (commit || !implicit_)) {
     shear_rates();
     if (sigma_n_)
 #pragma omp parallel for schedule(static)
@@ -545,12 +567,15 @@ typename Sph<D>::Rates Sph<D>::evaluate(ParticleStore&, bool commit, double dt) 
     laws(commit, dt);
   }
   Rates rates;
-  const bool periodic = scene_.domain.any_periodic();
-  if (periodic && viscous_) rates.max_vterm = pair_pass<true, true>();
+  const bool periodic = scene_.domain.any_periodic(), explicit_viscous = viscous_ && !implicit_;
+  if (periodic && explicit_viscous) rates.max_vterm = pair_pass<true, true>();
   else if (periodic) rates.max_vterm = pair_pass<true, false>();
-  else if (viscous_) rates.max_vterm = pair_pass<false, true>();
+  else if (explicit_viscous) rates.max_vterm = pair_pass<false, true>();
   else rates.max_vterm = pair_pass<false, false>();
   if (any_boundary_law_) boundary_forces();
+  if (implicit_ && !commit)
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n_fluid_ * D; ++i) acc_[i] += visc_acc_[i];
   double max_acc2 = 0, max_mu = 0;
 #pragma omp parallel for schedule(static) reduction(max : max_acc2, max_mu)
   for (std::size_t i = 0; i < n_fluid_; ++i) {
@@ -649,6 +674,205 @@ double Sph<D>::pair_pass() {
   return h_ * max_vterm;
 }
 
+template <int D>
+std::size_t Sph<D>::auxiliary_bytes() const {
+  std::size_t b = search_.allocated_bytes() + slabs_.bytes() + law_state_backup_.capacity() * sizeof(double);
+  for (const auto* v : {&pair_w_, &diag_, &wall_rhs_, &vals_, &vstar_, &rhs_, &cg_r_, &cg_z_, &cg_p_, &cg_ap_, &picard_prev_})
+    b += v->capacity() * sizeof(double);
+  for (const auto* v : {&row_start_, &cols_, &row_fill_}) b += v->capacity() * sizeof(std::uint32_t);
+  return b;
+}
+
+// Rows of M + Δt L over the fluid particles, at the current positions, densities and μ_app.
+// The Morris term of the explicit pass, a_i = −Σ_j m_j k_ij (v_i − v_j), gives the symmetric
+// weights w_ij = Δt m_i m_j k_ij ≥ 0; a no-slip wall particle has a known velocity, so it adds to
+// the diagonal and to the right-hand side only. The matrix is symmetric positive definite.
+template <int D>
+void Sph<D>::assemble_viscous_matrix(double dt) {
+  const int nm = static_cast<int>(scene_.materials.size());
+  const double eta2 = 0.01 * h_ * h_, support2 = 4 * h_ * h_;
+  const std::uint32_t* list0 = search_.begin(0);
+  const std::size_t entries = search_.end(n_fluid_ - 1) - list0;
+  pair_w_.assign(entries, 0.0);
+  diag_.assign(n_fluid_, 0.0);
+  wall_rhs_.assign(n_fluid_ * D, 0.0);
+#pragma omp parallel for schedule(static, 64)
+  for (std::size_t i = 0; i < n_fluid_; ++i) {
+    const double mui = mu_[i];
+    if (!(mui > 0)) continue;
+    for (const std::uint32_t* it = search_.begin(i); it != search_.end(i); ++it) {
+      const std::uint32_t j = *it;
+      double d[3] = {0, 0, 0};
+      for (int a = 0; a < D; ++a) d[a] = x_[i * D + a] - x_[j * D + a];
+      scene_.domain.min_image(d);
+      const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      if (r2 >= support2 || r2 == 0) continue;
+      const bool j_fluid = j < n_fluid_;
+      double muj = mui, wall = 1;
+      if (j_fluid) muj = mu_[j];
+      else if (groups_[group_[j] - nm].spec->no_slip) wall = no_slip_factor(j, d);
+      else continue;  // free slip: no tangential coupling
+      if (!(muj > 0)) continue;
+      const double w = -dt * m_[i] * m_[j] * wall * 4 * mui * muj / (mui + muj) / (rho_[i] * rho_[j]) *
+                       (r2 * kernel_.dw_dr(std::sqrt(r2)) / std::sqrt(r2)) / (r2 + eta2);
+      if (j_fluid) {
+        pair_w_[it - list0] = w;
+      } else {
+        diag_[i] += w;
+        for (int a = 0; a < D; ++a) wall_rhs_[i * D + a] += w * v_[j * D + a];
+      }
+    }
+  }
+  // Fluid pairs are listed once (half list): each adds a row entry on both sides.
+  row_start_.assign(n_fluid_ + 1, 0);
+  for (std::size_t i = 0; i < n_fluid_; ++i)
+    for (const std::uint32_t* it = search_.begin(i); it != search_.end(i); ++it)
+      if (pair_w_[it - list0] != 0) ++row_start_[i + 1], ++row_start_[*it + 1];
+  for (std::size_t i = 0; i < n_fluid_; ++i) row_start_[i + 1] += row_start_[i];
+  cols_.resize(row_start_[n_fluid_]);
+  vals_.resize(row_start_[n_fluid_]);
+  row_fill_.assign(row_start_.begin(), row_start_.end() - 1);
+  for (std::size_t i = 0; i < n_fluid_; ++i) {
+    diag_[i] += m_[i];
+    for (const std::uint32_t* it = search_.begin(i); it != search_.end(i); ++it) {
+      const double w = pair_w_[it - list0];
+      if (w == 0) continue;
+      const std::uint32_t j = *it;
+      cols_[row_fill_[i]] = j, vals_[row_fill_[i]++] = -w;
+      cols_[row_fill_[j]] = static_cast<std::uint32_t>(i), vals_[row_fill_[j]++] = -w;
+      diag_[i] += w, diag_[j] += w;
+    }
+  }
+}
+
+template <int D>
+void Sph<D>::apply_viscous_matrix(const double* x, double* y) const {
+#pragma omp parallel for schedule(static, 64)
+  for (std::size_t i = 0; i < n_fluid_; ++i) {
+    double s[D];
+    for (int a = 0; a < D; ++a) s[a] = diag_[i] * x[i * D + a];
+    for (std::uint32_t k = row_start_[i]; k < row_start_[i + 1]; ++k)
+      for (int a = 0; a < D; ++a) s[a] += vals_[k] * x[cols_[k] * D + a];
+    for (int a = 0; a < D; ++a) y[i * D + a] = s[a];
+  }
+}
+
+// Per-component dot products over the fluid particles, summed in thread order so that a run with a
+// fixed thread count is bit-reproducible.
+template <int D>
+void Sph<D>::component_dots(const double* a, const double* b, double* out) const {
+  const int threads = omp_get_max_threads();
+  std::vector<double> partial(static_cast<std::size_t>(threads) * D, 0.0);
+#pragma omp parallel
+  {
+    double* mine = partial.data() + static_cast<std::size_t>(omp_get_thread_num()) * D;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n_fluid_; ++i)
+      for (int c = 0; c < D; ++c) mine[c] += a[i * D + c] * b[i * D + c];
+  }
+  for (int c = 0; c < D; ++c) {
+    out[c] = 0;
+    for (int t = 0; t < threads; ++t) out[c] += partial[static_cast<std::size_t>(t) * D + c];
+  }
+}
+
+// Jacobi-preconditioned conjugate gradients, the D velocity components in lock-step (one matrix).
+// A component stops when |r_c| <= tolerance |b|, |b| over all components, so that a component
+// that hardly moves is not solved to a relative precision the others do not need.
+template <int D>
+int Sph<D>::conjugate_gradients(const double* b, double* x, bool& converged) {
+  const ImplicitViscositySpec& iv = scene_.sph.implicit;
+  const std::size_t n = n_fluid_ * D;
+  cg_r_.resize(n), cg_z_.resize(n), cg_p_.resize(n), cg_ap_.resize(n);
+  double* r = cg_r_.data();
+  double* z = cg_z_.data();
+  double* p = cg_p_.data();
+  double* ap = cg_ap_.data();
+  double bb[D], rr[D], rz[D], pap[D], rz_new[D];
+  component_dots(b, b, bb);
+  double b_norm2 = 0;
+  for (int c = 0; c < D; ++c) b_norm2 += bb[c];
+  const double stop2 = iv.tolerance * iv.tolerance * b_norm2;
+  apply_viscous_matrix(x, ap);
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) r[k] = b[k] - ap[k], z[k] = r[k] / diag_[k / D], p[k] = z[k];
+  component_dots(r, z, rz);
+  component_dots(r, r, rr);
+  bool active[D];
+  int iterations = 0;
+  for (;;) {
+    bool any = false;
+    for (int c = 0; c < D; ++c) any |= (active[c] = rr[c] > stop2);
+    if (!any) {
+      converged = true;
+      return iterations;
+    }
+    if (iterations == iv.max_iterations) {
+      converged = false;
+      return iterations;
+    }
+    ++iterations;
+    apply_viscous_matrix(p, ap);
+    component_dots(p, ap, pap);
+    double alpha[D];
+    for (int c = 0; c < D; ++c) alpha[c] = active[c] && pap[c] > 0 ? rz[c] / pap[c] : 0;
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < n; ++k) {
+      const int c = static_cast<int>(k % D);
+      x[k] += alpha[c] * p[k];
+      r[k] -= alpha[c] * ap[k];
+      z[k] = r[k] / diag_[k / D];
+    }
+    component_dots(r, z, rz_new);
+    component_dots(r, r, rr);
+    double beta[D];
+    for (int c = 0; c < D; ++c) beta[c] = active[c] && rz[c] > 0 ? rz_new[c] / rz[c] : 0, rz[c] = rz_new[c];
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < n; ++k) {
+      const int c = static_cast<int>(k % D);
+      if (active[c]) p[k] = z[k] + beta[c] * p[k];
+    }
+  }
+}
+
+// Backward Euler for the viscous term: (M + Δt L(μ)) v = M v* + wall terms. Picard iterations
+// re-evaluate γ̇ and the laws (without committing state) at the new velocities and solve again;
+// the first uses the μ of the corrector. The guess is v* plus the last step's viscous
+// acceleration, which is close to the answer in a steady or slowly varying flow.
+template <int D>
+void Sph<D>::viscous_solve(double dt, StepStats& st) {
+  const ImplicitViscositySpec& iv = scene_.sph.implicit;
+  const std::size_t n = n_fluid_ * D;
+  rhs_.resize(n);
+  st.converged = true;
+  for (int k = 0; k < iv.picard_iterations; ++k) {
+    if (k > 0) {
+      picard_prev_.assign(v_, v_ + n);
+      shear_rates();
+      laws(false, dt);
+    }
+    assemble_viscous_matrix(dt);
+#pragma omp parallel for schedule(static)
+    for (std::size_t q = 0; q < n; ++q) {
+      rhs_[q] = m_[q / D] * vstar_[q] + wall_rhs_[q];
+      if (k == 0) v_[q] = vstar_[q] + dt * visc_acc_[q];
+    }
+    bool converged = true;
+    const int it = conjugate_gradients(rhs_.data(), v_, converged);
+    st.viscous_solves = k + 1;
+    st.linear_iterations += it;
+    st.linear_iterations_max = std::max(st.linear_iterations_max, it);
+    st.converged &= converged;
+    if (k > 0) {
+      double change = 0, norm = 0;
+      for (std::size_t q = 0; q < n; ++q) change += (v_[q] - picard_prev_[q]) * (v_[q] - picard_prev_[q]), norm += v_[q] * v_[q];
+      if (change <= iv.picard_tolerance * iv.picard_tolerance * norm) break;
+    }
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t q = 0; q < n; ++q) visc_acc_[q] = (v_[q] - vstar_[q]) / dt;
+}
+
 // Wall laws act on fluid–boundary pairs, gathered per block of fluid particles and per wall group
 // so that each plugin is called once per batch.
 template <int D>
@@ -726,6 +950,16 @@ StepStats Sph<D>::advance(ParticleStore& store) {
     for (int a = 0; a < D; ++a) xn_[i * D + a] = x_[i * D + a], vn_[i * D + a] = v_[i * D + a];
     rhon_[i] = rho_[i];
   }
+  std::size_t backed_up = 0;
+  for (size_t m = 0; m < spans_.size(); ++m)
+    for (size_t k = 0; k < state_ptr_[m].size(); ++k) {
+      const int comps = scene_.materials[m].law.plugin->info.fields[k].components;
+      const double* from = state_ptr_[m][k] + spans_[m].begin * comps;
+      const std::size_t len = (spans_[m].end - spans_[m].begin) * comps;
+      law_state_backup_.resize(backed_up + len);
+      std::copy(from, from + len, law_state_backup_.begin() + backed_up);
+      backed_up += len;
+    }
   Rates r = evaluate(store, false, 0);
 
   // Time step (SPEC §1, 5-17/5-18) and, with explicit viscosity, Morris's viscous limit.
@@ -734,7 +968,7 @@ StepStats Sph<D>::advance(ParticleStore& store) {
   const double dt_cv = h_ / (c0_ + r.max_vterm);
   st.dt = scene_.sph.cfl * dt_cv, st.limiter = "acoustic";
   if (scene_.sph.cfl * dt_f < st.dt) st.dt = scene_.sph.cfl * dt_f, st.limiter = "force";
-  if (viscous_ && r.max_mu > 0) {
+  if (viscous_ && !implicit_ && r.max_mu > 0) {
     const double dt_nu = 0.125 * h_ * h_ * rho0_min_ / r.max_mu;
     if (dt_nu < st.dt) st.dt = dt_nu, st.limiter = "viscous";
   }
@@ -755,14 +989,25 @@ StepStats Sph<D>::advance(ParticleStore& store) {
 
   // Corrector: rates at the half step (the laws commit their state here, once per step).
   evaluate(store, true, dt);
+  if (implicit_) {
+    vstar_.resize(n_fluid_ * D);
+    // v* from the other forces, then backward Euler for the viscous part at the half-step
+    // geometry and μ; positions by the trapezoid rule, as the explicit corrector does.
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n_fluid_; ++i)
-    for (int a = 0; a < D; ++a) {
-      const double vh = vn_[i * D + a] + half * acc_[i * D + a];
-      const double xh = xn_[i * D + a] + half * vh;
-      v_[i * D + a] = 2 * vh - vn_[i * D + a];
-      x_[i * D + a] = 2 * xh - xn_[i * D + a];
-    }
+    for (std::size_t i = 0; i < n_fluid_ * D; ++i) vstar_[i] = vn_[i] + dt * acc_[i];
+    viscous_solve(dt, st);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n_fluid_ * D; ++i) x_[i] = xn_[i] + half * (vn_[i] + v_[i]);
+  } else {
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n_fluid_; ++i)
+      for (int a = 0; a < D; ++a) {
+        const double vh = vn_[i * D + a] + half * acc_[i * D + a];
+        const double xh = xn_[i * D + a] + half * vh;
+        v_[i * D + a] = 2 * vh - vn_[i * D + a];
+        x_[i * D + a] = 2 * xh - xn_[i * D + a];
+      }
+  }
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n_; ++i) rho_[i] = 2 * (rhon_[i] + half * drho_[i]) - rhon_[i];
   move_boundaries(t, t + dt, x_, xn_);
@@ -782,6 +1027,14 @@ void Sph<D>::restore_last_good() {
   std::copy(xn_, xn_ + n_ * D, x_);
   std::copy(vn_, vn_ + n_ * D, v_);
   std::copy(rhon_, rhon_ + n_, rho_);
+  std::size_t restored = 0;
+  for (size_t m = 0; m < spans_.size(); ++m)
+    for (size_t k = 0; k < state_ptr_[m].size(); ++k) {
+      const int comps = scene_.materials[m].law.plugin->info.fields[k].components;
+      const std::size_t len = (spans_[m].end - spans_[m].begin) * comps;
+      std::copy_n(law_state_backup_.begin() + restored, len, state_ptr_[m][k] + spans_[m].begin * comps);
+      restored += len;
+    }
   pressures();
 }
 
