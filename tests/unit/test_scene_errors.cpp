@@ -91,7 +91,7 @@ const std::vector<BadScene>& bad_scenes() {
        "{file}:14:43: regions.0.box.mn: unknown key 'mn' (did you mean 'min'?); valid keys: min, max"},
       {"unknown_sph_key", "  sound_speed: 20\n", "  sound_speed: 20\n  cfll: 0.3\n", {},
        "{file}:9:3: sph.cfll: unknown key 'cfll' (did you mean 'cfl'?); valid keys: spacing, smoothing_ratio, "
-       "sound_speed, artificial_viscosity, cfl, max_density_error, skin, viscosity"},
+       "sound_speed, artificial_viscosity, cfl, max_density_error, skin, viscosity, implicit"},
       {"duplicate_key", "  sound_speed: 20\n", "  sound_speed: 20\n  spacing: 0.01\n", {},
        "{file}:9:3: sph.spacing: key 'spacing' given twice (first at line 7)"},
       {"missing_required_key", "  sound_speed: 20\n", "", {},
@@ -134,7 +134,7 @@ const std::vector<BadScene>& bad_scenes() {
       // A probe's own keys (make_probes) are reported where the key is, not where the probe starts.
       {"unknown_probe_key", "time:", "probes:\n  - {type: front, name: f, axiss: x}\ntime:", {},
        "{file}:17:28: probes.0.axiss: unknown key 'axiss' of a front probe (did you mean 'axis'?); valid keys: type, name, "
-       "origin, column_width, axis, reference"},
+       "origin, column_width, viscosity, density, fit_after, axis, reference"},
       {"bad_probe_axis", "time:", "probes:\n  - {type: front, axis: w}\ntime:", {},
        "{file}:17:19: probes.0.axis: 'w' is not one of x, y"},
       {"missing_law", "law: newtonian, ", "", {},
@@ -175,7 +175,12 @@ const std::vector<BadScene>& bad_scenes() {
       {"set_bad_value", "", "", {"sph.spacing=-1"}, "--set: sph.spacing: expected a value > 0 (m), got -1"},
       {"set_unknown_key", "", "", {"sph.spacingg=0.01"},
        "--set: sph.spacingg: unknown key 'spacingg' (did you mean 'spacing'?); valid keys: spacing, smoothing_ratio, "
-       "sound_speed, artificial_viscosity, cfl, max_density_error, skin, viscosity"},
+       "sound_speed, artificial_viscosity, cfl, max_density_error, skin, viscosity, implicit"},
+      {"implicit_settings_with_explicit_viscosity", "  sound_speed: 20\n", "  sound_speed: 20\n  implicit: {tolerance: 1e-8}\n", {},
+       "{file}:9:13: sph.implicit: the implicit solver's settings need 'viscosity: implicit'"},
+      {"implicit_tolerance_out_of_range", "  sound_speed: 20\n",
+       "  sound_speed: 20\n  viscosity: implicit\n  implicit: {tolerance: 2}\n", {},
+       "{file}:10:25: sph.implicit.tolerance: expected a value in (0, 1), got 2"},
       {"set_plugin_parameter", "", "", {"material.water.viscosity=-3"},
        "--set: materials.water.viscosity: viscosity must be >= 0 Pa.s, got -3 (dynamic viscosity mu)"},
       {"set_below_a_value", "", "", {"sph.spacing.x=1"}, "--set: sph.spacing.x: 'sph.spacing' is a single value, it has no key 'x'"},
