@@ -24,7 +24,7 @@ regions:
   - {name: block, material: fluid, box: {min: [0, 0], max: [0.2, 0.1]}, offset: [0.5, 0.5], pressure: hydrostatic}
   - {name: floor, boundary: floor, walls: {min: [-0.05, 0], max: [0.8, 0.3], sides: [y-]}, offset: [0.5, 0.5]}
   - {name: symmetry, boundary: symmetry, walls: {min: [0, 0], max: [0.8, 0.3], sides: [x-]}, offset: [0.5, 0.5]}
-time: {end: 20}
+time: {end: 10}
 output: {vtk_interval: 1, probe_interval: 0.05}
 probes:
   - {type: front, name: front, axis: x, reference: huppert, viscosity: 1000, density: 1000, fit_after: 5}

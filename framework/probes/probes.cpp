@@ -150,30 +150,37 @@ class FrontProbe final : public Probe {
   }
 
   // Huppert (1982), planar current of area q on a rigid floor: x_N = η_N (ρ g q³ t / 3μ)^{1/5}
-  // once the release has been forgotten, i.e. x_N⁵ grows linearly in time from a virtual origin.
-  // The least-squares slope of x_N⁵ over t ≥ fit_after gives the measured η_N.
+  // once the release has been forgotten. Over t ≥ fit_after: the exponent is the least-squares
+  // slope of ln x_N against ln t, and η_N follows from the slope of x_N⁵ against t (which a
+  // virtual time origin, the memory of the release, does not change).
   void finish_huppert(nlohmann::json& metrics, nlohmann::json& errors) const {
-    double n = 0, st = 0, sy = 0, stt = 0, sty = 0, syy = 0;
-    for (const auto& r : rows_) {
-      if (r[0] < fit_after_) continue;
-      const double y = std::pow(r[1], 5);
-      n += 1, st += r[0], sy += y, stt += r[0] * r[0], sty += r[0] * y, syy += y * y;
-    }
-    if (n < 3) {
-      errors.push_back({{"name", name_ + "_vs_huppert"}, {"value", std::nan("")}, {"reference", "fewer than 3 samples after fit_after"}});
+    struct Fit {
+      double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+      void add(double x, double y) { n += 1, sx += x, sy += y, sxx += x * x, sxy += x * y; }
+      double slope() const { return (n * sxy - sx * sy) / (n * sxx - sx * sx); }
+      double intercept() const { return (sy - slope() * sx) / n; }
+    } power5, loglog;
+    for (const auto& r : rows_)
+      if (r[0] >= fit_after_ && r[0] > 0) power5.add(r[0], std::pow(r[1], 5)), loglog.add(std::log(r[0]), std::log(r[1]));
+    const std::string ref = "Huppert (1982) planar viscous gravity current, x_N = 1.411 (rho g q^3 t / 3 mu)^(1/5)";
+    if (power5.n < 3) {
+      errors.push_back({{"name", name_ + "_vs_huppert"}, {"norm", "fewer than 3 samples after fit_after"}, {"value", nullptr}, {"reference", ref}});
       return;
     }
-    const double slope = (n * sty - st * sy) / (n * stt - st * st);
-    const double r2 = (n * sty - st * sy) * (n * sty - st * sy) / ((n * stt - st * st) * (n * syy - sy * sy));
     const double q = rows_.back()[2];
-    const double eta = std::pow(slope * 3 * viscosity_ / (density_ * g_ * q * q * q), 0.2);
+    const double eta = std::pow(power5.slope() * 3 * viscosity_ / (density_ * g_ * q * q * q), 0.2);
+    const double exponent = loglog.slope();
     metrics[name_ + "_eta_N"] = eta;
-    metrics[name_ + "_fit_r2"] = r2;
-    metrics[name_ + "_virtual_origin_s"] = (st * slope - sy) / (n * slope);
+    metrics[name_ + "_exponent"] = exponent;
+    metrics[name_ + "_virtual_origin_s"] = -power5.intercept() / power5.slope();
     errors.push_back({{"name", name_ + "_vs_huppert"},
                       {"norm", "|eta_N / 1.411 - 1|, eta_N from the slope of x_N^5 over t >= fit_after"},
                       {"value", std::abs(eta / analytic::kHuppertEtaN - 1)},
-                      {"reference", "Huppert (1982) planar viscous gravity current, x_N = 1.411 (rho g q^3 t / 3 mu)^(1/5)"}});
+                      {"reference", ref}});
+    errors.push_back({{"name", name_ + "_exponent_vs_huppert"},
+                      {"norm", "|n / 0.2 - 1|, n the slope of ln x_N against ln t over t >= fit_after"},
+                      {"value", std::abs(exponent / 0.2 - 1)},
+                      {"reference", ref}});
   }
 
   enum class Reference { none, martin_moyce, huppert };

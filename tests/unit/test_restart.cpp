@@ -74,6 +74,12 @@ TEST(Restart, KilledAndResumedAtRestEndsBitIdentical) {
                   "hydrostatic.csv");
 }
 
+// The implicit viscous solve starts from the last step's viscous acceleration, a restart field.
+TEST(Restart, KilledAndResumedImplicitViscosityEndsBitIdentical) {
+  kill_and_resume("implicit", source_path("configs/verification/gravity_current.yaml"),
+                  " --set time.end=2 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q", "front.csv");
+}
+
 TEST(Restart, ResumeWithoutCheckpointIsAnInputError) {
   const std::string empty = scratch_dir("restart_empty");
   Result r = run_cfsim("run --resume " + empty);

@@ -78,5 +78,19 @@ TEST(ImplicitViscosity, PicardIterationsRunAndAgreeWithLaggedViscosity) {
   EXPECT_NEAR(error_named(picard, "profile_vs_law_steady_flow"), error_named(lagged, "profile_vs_law_steady_flow"), 0.005);
 }
 
+// A 0.2 m x 0.1 m block of mu = 1000 Pa.s fluid spreading on a no-slip floor (configs/verification/
+// gravity_current.yaml, 10 mm spacing), to 10 s: the explicit step would be 18 times the implicit
+// one. Over 5-10 s the front grows as t^0.205 (Huppert: 1/5; 0.198 at 5 mm spacing) and the slope
+// of x_N^5 gives eta_N = 1.60 against 1.411 (1.58 at 5 mm): the current starts 0.2 m long and has
+// not forgotten its release by 10 s (x_N/L0 = 1.5), which the resolution does not change. The
+// exponent depends on the window at this spacing (0.22 over 4-8 s; 0.25 over 10-20 s, when the
+// layer is 5 particles thick), so the window is fixed here.
+TEST(ImplicitViscosity, GravityCurrentSpreadsAsHuppert) {
+  auto s = run_scene("gravity_current.yaml", "gravity_current", "");
+  EXPECT_LT(error_named(s, "front_exponent_vs_huppert"), 0.08);
+  EXPECT_LT(error_named(s, "front_vs_huppert"), 0.16);
+  expect_acoustic_steps(s);
+}
+
 }  // namespace
 }  // namespace cf::test
