@@ -110,6 +110,7 @@ def main():
     lines += ["", "The implicit step is the acoustic one (`dt_limiter_steps` has no `viscous` entry); the explicit one "
               "is 0.125 H^2 rho / mu_max. CG: Jacobi-preconditioned conjugate gradients, tolerance 1e-6 relative "
               "to the right-hand side, one Picard iteration (mu lagged from the corrector).", ""]
+    os.makedirs(args.docs, exist_ok=True)
     md = os.path.join(args.docs, "implicit_viscosity.md")
     with open(md, "w") as f:
         f.write("\n".join(lines))
