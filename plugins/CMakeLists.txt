@@ -2,6 +2,7 @@ cfsim_add_plugin(newtonian KIND constitutive SOURCES constitutive/newtonian/newt
 cfsim_add_plugin(bingham KIND constitutive SOURCES constitutive/bingham/bingham.cpp)
 cfsim_add_plugin(regularized_bingham KIND constitutive SOURCES constitutive/regularized_bingham/regularized_bingham.cpp)
 cfsim_add_plugin(bi_viscosity KIND constitutive SOURCES constitutive/bi_viscosity/bi_viscosity.cpp)
+cfsim_add_plugin(vgm KIND constitutive SOURCES constitutive/vgm/vgm.cpp)
 cfsim_add_plugin(repulsive KIND boundary SOURCES boundary/repulsive/repulsive.cpp)
 
 # Each plugin's tests (plugins/<kind>/<name>/test_*.cpp) build into `plugin_tests`, defined in

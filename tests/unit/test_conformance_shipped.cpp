@@ -174,7 +174,7 @@ INSTANTIATE_TEST_SUITE_P(DISABLED_KitNegative, ConstitutiveLawConformance,
 TEST(ConformanceKit, CoversEveryShippedConstitutivePlugin) {
   std::set<std::string> covered;
   for (const auto& c : shipped_cases()) covered.insert(c.plugin);
-  for (const char* name : {"newtonian", "bingham", "regularized_bingham", "bi_viscosity"})
+  for (const char* name : {"newtonian", "bingham", "regularized_bingham", "bi_viscosity", "vgm"})
     EXPECT_TRUE(covered.count(name)) << name;
   cf::PluginLoader loader({CFSIM_PLUGIN_DIR});
   for (const auto& name : loader.available(cf::PluginKind::constitutive)) EXPECT_TRUE(covered.count(name)) << name;
