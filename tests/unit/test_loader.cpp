@@ -139,6 +139,21 @@ TEST(Loader, TwoLibrariesRegisteringOneNameNameBothLibraries) {
   EXPECT_EQ(loader.loaded()[0].info.version, "1.0");
 }
 
+TEST(Loader, RegistrationsStayPutWhenFurtherLibrariesLoad) {
+  // A scene keeps a pointer to each plugin's registration: loading the next library must not move
+  // the earlier ones (with a vector they moved, and the first law's fields read as none).
+  PluginLoader loader({kPlugins});
+  const cf::RegisteredPlugin& vgm = loader.require(PluginKind::constitutive, "vgm", {});
+  const std::size_t fields = vgm.info.fields.size();
+  ASSERT_GT(fields, 0u);
+  for (const char* other : {"newtonian", "bingham", "regularized_bingham", "bi_viscosity"})
+    loader.require(PluginKind::constitutive, other, {});
+  loader.require(PluginKind::boundary, "repulsive", {});
+  EXPECT_EQ(&loader.loaded().front(), &vgm);
+  EXPECT_EQ(vgm.info.name, "vgm");
+  EXPECT_EQ(vgm.info.fields.size(), fields);
+}
+
 TEST(Loader, LibraryThatRegistersAnotherNameIsNotTakenForTheOneAsked) {
   // On its own the dupe library loads, but it does not provide the plugin its file name promises.
   PluginLoader loader({kFixtures});
