@@ -46,6 +46,7 @@ std::unique_ptr<Prepared> prepare(const std::string& file, const std::string& te
   p->probes = make_probes(p->scene);
   p->method = make_sph(p->scene);
   p->method->setup(p->store);
+  for (const auto& pr : p->probes) pr->check_fields(p->store);
   return p;
 }
 

@@ -20,11 +20,12 @@ double gravity_magnitude(const Scene& s) {
 class ProbeArgs {
  public:
   ProbeArgs(const ProbeSpec& spec, std::vector<std::string> numbers, std::vector<std::string> words,
-            std::vector<std::string> lists)
+            std::vector<std::string> lists, std::vector<std::string> word_lists = {})
       : spec_(spec) {
     std::vector<std::string> all = numbers;
     all.insert(all.end(), words.begin(), words.end());
     all.insert(all.end(), lists.begin(), lists.end());
+    all.insert(all.end(), word_lists.begin(), word_lists.end());
     auto check = [&](const auto& given, const std::vector<std::string>& allowed, const char* what) {
       for (const auto& [k, v] : given) {
         if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
@@ -39,6 +40,7 @@ class ProbeArgs {
     check(spec.numbers, numbers, "a number");
     check(spec.words, words, "a word");
     check(spec.lists, lists, "a list of numbers");
+    check(spec.word_lists, word_lists, "a list of words");
   }
   double number(const std::string& k, std::optional<double> fallback = std::nullopt) const {
     auto it = spec_.numbers.find(k);
@@ -57,13 +59,17 @@ class ProbeArgs {
     auto it = spec_.lists.find(k);
     return it == spec_.lists.end() ? std::vector<double>{} : it->second;
   }
+  const std::vector<std::string>& words(const std::string& k) const {
+    auto it = spec_.word_lists.find(k);
+    if (it == spec_.word_lists.end()) throw InputError(where(k), fmt::format("a {} probe needs '{}' (a list of names)", spec_.type, k));
+    return it->second;
+  }
   int axis(const std::string& k, int fallback, int dim) const {
     std::string w = word(k, dim == 3 ? std::vector<std::string>{"x", "y", "z"} : std::vector<std::string>{"x", "y"},
                          std::string(1, static_cast<char>('x' + fallback)));
     return w[0] - 'x';
   }
 
- private:
   // Where key `k` is written; for a key the probe lacks, the probe itself.
   SourceLocation where(const std::string& k) const {
     if (auto it = spec_.key_where.find(k); it != spec_.key_where.end()) return it->second;
@@ -71,6 +77,8 @@ class ProbeArgs {
     l.key_path += "." + k;
     return l;
   }
+
+ private:
   const ProbeSpec& spec_;
 };
 
@@ -332,6 +340,101 @@ class ProfileProbe final : public Probe {
   std::vector<double> law_u_;  // steady u of the material's law, from the centre line (0) to the wall
 };
 
+// Means of per-particle fields over the moving fluid particles (speed >= min_speed) against time:
+// the dissertation's Figs. 5.6-5.8 plot the mean tau_f* and eta_t of VGM against flow time. A law's
+// field averages over the particles of the materials that use that law; an engine field over all.
+class FieldMeansProbe final : public Probe {
+ public:
+  FieldMeansProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim) {
+    ProbeArgs a(spec, {"min_speed"}, {}, {}, {"fields"});
+    name_ = spec.name;
+    // The speed below which the source calls a flow stopped (SPEC §5.5).
+    min_speed_ = a.number("min_speed", 0.015);
+    if (!(min_speed_ >= 0)) throw InputError(a.where("min_speed"), fmt::format("min_speed must be >= 0 m/s, got {:g}", min_speed_));
+    const auto& asked = a.words("fields");
+    if (asked.empty()) throw InputError(a.where("fields"), "name at least one field to average");
+    // What may be named: each law's one-component fields (bare or as <law>.<field>), and the engine's.
+    std::vector<std::string> valid = kEngineFields;
+    for (const auto& m : s.materials)
+      for (const auto& f : m.law.plugin->info.fields)
+        if (f.components == 1) valid.push_back(f.name), valid.push_back(m.law.plugin->info.name + "." + f.name);
+    for (const auto& w : asked) {
+      Column col;
+      col.label = w;
+      col.materials.assign(s.materials.size(), false);
+      for (std::size_t m = 0; m < s.materials.size(); ++m) {
+        const auto& info = s.materials[m].law.plugin->info;
+        for (const auto& f : info.fields)
+          if (f.components == 1 && (w == f.name || w == info.name + "." + f.name)) col.field = info.name + "." + f.name, col.materials[m] = true;
+      }
+      if (col.field.empty() && std::find(kEngineFields.begin(), kEngineFields.end(), w) != kEngineFields.end())
+        col.field = w, col.materials.assign(s.materials.size(), true);
+      if (col.field.empty()) {
+        std::string near = nearest(w, valid);
+        throw InputError(a.where("fields"), fmt::format("no per-particle field '{}' to average{}; this scene has: {}", w,
+                                                        near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near),
+                                                        fmt::join(valid, ", ")));
+      }
+      columns_.push_back(std::move(col));
+    }
+    where_ = a.where("fields");
+  }
+  void check_fields(const ParticleStore& store) const override {
+    for (const auto& c : columns_)
+      if (!store.has(c.field))
+        throw InputError(where_, fmt::format("this scene has no '{}' field to average ({} exists with a viscous law, "
+                                             "normal_stress with a law that needs it)",
+                                             c.field, c.field == "normal_stress" ? "normal_stress" : "shear_rate/mu_app"));
+  }
+  std::vector<std::string> columns() const override {
+    std::vector<std::string> c{"t", "moving"};
+    for (const auto& col : columns_) c.push_back(col.label);
+    return c;
+  }
+  void sample(const ParticleStore& store, std::size_t n_fluid, double t) override {
+    const double* v = store.f64("velocity");
+    const std::int32_t* group = store.i32("group");
+    std::vector<const double*> f;
+    for (const auto& c : columns_) f.push_back(store.f64(c.field));
+    std::vector<double> sum(columns_.size(), 0.0), count(columns_.size(), 0.0);
+    double moving = 0;
+    const double min2 = min_speed_ * min_speed_;
+    for (std::size_t i = 0; i < n_fluid; ++i) {
+      double v2 = 0;
+      for (int a = 0; a < dim_; ++a) v2 += v[i * dim_ + a] * v[i * dim_ + a];
+      if (v2 < min2) continue;
+      ++moving;
+      for (std::size_t k = 0; k < columns_.size(); ++k)
+        if (columns_[k].materials[group[i]]) sum[k] += f[k][i], ++count[k];
+    }
+    std::vector<double> row{t, moving};
+    for (std::size_t k = 0; k < columns_.size(); ++k) row.push_back(count[k] > 0 ? sum[k] / count[k] : std::nan(""));
+    rows_.push_back(std::move(row));
+  }
+  // The mean of each field at the first and the last sample with moving particles.
+  void finish(nlohmann::json& metrics, nlohmann::json&) const override {
+    for (std::size_t k = 0; k < columns_.size(); ++k) {
+      const std::vector<double>*first = nullptr, *last = nullptr;
+      for (const auto& r : rows_)
+        if (!std::isnan(r[2 + k])) last = &r, first = first ? first : &r;
+      if (!first) continue;
+      metrics[fmt::format("{}_{}_first", name_, columns_[k].label)] = (*first)[2 + k];
+      metrics[fmt::format("{}_{}_last", name_, columns_[k].label)] = (*last)[2 + k];
+    }
+  }
+
+ private:
+  inline static const std::vector<std::string> kEngineFields = {"density", "pressure", "shear_rate", "mu_app", "normal_stress"};
+  struct Column {
+    std::string label, field;     // as the scene names it; the store's name
+    std::vector<bool> materials;  // which materials' particles it averages over
+  };
+  int dim_;
+  double min_speed_ = 0.015;
+  std::vector<Column> columns_;
+  SourceLocation where_;
+};
+
 }  // namespace
 
 std::string Probe::csv() const {
@@ -347,6 +450,7 @@ std::vector<std::unique_ptr<Probe>> make_probes(const Scene& scene) {
     if (!names.insert(spec.name).second) throw InputError(spec.where, fmt::format("two probes are named '{}'", spec.name));
     if (spec.type == "front") probes.push_back(std::make_unique<FrontProbe>(scene, spec));
     else if (spec.type == "hydrostatic") probes.push_back(std::make_unique<HydrostaticProbe>(scene, spec));
+    else if (spec.type == "field_means") probes.push_back(std::make_unique<FieldMeansProbe>(scene, spec));
     else probes.push_back(std::make_unique<ProfileProbe>(scene, spec));
   }
   return probes;

@@ -22,6 +22,9 @@ class Probe {
   virtual void sample(const ParticleStore& store, std::size_t n_fluid, double t) = 0;
   // Adds metrics (name → number) and errors ({name, norm, value, reference}) to the summary.
   virtual void finish(nlohmann::json& metrics, nlohmann::json& errors) const = 0;
+  // Called once the method has declared the particle fields: a probe that reads a field the scene
+  // does not have says so here, before the run (an input error).
+  virtual void check_fields(const ParticleStore& /*store*/) const {}
   // A line for the progress display, empty if the probe has nothing to say.
   virtual std::string status() const { return {}; }
 

@@ -151,16 +151,31 @@ PluginUse plugin_use(const YamlCursor& c, PluginKind kind, const std::vector<std
 ProbeSpec parse_probe(const YamlCursor& c) {
   ProbeSpec p;
   p.where = c.loc();
-  p.type = c.word("type", {"front", "hydrostatic", "velocity_profile"});
+  p.type = c.word("type", {"front", "hydrostatic", "velocity_profile", "field_means"});
   p.name = c.text("name", p.type);
   for (const auto& k : c.keys()) {
     if (k == "type" || k == "name") continue;
     p.key_where[k] = c.key_loc(k);
     YamlCursor v = c.child(k);
     if (v.is_sequence()) {
-      p.lists[k] = v.list("", Range{});
+      // A list of words where any element is not a number (field names); numbers otherwise.
+      bool words = false;
+      for (const auto& e : v.node()) {
+        char* end = nullptr;
+        const std::string s = e.IsScalar() ? e.Scalar() : std::string();
+        std::strtod(s.c_str(), &end);
+        words |= e.IsScalar() && (end == s.c_str() || *end != '\0');
+      }
+      if (words) {
+        for (const auto& e : v.node()) {
+          if (!e.IsScalar()) v.fail("expected a list of words or a list of numbers");
+          p.word_lists[k].push_back(e.Scalar());
+        }
+      } else {
+        p.lists[k] = v.list("", Range{});
+      }
     } else if (!v.node().IsScalar()) {
-      v.fail("expected a number, a word or a list of numbers");
+      v.fail("expected a number, a word or a list");
     } else {
       char* end = nullptr;
       const std::string s = v.node().Scalar();

@@ -84,6 +84,7 @@ struct ProbeSpec {
   std::map<std::string, double> numbers;
   std::map<std::string, std::string> words;
   std::map<std::string, std::vector<double>> lists;
+  std::map<std::string, std::vector<std::string>> word_lists;  // e.g. fields: [tau_f_star, eta_t]
 };
 
 struct SphSpec {
