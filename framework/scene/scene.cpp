@@ -263,7 +263,9 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
     MaterialSpec spec;
     spec.name = name;
     spec.density = m.quantity("density", "kg/m^3", Range::positive());
-    spec.law = plugin_use(m, PluginKind::constitutive, {"law", "density", "preset"});
+    spec.law = plugin_use(m, PluginKind::constitutive, {"law", "density", "preset", "normal_stress"});
+    spec.hydrostatic_normal_stress = m.word("normal_stress", {"pressure", "hydrostatic"}, "pressure") == "hydrostatic";
+    spec.normal_stress_where = m.key_loc("normal_stress");
     s.materials.push_back(std::move(spec));
   }
 

@@ -51,6 +51,10 @@ struct MaterialSpec {
   std::string name;
   double density = 0;
   PluginUse law;
+  // sigma_n handed to a law that asks for it: max(p, 0), or rho0 |g| times the depth below the free
+  // surface above the particle (SPEC §2, the hydrostatic alternative).
+  bool hydrostatic_normal_stress = false;
+  SourceLocation normal_stress_where;
 };
 
 struct BoundarySpec {

@@ -1,6 +1,6 @@
 // The field_means probe: means of per-particle fields over the moving fluid particles against time
 // (the dissertation's Figs. 5.6-5.8: mean tau_f* and eta_t of VGM against flow time), through the
-// cfsim program.
+// cfsim program; and with it the hydrostatic normal stress of a material (SPEC §2).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -70,7 +70,59 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   return text.replace(at, from.size(), to);
 }
 
+// Two columns of VGM mortar at rest, 5 x 20 and 5 x 5 particles on the lattice (k + 1/2) dx, far
+// enough apart to lie in different columns of width 2H. One step from rest: the laws see the initial
+// positions (the predictor moves nothing), rho = rho0 and p = 0 exactly.
+const char* kTwoColumns = R"(name: hydrostatic_sigma_n
+method: sph
+dimension: 2
+domain: {min: [-0.05, -0.05], max: [0.5, 0.3]}
+gravity: [0, -9.81]
+sph: {spacing: 0.01, sound_speed: 20}
+materials:
+  mortar: {law: vgm, density: 2000, preset: mortar_no7, normal_stress: hydrostatic}
+regions:
+  - {name: tall, material: mortar, box: {min: [0, 0], max: [0.05, 0.2]}, offset: [0.5, 0.5]}
+  - {name: low, material: mortar, box: {min: [0.2, 0], max: [0.25, 0.05]}, offset: [0.5, 0.5]}
+time: {end: 1, max_steps: 1}
+output: {vtk: false, probe_interval: 0}
+probes:
+  - {type: field_means, name: sn, fields: [normal_stress], min_speed: 0}
+)";
+
 }  // namespace
+
+TEST(HydrostaticNormalStress, IsRhoGTimesTheDepthBelowTheSurfaceOfTheParticlesColumn) {
+  const std::string dir = scratch_dir("hydrostatic_sigma_n");
+  for (const char* option : {"hydrostatic", "pressure"}) {
+    write_text(dir + "/scene.yaml", replaced(kTwoColumns, "normal_stress: hydrostatic", std::string("normal_stress: ") + option));
+    Result r = run_cfsim("run " + dir + "/scene.yaml -o " + dir + "/" + option + " -q --threads 1");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const Csv c = read_csv(dir + "/" + option + "/sn.csv");
+    ASSERT_EQ(c.rows.size(), 2u);
+    ASSERT_EQ(c.rows[1][1], 125) << "5 x 20 + 5 x 5 particles";
+    const double mean = c.rows[1][2];
+    if (std::string(option) == "pressure") {
+      EXPECT_EQ(mean, 0) << "max(p, 0) with p = 0 at rest";
+      continue;
+    }
+    // Surface half a spacing above each column's top row: mean depths 0.1 m (tall) and 0.025 m (low).
+    // (One surface for the whole scene would put the low column 0.175 m deep.)
+    const double rho_g = 2000 * 9.81, expected = rho_g * (100 * 0.1 + 25 * 0.025) / 125;
+    EXPECT_NEAR(mean, expected, kCsv * expected + 1e-9);
+  }
+  // A law that takes no normal stress, or gravity off the axes: refused, located.
+  write_text(dir + "/newtonian.yaml",
+             replaced(kTwoColumns, "law: vgm, density: 2000, preset: mortar_no7", "law: newtonian, density: 2000, viscosity: 1"));
+  Result r = run_cfsim("validate " + dir + "/newtonian.yaml");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(":8:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("law 'newtonian' of material 'mortar' uses no normal stress"), std::string::npos) << r.output;
+  write_text(dir + "/tilted.yaml", replaced(kTwoColumns, "gravity: [0, -9.81]", "gravity: [1, -9.81]"));
+  r = run_cfsim("validate " + dir + "/tilted.yaml");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("needs gravity along one coordinate axis"), std::string::npos) << r.output;
+}
 
 TEST(FieldMeansProbe, AveragesOverTheMovingParticlesOfTheMaterialsThatHaveTheField) {
   const std::string dir = scratch_dir("field_means_two_blocks");

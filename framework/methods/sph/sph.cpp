@@ -107,6 +107,8 @@ class Sph final : public Method {
   void shear_rates();
   double no_slip_factor(std::size_t j, const double* d) const;
   void laws(bool commit, double dt);
+  void normal_stresses();
+  std::size_t column_of(const double* x) const;
   void boundary_forces();
   void pressures();
   void check(ParticleStore& store, double dt);
@@ -128,6 +130,13 @@ class Sph final : public Method {
   bool viscous_ = false, needs_normal_stress_ = false, any_boundary_law_ = false;
   bool wall_geometry_ = false;  // boundary particles know their wall's normal and distance
   std::vector<std::vector<std::string>> law_fields_;  // per material: store names of its state
+  // Hydrostatic sigma_n (materials that ask for it): the up axis, columns of width 2H across it.
+  std::vector<char> hydrostatic_;  // per material
+  bool any_hydrostatic_ = false;
+  int up_ = D - 1;
+  double up_sign_ = 1, g_ = 0;
+  int columns_[2] = {1, 1};
+  std::vector<double> column_top_;
 
   // Field pointers, rebound after every reorder.
   double *x_, *v_, *rho_, *p_, *m_, *xn_, *vn_, *rhon_, *acc_, *drho_;
@@ -163,6 +172,26 @@ Sph<D>::Sph(Scene& scene)
     groups_.push_back(g);
   }
   for (double r0 : rho0_) tait_b_.push_back(c0_ * c0_ * r0 / kTaitGamma);
+  g_ = std::sqrt(scene.gravity[0] * scene.gravity[0] + scene.gravity[1] * scene.gravity[1] + scene.gravity[2] * scene.gravity[2]);
+  for (const auto& m : scene.materials) {
+    hydrostatic_.push_back(m.hydrostatic_normal_stress);
+    if (!m.hydrostatic_normal_stress) continue;
+    any_hydrostatic_ = true;
+    if (!m.law.plugin->info.needs_normal_stress)
+      throw InputError(m.normal_stress_where, fmt::format("law '{}' of material '{}' uses no normal stress", m.law.name, m.name));
+    int axis = -1, nonzero = 0;
+    for (int a = 0; a < D; ++a)
+      if (scene.gravity[a] != 0) axis = a, ++nonzero;
+    if (nonzero != 1)
+      throw InputError(m.normal_stress_where, "a hydrostatic normal stress needs gravity along one coordinate axis (it "
+                                              "measures depth along it)");
+    up_ = axis, up_sign_ = scene.gravity[axis] < 0 ? 1 : -1;
+  }
+  if (any_hydrostatic_) {
+    for (int a = 0, k = 0; a < D; ++a)
+      if (a != up_) columns_[k++] = std::max(1, static_cast<int>(std::ceil(scene.domain.length(a) / (2 * h_))));
+    column_top_.resize(static_cast<std::size_t>(columns_[0]) * columns_[1]);
+  }
   wall_geometry_ = !scene.boundaries.empty() && (viscous_ || any_boundary_law_);
   rho0_min_ = *std::min_element(rho0_.begin(), rho0_.end());
 }
@@ -533,15 +562,49 @@ void Sph<D>::laws(bool commit, double dt) {
   }
 }
 
+// The vertical column of width 2H (across the up axis) that holds position x.
+template <int D>
+std::size_t Sph<D>::column_of(const double* x) const {
+  std::size_t index = 0;
+  for (int a = 0, k = 0; a < D; ++a) {
+    if (a == up_) continue;
+    const int c = static_cast<int>(std::floor((x[a] - scene_.domain.lo[a]) / (2 * h_)));
+    index = index * columns_[k] + std::clamp(c, 0, columns_[k] - 1);
+    ++k;
+  }
+  return index;
+}
+
+// sigma_n = max(p, 0) (SPEC §2 default), or, for a material with `normal_stress: hydrostatic`,
+// rho0 |g| (z_free - z): z_free is the free surface above the particle, the highest fluid particle
+// of its column plus half a spacing (as for the hydrostatic start).
+template <int D>
+void Sph<D>::normal_stresses() {
+  if (any_hydrostatic_) {
+    std::fill(column_top_.begin(), column_top_.end(), -std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < n_fluid_; ++i) {
+      double& top = column_top_[column_of(x_ + i * D)];
+      top = std::max(top, up_sign_ * x_[i * D + up_]);
+    }
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n_fluid_; ++i) {
+    if (hydrostatic_[group_[i]]) {
+      const double depth = column_top_[column_of(x_ + i * D)] + 0.5 * dx_ - up_sign_ * x_[i * D + up_];
+      sigma_n_[i] = rho0_[group_[i]] * g_ * std::max(depth, 0.0);
+    } else {
+      sigma_n_[i] = std::max(p_[i], 0.0);
+    }
+  }
+}
+
 template <int D>
 typename Sph<D>::Rates Sph<D>::evaluate(ParticleStore&, bool commit, double dt) {
   // The predictor's state is the step's start, whose pressures the previous step left current.
   if (commit) pressures();
   if (viscous_) {
     shear_rates();
-    if (sigma_n_)
-#pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n_fluid_; ++i) sigma_n_[i] = std::max(p_[i], 0.0);
+    if (sigma_n_) normal_stresses();
     laws(commit, dt);
   }
   Rates rates;
@@ -833,7 +896,8 @@ void Sph<D>::explain(std::ostream& out) const {
   out << fmt::format("  sound speed c0 = {:g} m/s; expected density variation g L / c0^2 = {:.3g} (L = {:g} m)\n", c0_,
                      g * height / (c0_ * c0_), height);
   out << fmt::format("  viscous pass: {}; normal stress: {}; wall laws: {}\n", viscous_ ? "yes" : "no (inviscid)",
-                     needs_normal_stress_ ? "yes" : "no", any_boundary_law_ ? "yes" : "no");
+                     needs_normal_stress_ ? (any_hydrostatic_ ? "yes (hydrostatic where asked)" : "yes, max(p, 0)") : "no",
+                     any_boundary_law_ ? "yes" : "no");
 }
 
 }  // namespace

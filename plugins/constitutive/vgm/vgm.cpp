@@ -14,6 +14,7 @@
 //
 // YAML:   mortar: {law: vgm, density: 2100, preset: mortar_no6}
 //         mortar: {law: vgm, density: 2100, preset: mortar_no5, kappa: 1.8, branch_rule: rate}
+//         mortar: {law: vgm, density: 2100, preset: mortar_no7, normal_stress: hydrostatic}
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -143,7 +144,8 @@ CF_PLUGIN_ENTRY(registrar) {
   info.formula =
       "tau_f = sigma_n tan(theta_f + phi) + C_w1; before failure mu_app = tau_f / gamma_dot_f; failed: tau = tau_f* + "
       "eta_t gamma_dot, tau_f* = sigma_n tan(theta + phi) + C_w1, eta_t = eta / cos(theta), theta = theta_f exp(-kappa "
-      "Gamma), Gamma = shear strain since failure (tau_f*/gamma_dot taken at gamma_dot_f below it); sigma_n = max(p, 0)";
+      "Gamma), Gamma = shear strain since failure (tau_f*/gamma_dot taken at gamma_dot_f below it); sigma_n = max(p, 0) or, "
+      "with the material's normal_stress: hydrostatic, rho0 g (z_free - z)";
   const double half_pi = 0.5 * std::numbers::pi;
   info.params = {
       param("c_w1", "Pa", "shear resistance of surface tension and suction C_w1", 0, false),
