@@ -357,15 +357,21 @@ class FieldMeansProbe final : public Probe {
     std::vector<std::string> valid = kEngineFields;
     for (const auto& m : s.materials)
       for (const auto& f : m.law.plugin->info.fields)
-        if (f.components == 1) valid.push_back(f.name), valid.push_back(m.law.plugin->info.name + "." + f.name);
+        for (const std::string& n : {f.name, m.law.plugin->info.name + "." + f.name})
+          if (f.components == 1 && std::find(valid.begin(), valid.end(), n) == valid.end()) valid.push_back(n);
     for (const auto& w : asked) {
       Column col;
       col.label = w;
       col.materials.assign(s.materials.size(), false);
       for (std::size_t m = 0; m < s.materials.size(); ++m) {
         const auto& info = s.materials[m].law.plugin->info;
-        for (const auto& f : info.fields)
-          if (f.components == 1 && (w == f.name || w == info.name + "." + f.name)) col.field = info.name + "." + f.name, col.materials[m] = true;
+        for (const auto& f : info.fields) {
+          if (f.components != 1 || (w != f.name && w != info.name + "." + f.name)) continue;
+          const std::string field = info.name + "." + f.name;
+          if (!col.field.empty() && col.field != field)
+            throw InputError(a.where("fields"), fmt::format("'{}' is a field of two laws: name {} or {}", w, col.field, field));
+          col.field = field, col.materials[m] = true;
+        }
       }
       if (col.field.empty() && std::find(kEngineFields.begin(), kEngineFields.end(), w) != kEngineFields.end())
         col.field = w, col.materials.assign(s.materials.size(), true);
@@ -382,9 +388,9 @@ class FieldMeansProbe final : public Probe {
   void check_fields(const ParticleStore& store) const override {
     for (const auto& c : columns_)
       if (!store.has(c.field))
-        throw InputError(where_, fmt::format("this scene has no '{}' field to average ({} exists with a viscous law, "
-                                             "normal_stress with a law that needs it)",
-                                             c.field, c.field == "normal_stress" ? "normal_stress" : "shear_rate/mu_app"));
+        throw InputError(where_, fmt::format("this scene has no '{}' field to average (shear_rate and mu_app exist with a "
+                                             "viscous law, normal_stress with a law that takes a normal stress)",
+                                             c.field));
   }
   std::vector<std::string> columns() const override {
     std::vector<std::string> c{"t", "moving"};
