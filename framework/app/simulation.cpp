@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -36,7 +38,44 @@ struct Prepared {
   std::unique_ptr<Method> method;
   ParticleStore store;
   std::vector<std::unique_ptr<Probe>> probes;
+  std::vector<std::string> warnings;  // printed at the start, recorded in summary.json
 };
+
+// SPEC §1 (Morris et al. 1997): the density of a weakly compressible fluid stays within delta of
+// rho0 if c0^2 >= max(g L, V^2) / delta; delta = 1 %. L is the depth of the deepest fluid particle
+// below the top of the fluid, along gravity (its hydrostatic density error is g L / c0^2), V the
+// fastest speed the scene prescribes (initial velocities, wall motions). A softer c0 is warned
+// about, not refused: it is a legitimate trade of accuracy for a larger step in a quick run, and a
+// density error that actually grows too large still stops the run (sph.max_density_error).
+std::optional<std::string> compressibility_warning(const Scene& s, const ParticleStore& store, std::size_t n_fluid) {
+  constexpr double kDelta = 0.01;
+  const int dim = s.domain.dim;
+  double g = 0;
+  for (int a = 0; a < dim; ++a) g += s.gravity[a] * s.gravity[a];
+  g = std::sqrt(g);
+  const double* x = store.f64("position");
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < n_fluid && g > 0; ++i) {
+    double up = 0;
+    for (int a = 0; a < dim; ++a) up -= x[i * dim + a] * s.gravity[a] / g;
+    lo = std::min(lo, up), hi = std::max(hi, up);
+  }
+  const double depth = g > 0 && n_fluid > 0 ? hi - lo + 0.5 * s.sph.spacing : 0;
+  double v2 = 0;
+  auto speed2 = [&](const Vec3& v) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; };
+  for (const auto& r : s.regions) v2 = std::max(v2, speed2(r.velocity));
+  for (const auto& b : s.boundaries)
+    for (const auto& v : b.motion.velocity) v2 = std::max(v2, speed2(v));
+  const double c0 = s.sph.sound_speed, expected = std::max(g * depth, v2) / (c0 * c0);
+  if (expected <= kDelta) return std::nullopt;
+  std::string where = "sph.sound_speed";
+  for (const auto& v : s.values)
+    if (v.path == "sph.sound_speed") where = fmt::format("{} ({})", v.path, v.source);
+  return fmt::format("{}: c0 = {:g} m/s is below the Morris et al. criterion c0^2 >= max(g L, V^2) / delta for delta = 1 % "
+                     "(g L = {:.3g} m^2/s^2 with L = {:.3g} m, V = {:.3g} m/s: needs c0 >= {:.3g} m/s); expect a density "
+                     "error |rho/rho0 - 1| of about {:.2g} % (max(g L, V^2) / c0^2)",
+                     where, c0, g * depth, depth, std::sqrt(v2), std::sqrt(std::max(g * depth, v2) / kDelta), 100 * expected);
+}
 
 std::unique_ptr<Prepared> prepare(const std::string& file, const std::string& text, const Overrides& overrides) {
   auto p = std::make_unique<Prepared>();
@@ -46,6 +85,7 @@ std::unique_ptr<Prepared> prepare(const std::string& file, const std::string& te
   p->probes = make_probes(p->scene);
   p->method = make_sph(p->scene);
   p->method->setup(p->store);
+  if (auto w = compressibility_warning(p->scene, p->store, p->method->fluid_count())) p->warnings.push_back(*w);
   return p;
 }
 
@@ -62,6 +102,7 @@ void explain(const Prepared& p, std::ostream& out) {
   for (const auto& rp : p.loader->loaded())
     out << fmt::format("  {} {} {} from {}\n", to_string(rp.info.kind), rp.info.name, rp.info.version, rp.library);
   p.method->explain(out);
+  for (const auto& w : p.warnings) out << "warning: " << w << "\n";
   out << fmt::format("fields ({} particles):\n", p.store.size());
   for (const auto& d : p.store.fields())
     out << fmt::format("  {:<24} {:>3} x {:<3} {:>3} B  {}{}  [{}]\n", d.name, d.components, to_string(d.type),
@@ -87,6 +128,7 @@ class Runner {
       sample_probes();
       write_vtk();
     }
+    for (const auto& w : p_.warnings) std::cerr << "cfsim: warning: " << w << "\n";
     std::string status = "completed", diagnostic;
     int code = 0;
     try {
@@ -235,6 +277,7 @@ class Runner {
     for (const auto& pr : p_.probes) pr->finish(metrics, errors);
     j["metrics"] = metrics;
     j["errors"] = errors;
+    j["warnings"] = p_.warnings;
     write_file_atomic(opts_.out_dir + "/summary.json", j.dump(2) + "\n");
   }
 

@@ -383,6 +383,107 @@ class ProfileProbe final : public Probe {
   std::vector<double> law_u_;  // steady u of the material's law, from the centre line (0) to the wall
 };
 
+// Whole-flow motion and compressibility, for the stiff and extreme cases (docs/stability.md): per
+// sample the fastest fluid particle, the largest |rho/rho0 - 1| (rho0 of the particle's material),
+// the fluid's centroid, mean velocity and largest coordinate along each axis (front, top). From t =
+// `after` on, the integral of the largest speed bounds how far any particle moved without tracking
+// particles, so a resumed run (which has only the rows) reports the same. Reference free_fall: the
+// centroid against c0 + v0 t + g t^2 / 2, for fluid that nothing touches.
+class MotionProbe final : public Probe {
+ public:
+  MotionProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), dx_(s.sph.spacing), gravity_(s.gravity) {
+    ProbeArgs a(spec, {"after"}, {"reference"}, {});
+    name_ = spec.name;
+    after_ = a.number("after", 0.0);
+    free_fall_ = a.word("reference", {"none", "free_fall"}, "none") == "free_fall";
+    for (const auto& m : s.materials) rho0_.push_back(m.density);
+  }
+  std::vector<std::string> columns() const override {
+    std::vector<std::string> c = {"t", "max_speed", "density_deviation"};
+    for (const char* what : {"centroid_", "mean_v", "max_"})
+      for (int a = 0; a < dim_; ++a) c.push_back(what + std::string(1, static_cast<char>('x' + a)));
+    return c;
+  }
+  void sample(const ParticleStore& store, std::size_t n_fluid, double t) override {
+    const double* x = store.f64("position");
+    const double* v = store.f64("velocity");
+    const double* rho = store.f64("density");
+    const std::int32_t* group = store.i32("group");
+    double speed2 = 0, deviation = 0, c[3] = {0, 0, 0}, mv[3] = {0, 0, 0}, top[3] = {-1e300, -1e300, -1e300};
+    for (std::size_t i = 0; i < n_fluid; ++i) {
+      double s2 = 0;
+      for (int a = 0; a < dim_; ++a) {
+        s2 += v[i * dim_ + a] * v[i * dim_ + a];
+        c[a] += x[i * dim_ + a], mv[a] += v[i * dim_ + a];
+        top[a] = std::max(top[a], x[i * dim_ + a]);
+      }
+      speed2 = std::max(speed2, s2);
+      deviation = std::max(deviation, std::abs(rho[i] / rho0_[group[i]] - 1));
+    }
+    std::vector<double> row = {t, std::sqrt(speed2), deviation};
+    for (int a = 0; a < dim_; ++a) row.push_back(c[a] / n_fluid);
+    for (int a = 0; a < dim_; ++a) row.push_back(mv[a] / n_fluid);
+    for (int a = 0; a < dim_; ++a) row.push_back(top[a]);
+    rows_.push_back(row);
+  }
+  std::string status() const override {
+    return rows_.empty() ? std::string() : fmt::format("{}: |v| <= {:.3g} m/s, |rho/rho0 - 1| <= {:.3g}", name_, rows_.back()[1], rows_.back()[2]);
+  }
+  void finish(nlohmann::json& metrics, nlohmann::json& errors) const override {
+    if (rows_.empty()) return;
+    const std::size_t centroid = 3, mean_v = 3 + dim_, extent = 3 + 2 * dim_;
+    double deviation = 0, speed = 0, bound = 0;
+    const std::vector<double>* ref = nullptr;  // the first sample at or after `after`
+    std::vector<double> change(dim_, 0.0);
+    for (std::size_t k = 0; k < rows_.size(); ++k) {
+      const auto& r = rows_[k];
+      deviation = std::max(deviation, r[2]);
+      if (r[0] < after_ - 1e-12) continue;
+      if (!ref) ref = &r;
+      speed = std::max(speed, r[1]);
+      if (k > 0 && rows_[k - 1][0] >= after_ - 1e-12) bound += 0.5 * (r[1] + rows_[k - 1][1]) * (r[0] - rows_[k - 1][0]);
+      for (int a = 0; a < dim_; ++a) change[a] = std::max(change[a], std::abs(r[extent + a] - (*ref)[extent + a]) / dx_);
+    }
+    metrics[name_ + "_max_density_deviation"] = deviation;
+    if (!ref) return;
+    metrics[name_ + "_max_speed"] = speed;
+    metrics[name_ + "_displacement_bound_spacings"] = bound / dx_;
+    for (int a = 0; a < dim_; ++a) {
+      const std::string axis(1, static_cast<char>('x' + a));
+      metrics[name_ + "_max_" + axis + "_change_spacings"] = change[a];
+      metrics[name_ + "_centroid_" + axis] = rows_.back()[centroid + a];
+    }
+    if (!free_fall_) return;
+    const auto& r0 = rows_.front();
+    double worst = 0;
+    for (const auto& r : rows_) {
+      const double t = r[0] - r0[0];
+      double e2 = 0;
+      for (int a = 0; a < dim_; ++a) {
+        const double exact = r0[centroid + a] + r0[mean_v + a] * t + 0.5 * gravity_[a] * t * t;
+        e2 += (r[centroid + a] - exact) * (r[centroid + a] - exact);
+      }
+      worst = std::max(worst, std::sqrt(e2));
+    }
+    const double t_end = rows_.back()[0] - r0[0];
+    double g = 0;
+    for (int a = 0; a < dim_; ++a) g += gravity_[a] * gravity_[a];
+    const double fall = 0.5 * std::sqrt(g) * t_end * t_end;
+    metrics[name_ + "_free_fall_error"] = fall > 0 ? worst / fall : worst;
+    errors.push_back({{"name", name_ + "_vs_free_fall"},
+                      {"norm", "max over samples of |c(t) - c_exact(t)|, / (g t_end^2 / 2)"},
+                      {"value", fall > 0 ? worst / fall : worst},
+                      {"reference", "c_exact = c(0) + v(0) t + g t^2 / 2 (centroid of the fluid)"}});
+  }
+
+ private:
+  int dim_;
+  double dx_, after_ = 0;
+  Vec3 gravity_;
+  bool free_fall_ = false;
+  std::vector<double> rho0_;  // per material
+};
+
 }  // namespace
 
 std::string Probe::csv() const {
@@ -398,6 +499,7 @@ std::vector<std::unique_ptr<Probe>> make_probes(const Scene& scene) {
     if (!names.insert(spec.name).second) throw InputError(spec.where, fmt::format("two probes are named '{}'", spec.name));
     if (spec.type == "front") probes.push_back(std::make_unique<FrontProbe>(scene, spec));
     else if (spec.type == "hydrostatic") probes.push_back(std::make_unique<HydrostaticProbe>(scene, spec));
+    else if (spec.type == "motion") probes.push_back(std::make_unique<MotionProbe>(scene, spec));
     else probes.push_back(std::make_unique<ProfileProbe>(scene, spec));
   }
   return probes;
