@@ -1,6 +1,6 @@
 // The decades of the stiff-law sweeps of docs/stability.md that the suite leaves out
 // (tests/verification/test_stability.cpp runs beta = 1, 1e3, 1e5 s and mu_y / eta_b = 10, 1e3,
-// 1e6): the same checks at every other decade.
+// 1e6, and vgm's pre-failure viscosity at 1e3 and 1e6 Pa.s): the same checks at every other decade.
 #include <gtest/gtest.h>
 
 #include "verification/stability_cases.hpp"
@@ -23,6 +23,12 @@ TEST_P(BiViscositySweep, PlugFlowAtTheAcousticStep) {
                              "materials.paste.viscosity_ratio", ratio, ratio >= 100);
 }
 INSTANTIATE_TEST_SUITE_P(Ratio, BiViscositySweep, ::testing::Values(100.0, 1e4, 1e5));
+
+class VgmSweep : public ::testing::TestWithParam<double> {};
+TEST_P(VgmSweep, PlugFlowAtTheAcousticStep) {
+  stability::check_vgm_plug_flow(GetParam(), "sweep_vgm_" + std::to_string(static_cast<long>(GetParam())));
+}
+INSTANTIATE_TEST_SUITE_P(PreFailureViscosity, VgmSweep, ::testing::Values(1e4, 1e5));
 
 }  // namespace
 }  // namespace cf::test

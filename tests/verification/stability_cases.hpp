@@ -66,4 +66,20 @@ inline void check_plug_flow(const std::string& scene, const std::string& name, c
   }
 }
 
+// The same channel with vgm (plug_flow_vgm.yaml: phi = theta_f = 0, so tau_f = C_w1 = 40 Pa and the
+// failed branch is Bingham with eta_b = 10 Pa.s) at pre-failure viscosity tau_f / gamma_dot_f =
+// `mu_pre`: the same step and density bounds, and the plug, the fastest particle once steady
+// (t >= 0.6 s), within 5 % of the ideal u_plug = 0.05 m/s (0.0495 measured at 1e3 and 1e6 Pa.s).
+inline void check_vgm_plug_flow(double mu_pre, const std::string& name) {
+  Run r = run_case("configs/stability/plug_flow_vgm.yaml", name, "--set materials.paste.gamma_dot_f=" + std::to_string(40 / mu_pre));
+  const auto& s = r.summary;
+  const auto& m = s["metrics"];
+  const double dt_acoustic = acoustic_step(0.01, 5);
+  EXPECT_GE(s["dt_min_s"].get<double>(), 0.95 * dt_acoustic);
+  EXPECT_LE(s["steps"].get<double>(), 1.2 * 1.0 / dt_acoustic);
+  EXPECT_EQ(s["implicit_viscosity"]["unconverged_steps"], 0);
+  EXPECT_LT(m["motion_max_density_deviation"].get<double>(), 0.01);
+  EXPECT_NEAR(m["motion_max_speed"].get<double>(), 0.05, 0.05 * 0.05);
+}
+
 }  // namespace cf::test::stability

@@ -39,6 +39,13 @@ TEST_P(StiffBiViscosity, PlugFlowAtTheAcousticStep) {
 }
 INSTANTIATE_TEST_SUITE_P(Ratio, StiffBiViscosity, ::testing::Values(10.0, 1e3, 1e6));
 
+// VGM pre-failure viscosity tau_f / gamma_dot_f = 1e3 and 1e6 Pa.s (1e4, 1e5 in tests/slow).
+class StiffVgm : public ::testing::TestWithParam<double> {};
+TEST_P(StiffVgm, PlugFlowAtTheAcousticStep) {
+  stability::check_vgm_plug_flow(GetParam(), "vgm_" + std::to_string(static_cast<long>(GetParam())));
+}
+INSTANTIATE_TEST_SUITE_P(PreFailureViscosity, StiffVgm, ::testing::Values(1e3, 1e6));
+
 // tau0 = 0: Papanastasiou, bi-viscosity and Bercovier-Engelman give mu_app = eta_b exactly, so each
 // run ends bit for bit in the Newtonian run's state; that run is within 2 % of the parabola
 // u = G (h^2 - y^2) / (2 eta) (1.3 % measured, 10 particles across).
