@@ -47,7 +47,7 @@ inline Run run_case(const std::string& scene, const std::string& name, const std
 // CFL-limited step count), every linear solve converges, the density stays within 1 % (measured
 // 0.2-0.3 %), and the profile is within 11 % of the law's own steady flow (discretisation alone,
 // 4.5-8.6 % measured) and, once the plug is stiff (`stiff`: beta >= 10 s, mu_y / eta_b >= 100), within
-// 8.5 % of the ideal plug flow (7.6-7.9 % measured: the regularisation error is below the
+// 8.5 % of the ideal plug flow (7.7-8.0 % measured: the regularisation error is below the
 // discretisation error there).
 inline void check_plug_flow(const std::string& scene, const std::string& name, const std::string& key, double value,
                             bool stiff) {
