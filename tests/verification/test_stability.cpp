@@ -127,6 +127,8 @@ TEST(Stability, SoundSpeedBelowTheCriterionIsWarnedAboutWithItsDensityError) {
   EXPECT_NE(w.find("needs c0 >= 15.3 m/s"), std::string::npos) << w;
   EXPECT_NE(w.find("about 10 %"), std::string::npos) << w;
   EXPECT_NE(r.output.find("cfsim: warning: " + w), std::string::npos) << r.output;
+  Result explain = run_cfsim("run --explain " + source_path("configs/stability/still_column.yaml") + " --set sph.sound_speed=4.8");
+  EXPECT_NE(explain.output.find("\nwarning: " + w + "\n"), std::string::npos) << explain.output;
   // What the warning predicts is what the run shows.
   EXPECT_NEAR(s["metrics"]["max_density_deviation"].get<double>(), morris_estimate(4.8), 0.1 * morris_estimate(4.8));
   EXPECT_GE(s["dt_min_s"].get<double>(), 0.95 * acoustic_step(0.025, 4.8));
