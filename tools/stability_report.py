@@ -138,6 +138,8 @@ def main():
     if BEGIN not in doc or END not in doc:
         sys.exit(f"{args.doc} lacks the markers {BEGIN} and {END}")
 
+    # The binary records the revision it was built from; the scenes and this script are read from the tree.
+    tree = subprocess.run(["git", "describe", "--always", "--dirty", "--abbrev=12"], capture_output=True, text=True).stdout.strip()
     rows, newtonian_hash = [], None
     for k, case in enumerate(CASES):
         out = os.path.join(args.out, f"case{k:02d}")
@@ -161,7 +163,8 @@ def main():
                 f"`{message}` | — | refused | — |")
 
     table = [f"Made by `/usr/bin/python3 tools/stability_report.py --threads {args.threads}` on {time.strftime('%Y-%m-%d %H:%M')} "
-             f"UTC, git {s['git_revision']}, {os.cpu_count()} cores shared with other jobs: wall times are noisy "
+             f"UTC (cfsim built from git {s['git_revision']}, scenes from git {tree or 'unknown'}), {os.cpu_count()} cores "
+             "shared with other jobs: wall times are noisy "
              "(from each run's summary.json).", "",
              "| case | parameters | smallest step (s) | / acoustic step at rest | explicit viscous step would be (s) | steps | "
              "wall s | error | max abs(rho/rho0 - 1) | reached end time | warnings |",
