@@ -3,6 +3,7 @@ cfsim_add_plugin(bingham KIND constitutive SOURCES constitutive/bingham/bingham.
 cfsim_add_plugin(regularized_bingham KIND constitutive SOURCES constitutive/regularized_bingham/regularized_bingham.cpp)
 cfsim_add_plugin(bi_viscosity KIND constitutive SOURCES constitutive/bi_viscosity/bi_viscosity.cpp)
 cfsim_add_plugin(repulsive KIND boundary SOURCES boundary/repulsive/repulsive.cpp)
+cfsim_add_plugin(murata_slip KIND boundary SOURCES boundary/murata_slip/murata_slip.cpp)
 
 # Each plugin's tests (plugins/<kind>/<name>/test_*.cpp) build into `plugin_tests`, defined in
 # plugins/tests.cmake, which tests/CMakeLists.txt includes once cfsim_test() exists.

@@ -21,7 +21,11 @@
 
 namespace cf {
 
-inline constexpr int kPluginAbiVersion = 2;  // 2: BoundaryLaw lost keeps_viscous_coupling()
+// 2: BoundaryLaw lost keeps_viscous_coupling().
+// 3: BoundaryLaw gained input() and evaluate_particles(BoundaryParticleBatch) (per-particle wall
+//    laws such as murata_slip); evaluate(BoundaryPairBatch) is no longer pure; BoundaryContext
+//    gained fluid_density and max_time_step; PluginInfo gained replaces_wall_viscosity.
+inline constexpr int kPluginAbiVersion = 3;
 
 enum class PluginKind { constitutive, contact, boundary };
 
@@ -113,8 +117,10 @@ class ConstitutiveLaw {
 };
 
 // ------------------------------------------------------------------------------------------------
-// Boundary laws (SPH): extra forces between fluid particles and the boundary particles of one wall
-// group. One call per batch of fluid–boundary pairs.
+// Boundary laws (SPH): extra forces on the fluid near the boundary particles of one wall group.
+// A law takes one of two inputs (input()): batches of fluid–boundary particle PAIRS (a force
+// between particles, e.g. Monaghan's repulsion), or batches of fluid PARTICLES near the wall
+// surface (a traction on the wall-adjacent fluid, e.g. a slip law). One call per batch.
 struct BoundaryPairBatch {
   int dim = 2;
   std::size_t n = 0;
@@ -126,6 +132,24 @@ struct BoundaryPairBatch {
   double* accel = nullptr;               // out: acceleration of the fluid particle, dim per pair
 };
 
+// One entry per fluid particle whose distance to the wall group's surface is below range(). The
+// wall is represented by the particle's nearest boundary particle of the group: its normal, its
+// velocity, and the distance estimate offset·n − (that particle's depth behind the surface).
+struct BoundaryParticleBatch {
+  int dim = 2;
+  std::size_t n = 0;
+  const double* wall_distance = nullptr;  // distance from the fluid particle to the wall surface, m
+                                          // (≤ 0: at or behind the surface)
+  const double* wall_normal = nullptr;    // unit normal of the wall into the fluid, dim per particle
+  const double* rel_velocity = nullptr;   // v_fluid − v_wall, dim per particle
+  const double* mass = nullptr;           // kg
+  const double* density = nullptr;        // kg/m³
+  const double* viscosity = nullptr;      // μ_app of the fluid particle, Pa·s; nullptr: inviscid fluid
+  double* accel = nullptr;                // out: acceleration of the fluid particle, dim per particle
+};
+
+enum class BoundaryInput { pairs, particles };
+
 // What the method tells a boundary law about the scene once, before the run.
 struct BoundaryContext {
   int dim = 2;
@@ -133,15 +157,20 @@ struct BoundaryContext {
   double smoothing_length = 0; // H, m
   double gravity = 0;          // |g|, m/s²
   double fluid_height = 0;     // tallest fluid region, m
+  double fluid_density = 0;    // smallest reference density of the scene's materials, kg/m³
+  double max_time_step = 0;    // no SPH step is longer (cfl·H/c0, or time.dt_max if smaller), s
 };
 
 class BoundaryLaw {
  public:
   virtual ~BoundaryLaw() = default;
   virtual void prepare(const BoundaryContext&) {}
-  // Largest distance at which the law acts; pairs beyond it are never passed.
+  virtual BoundaryInput input() const { return BoundaryInput::pairs; }
+  // Pairs: largest pair distance at which the law acts. Particles: largest distance from the wall
+  // surface. Entries beyond it are never passed.
   virtual double range() const = 0;
-  virtual void evaluate(const BoundaryPairBatch& batch) const = 0;
+  virtual void evaluate(const BoundaryPairBatch& /*batch*/) const {}
+  virtual void evaluate_particles(const BoundaryParticleBatch& /*batch*/) const {}
 };
 
 // ------------------------------------------------------------------------------------------------
@@ -182,6 +211,10 @@ struct PluginInfo {
   // constitutive: false when μ_app does not depend on γ̇ (Newtonian); with zero viscosity too, the
   // engine then skips the velocity-gradient pass and allocates no γ̇/μ_app fields.
   bool needs_shear_rate = true;
+  // boundary: the law is the wall's tangential traction and replaces its no-slip viscous coupling.
+  // Its walls are free slip in the viscous sums (the default for them); `viscous: no_slip` on such
+  // a wall is an input error, since the wall shear would be counted twice.
+  bool replaces_wall_viscosity = false;
   // Conformance-kit checks the law is exempt from, each with its reason: e.g.
   // {"monotone", "VGM drops its stress at failure by design"}.
   std::map<std::string, std::string> conformance_exemptions;

@@ -33,7 +33,7 @@ std::optional<std::pair<PluginKind, std::string>> plugin_of(const std::string& f
 
 class RecordingRegistrar final : public Registrar {
  public:
-  RecordingRegistrar(std::vector<RegisteredPlugin>& all, std::string library) : all_(all), library_(std::move(library)) {}
+  RecordingRegistrar(const std::deque<RegisteredPlugin>& all, std::string library) : all_(all), library_(std::move(library)) {}
   void add(PluginInfo info) override {
     for (const auto& p : all_)
       if (p.info.kind == info.kind && p.info.name == info.name)
@@ -51,7 +51,7 @@ class RecordingRegistrar final : public Registrar {
     if (error_.empty()) error_ = message;
     throw InputError(message);
   }
-  std::vector<RegisteredPlugin>& all_;
+  const std::deque<RegisteredPlugin>& all_;
   std::string library_;
 };
 

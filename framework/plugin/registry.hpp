@@ -6,6 +6,7 @@
 // plugin_paths, then the folders in $CFSIM_PLUGIN_PATH (':'-separated).
 #pragma once
 
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,7 @@ class PluginLoader {
   // Loads every plugin library found (for `cfsim plugins`); a failing library is reported in
   // `problems` and skipped.
   void load_all(std::vector<std::string>* problems);
-  const std::vector<RegisteredPlugin>& loaded() const { return plugins_; }
+  const std::deque<RegisteredPlugin>& loaded() const { return plugins_; }
   // Plugin names of a kind found on the search path (from file names; nothing is loaded).
   std::vector<std::string> available(PluginKind kind) const;
   const std::vector<std::string>& dirs() const { return dirs_; }
@@ -48,7 +49,9 @@ class PluginLoader {
 
   std::vector<std::string> dirs_;
   std::vector<std::string> opened_;  // library paths already loaded
-  std::vector<RegisteredPlugin> plugins_;
+  // A deque: loading a further library must not move the registrations that scenes already point
+  // to (PluginUse::plugin).
+  std::deque<RegisteredPlugin> plugins_;
 };
 
 }  // namespace cf

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include <fmt/format.h>
@@ -204,16 +205,19 @@ class HydrostaticProbe final : public Probe {
 };
 
 // Velocity across a channel against plane Poiseuille flow: Newtonian start-up (Morris et al.
-// 1997) or the steady Bingham plug flow.
+// 1997), the steady Bingham plug flow, or steady Newtonian flow over walls with Murata slip.
 class ProfileProbe final : public Probe {
  public:
   ProfileProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim) {
-    ProbeArgs a(spec, {"wall", "width", "force", "viscosity", "density", "yield_stress", "steady_after"},
+    ProbeArgs a(spec, {"wall", "width", "force", "viscosity", "density", "yield_stress", "steady_after", "slip_yield_stress",
+                       "slip_viscosity"},
                 {"component", "across", "reference"}, {"times"});
     name_ = spec.name;
     comp_ = a.axis("component", 0, dim_);
     across_ = a.axis("across", 1, dim_);
-    bingham_ = a.word("reference", {"poiseuille", "bingham_poiseuille"}, "poiseuille") == "bingham_poiseuille";
+    const std::string ref = a.word("reference", {"poiseuille", "bingham_poiseuille", "slip_poiseuille"}, "poiseuille");
+    bingham_ = ref == "bingham_poiseuille";
+    slip_ = ref == "slip_poiseuille";
     wall_ = a.number("wall");
     width_ = a.number("width");
     force_ = a.number("force");
@@ -227,16 +231,32 @@ class ProfileProbe final : public Probe {
         throw InputError(spec.where, fmt::format("the bingham_poiseuille reference needs a law without state or normal "
                                                  "stress; '{}' has them", info.name));
       tabulate_law_solution(*s.materials[0].law.constitutive);
+    } else if (slip_) {
+      // Both walls carry the body force: τ_w = ρ F L/2, and the wall slips where τ_w > τ_sy.
+      nu_ = a.number("viscosity");
+      density_ = a.number("density");
+      steady_after_ = a.number("steady_after", 0.0);
+      if (steady_after_ > s.time.end)
+        throw InputError(spec.key_where.count("steady_after") ? spec.key_where.at("steady_after") : spec.where,
+                         fmt::format("steady_after = {:g} s is after the end of the run (time.end = {:g} s)", steady_after_, s.time.end));
+      const double tau_sy = a.number("slip_yield_stress"), eta_s = a.number("slip_viscosity");
+      const double tau_w = density_ * force_ * 0.5 * width_;
+      slip_velocity_ = tau_w > tau_sy ? (tau_w - tau_sy) / eta_s : 0.0;
     } else {
       nu_ = a.number("viscosity");
       times_ = a.list("times");
     }
   }
+  double parabola(double y) const { return force_ / (2 * nu_) * (y - wall_) * (width_ - (y - wall_)); }
   double exact(double y, double t) const {
+    if (slip_) return slip_velocity_ + parabola(y);
     if (bingham_) return analytic::bingham_poiseuille(y - wall_ - 0.5 * width_, density_ * force_, tau0_, eta_, 0.5 * width_);
     return analytic::poiseuille_transient(y - wall_, t, force_, nu_, width_);
   }
-  double scale() const { return bingham_ ? exact(wall_ + 0.5 * width_, 0) : force_ * width_ * width_ / (8 * nu_); }
+  double scale() const {
+    if (slip_) return slip_velocity_ + force_ * width_ * width_ / (8 * nu_);
+    return bingham_ ? exact(wall_ + 0.5 * width_, 0) : force_ * width_ * width_ / (8 * nu_);
+  }
   // Steady solution for the material's own (regularised) law: the shear stress is G |y| from the
   // centre line whatever the law, so γ̇(y) follows by inverting τ(γ̇) = μ_app(γ̇) γ̇ and u by
   // integrating γ̇ from the wall. Against it the SPH error is discretisation error alone; against
@@ -271,25 +291,57 @@ class ProfileProbe final : public Probe {
   }
   std::vector<std::string> columns() const override {
     if (bingham_) return {"t", "rms_error", "max_velocity", "rms_error_vs_law"};
+    if (slip_) return {"t", "rms_error", "max_velocity", "mean_velocity", "slip_velocity"};
     return {"t", "rms_error", "max_velocity"};
   }
   void sample(const ParticleStore& store, std::size_t n_fluid, double t) override {
     const double* x = store.f64("position");
     const double* v = store.f64("velocity");
-    double sum = 0, sum_law = 0, vmax = 0;
+    double sum = 0, sum_law = 0, vmax = 0, mean = 0, offset = 0;
     for (std::size_t i = 0; i < n_fluid; ++i) {
       const double u = v[i * dim_ + comp_], y = x[i * dim_ + across_];
       sum += (u - exact(y, t)) * (u - exact(y, t));
       if (bingham_) sum_law += (u - law_exact(y)) * (u - law_exact(y));
+      if (slip_) mean += u, offset += u - parabola(y);
       vmax = std::max(vmax, u);
     }
     rows_.push_back({t, std::sqrt(sum / n_fluid) / scale(), vmax});
     if (bingham_) rows_.back().push_back(std::sqrt(sum_law / n_fluid) / scale());
+    // The slip velocity as the profile's offset from the no-slip parabola, averaged over the fluid.
+    if (slip_) rows_.back().push_back(mean / n_fluid), rows_.back().push_back(offset / n_fluid);
   }
   void finish(nlohmann::json& metrics, nlohmann::json& errors) const override {
     if (rows_.empty()) return;
     const std::string norm = bingham_ ? "RMS over fluid particles of u - u_exact, / u_plug"
                                       : "RMS over fluid particles of u - u_exact(t), / u_max(steady)";
+    if (slip_) {
+      // The first fluid layer slides over the wall particles' lattice, which modulates the wall
+      // force with the period Δx/u_slip: the slip velocity is averaged over the steady window.
+      double worst = 0, slip = 0, lo = INFINITY, hi = -INFINITY;
+      int count = 0;
+      for (const auto& r : rows_)
+        if (r[0] >= steady_after_) worst = std::max(worst, r[1]), slip += r[4], lo = std::min(lo, r[4]), hi = std::max(hi, r[4]), ++count;
+      // A run stopped before steady_after has no steady window: the slip is then not measured (null).
+      slip = count > 0 ? slip / count : std::numeric_limits<double>::quiet_NaN();
+      metrics[name_ + "_error"] = worst;
+      metrics[name_ + "_mean_velocity"] = rows_.back()[3];
+      metrics[name_ + "_slip_velocity"] = slip;
+      metrics[name_ + "_slip_velocity_spread"] = hi - lo;
+      metrics[name_ + "_slip_velocity_exact"] = slip_velocity_;
+      metrics[name_ + "_scale"] = scale();
+      errors.push_back({{"name", name_ + "_vs_slip_poiseuille"},
+                        {"norm", fmt::format("RMS over fluid particles of u - u_exact, / (u_slip + u_max parabola), max over t >= {:g} s",
+                                             steady_after_)},
+                        {"value", worst},
+                        {"reference", "steady plane Poiseuille flow on Murata slip walls: u_slip = (rho F L/2 - tau_sy)/eta_s, "
+                                      "or 0 below tau_sy, plus the no-slip parabola"}});
+      errors.push_back({{"name", name_ + "_slip_velocity_error"},
+                        {"norm", fmt::format("(mean of u - parabola over fluid particles, averaged over t >= {:g} s) - u_slip, / "
+                                             "(u_slip + u_max parabola)", steady_after_)},
+                        {"value", (slip - slip_velocity_) / scale()},
+                        {"reference", "u_slip = (rho F L/2 - tau_sy)/eta_s, or 0 below tau_sy"}});
+      return;
+    }
     if (bingham_) {
       double worst = 0, worst_law = 0;
       for (const auto& r : rows_)
@@ -326,7 +378,8 @@ class ProfileProbe final : public Probe {
 
  private:
   int dim_, comp_ = 0, across_ = 1;
-  bool bingham_ = false;
+  bool bingham_ = false, slip_ = false;
+  double slip_velocity_ = 0;
   double wall_ = 0, width_ = 1, force_ = 0, nu_ = 1, eta_ = 1, tau0_ = 0, density_ = 1, steady_after_ = 0;
   std::vector<double> times_;
   std::vector<double> law_u_;  // steady u of the material's law, from the centre line (0) to the wall

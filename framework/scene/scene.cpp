@@ -262,6 +262,7 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
       if (b.node().IsMap()) {
         if (!b.has("law")) b.allow_keys({"law", "viscous", "motion"});
         spec.no_slip = b.word("viscous", {"no_slip", "free_slip"}, "no_slip") == "no_slip";
+        if (b.has("viscous")) spec.viscous_where = b.child("viscous").loc();
         if (b.has("motion")) spec.motion = parse_motion(b.child("motion"), dim);
         if (b.has("law")) spec.law = plugin_use(b, PluginKind::boundary, {"law", "viscous", "motion", "preset"});
       } else if (!b.node().IsNull()) {
@@ -502,6 +503,16 @@ void resolve_plugins(Scene& scene, PluginLoader& loader) {
     } catch (const std::invalid_argument& e) {
       throw InputError(use->where, fmt::format("{} '{}': {}", to_string(use->kind), use->name, e.what()));
     }
+  }
+  // A wall whose law is its tangential traction (murata_slip) is free slip in the viscous sums.
+  for (auto& b : scene.boundaries) {
+    if (!b.law || !b.law->plugin->info.replaces_wall_viscosity) continue;
+    if (b.no_slip && b.viscous_where)
+      throw InputError(*b.viscous_where,
+                       fmt::format("boundary '{}': its law '{}' is the wall's tangential traction and replaces the no-slip viscous "
+                                   "coupling; write 'viscous: free_slip' or leave 'viscous' out",
+                                   b.name, b.law->name));
+    b.no_slip = false;
   }
 }
 

@@ -56,6 +56,7 @@ struct MaterialSpec {
 struct BoundarySpec {
   std::string name;
   bool no_slip = true;  // viscous coupling with the wall's velocity; false: free slip
+  std::optional<SourceLocation> viscous_where;  // where `viscous:` is written, if it is
   VelocityProgram motion;
   std::optional<PluginUse> law;  // extra wall force (repulsive, murata_slip)
 };

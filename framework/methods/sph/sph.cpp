@@ -50,6 +50,7 @@ struct MaterialSpan {
 struct BoundaryGroup {
   const BoundarySpec* spec = nullptr;
   BoundaryLaw* law = nullptr;
+  bool per_particle = false;  // the law takes BoundaryParticleBatch (wall-adjacent fluid particles)
   double range = 0;
 };
 
@@ -390,11 +391,28 @@ void Sph<D>::setup(ParticleStore& store) {
   for (std::size_t i = 0; i < n_fluid_; ++i) lo = std::min(lo, -along_g({x_[i * D], x_[i * D + 1], D == 3 ? x_[i * D + 2] : 0})),
                                          hi = std::max(hi, -along_g({x_[i * D], x_[i * D + 1], D == 3 ? x_[i * D + 2] : 0}));
   ctx.fluid_height = hi - lo + dx_;
+  ctx.fluid_density = *std::min_element(rho0_.begin(), rho0_.begin() + nm);
+  ctx.max_time_step = scene_.sph.cfl * h_ / c0_;
+  if (scene_.time.dt_max > 0) ctx.max_time_step = std::min(ctx.max_time_step, scene_.time.dt_max);
   for (auto& grp : groups_)
     if (grp.law) {
       grp.law->prepare(ctx);
+      grp.per_particle = grp.law->input() == BoundaryInput::particles;
       grp.range = std::min(grp.law->range(), search_.radius());
     }
+  // A per-particle wall law measures the distance to the wall surface from the wall particles'
+  // normals, which only walls: regions provide.
+  for (std::size_t j = n_fluid_; j < n_; ++j) {
+    const BoundaryGroup& grp = groups_[group_[j] - nm];
+    if (!grp.per_particle) continue;
+    double n2 = 0;
+    for (int a = 0; a < D; ++a) n2 += normal_[j * D + a] * normal_[j * D + a];
+    if (n2 == 0)
+      throw InputError(grp.spec->law->where,
+                       fmt::format("boundary '{}': law '{}' needs the wall's surface, which a walls: region gives (min, max, "
+                                   "sides); its particle at [{:g}, {:g}] comes from a region without one",
+                                   grp.spec->name, grp.spec->law->name, x_[j * D], x_[j * D + 1]));
+  }
   pressures();
 }
 
@@ -649,8 +667,8 @@ double Sph<D>::pair_pass() {
   return h_ * max_vterm;
 }
 
-// Wall laws act on fluid–boundary pairs, gathered per block of fluid particles and per wall group
-// so that each plugin is called once per batch.
+// Wall laws act on fluid–boundary pairs or on wall-adjacent fluid particles, gathered per block of
+// fluid particles and per wall group so that each plugin is called once per batch.
 template <int D>
 void Sph<D>::boundary_forces() {
   const int nm = static_cast<int>(scene_.materials.size());
@@ -658,13 +676,19 @@ void Sph<D>::boundary_forces() {
 #pragma omp parallel
   {
     const std::size_t ng = groups_.size();
-    std::vector<std::vector<double>> off(ng), dist(ng), rv(ng), nrm(ng), rho(ng), out(ng);
+    std::vector<std::vector<double>> off(ng), dist(ng), rv(ng), nrm(ng), rho(ng), mass(ng), mu(ng), out(ng);
     std::vector<std::vector<std::uint32_t>> owner(ng);
+    // Per-particle laws: the nearest boundary particle of each group (and its squared distance).
+    std::vector<std::uint32_t> nearest(ng);
+    std::vector<double> nearest_r2(ng);
 #pragma omp for schedule(static)
     for (std::size_t b = 0; b < blocks; ++b) {
-      for (std::size_t g = 0; g < ng; ++g) off[g].clear(), dist[g].clear(), rv[g].clear(), nrm[g].clear(), rho[g].clear(), owner[g].clear();
+      for (std::size_t g = 0; g < ng; ++g)
+        off[g].clear(), dist[g].clear(), rv[g].clear(), nrm[g].clear(), rho[g].clear(), mass[g].clear(), mu[g].clear(),
+            owner[g].clear();
       const std::size_t s = b * kBlock, e = std::min(n_fluid_, s + kBlock);
-      for (std::size_t i = s; i < e; ++i)
+      for (std::size_t i = s; i < e; ++i) {
+        std::fill(nearest_r2.begin(), nearest_r2.end(), std::numeric_limits<double>::infinity());
         for (const std::uint32_t* it = search_.begin(i); it != search_.end(i); ++it) {
           const std::uint32_t j = *it;
           if (j < n_fluid_) continue;
@@ -673,7 +697,13 @@ void Sph<D>::boundary_forces() {
           double d[3] = {0, 0, 0};
           for (int a = 0; a < D; ++a) d[a] = x_[i * D + a] - x_[j * D + a];
           scene_.domain.min_image(d);
-          const double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+          const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+          if (groups_[g].per_particle) {
+            // Ties (equidistant wall particles of a flat wall) keep the first: a fixed order.
+            if (r2 < nearest_r2[g]) nearest_r2[g] = r2, nearest[g] = j;
+            continue;
+          }
+          const double r = std::sqrt(r2);
           if (r >= groups_[g].range || r == 0) continue;
           for (int a = 0; a < D; ++a) {
             off[g].push_back(d[a]);
@@ -684,20 +714,55 @@ void Sph<D>::boundary_forces() {
           rho[g].push_back(rho_[i]);
           owner[g].push_back(static_cast<std::uint32_t>(i));
         }
+        for (std::size_t g = 0; g < ng; ++g) {
+          if (!groups_[g].per_particle || !std::isfinite(nearest_r2[g])) continue;
+          const std::uint32_t j = nearest[g];
+          double d[3] = {0, 0, 0}, along = 0;
+          for (int a = 0; a < D; ++a) d[a] = x_[i * D + a] - x_[j * D + a];
+          scene_.domain.min_image(d);
+          for (int a = 0; a < D; ++a) along += d[a] * normal_[j * D + a];
+          // Distance to the wall surface, as the no-slip mirror measures it (no_slip_factor).
+          const double to_wall = along - wall_dist_[j];
+          if (to_wall >= groups_[g].range) continue;
+          for (int a = 0; a < D; ++a) {
+            rv[g].push_back(v_[i * D + a] - v_[j * D + a]);
+            nrm[g].push_back(normal_[j * D + a]);
+          }
+          dist[g].push_back(to_wall);
+          rho[g].push_back(rho_[i]);
+          mass[g].push_back(m_[i]);
+          if (mu_) mu[g].push_back(mu_[i]);
+          owner[g].push_back(static_cast<std::uint32_t>(i));
+        }
+      }
       for (std::size_t g = 0; g < ng; ++g) {
         if (owner[g].empty()) continue;
         out[g].assign(owner[g].size() * D, 0.0);
-        BoundaryPairBatch batch;
-        batch.dim = D;
-        batch.n = owner[g].size();
-        batch.offset = off[g].data();
-        batch.distance = dist[g].data();
-        batch.rel_velocity = rv[g].data();
-        batch.wall_normal = nrm[g].data();
-        batch.fluid_density = rho[g].data();
-        batch.accel = out[g].data();
-        groups_[g].law->evaluate(batch);
-        // Pairs are in ascending i order: the sum per particle is in a fixed order.
+        if (groups_[g].per_particle) {
+          BoundaryParticleBatch batch;
+          batch.dim = D;
+          batch.n = owner[g].size();
+          batch.wall_distance = dist[g].data();
+          batch.wall_normal = nrm[g].data();
+          batch.rel_velocity = rv[g].data();
+          batch.mass = mass[g].data();
+          batch.density = rho[g].data();
+          batch.viscosity = mu_ ? mu[g].data() : nullptr;
+          batch.accel = out[g].data();
+          groups_[g].law->evaluate_particles(batch);
+        } else {
+          BoundaryPairBatch batch;
+          batch.dim = D;
+          batch.n = owner[g].size();
+          batch.offset = off[g].data();
+          batch.distance = dist[g].data();
+          batch.rel_velocity = rv[g].data();
+          batch.wall_normal = nrm[g].data();
+          batch.fluid_density = rho[g].data();
+          batch.accel = out[g].data();
+          groups_[g].law->evaluate(batch);
+        }
+        // Entries are in ascending i order: the sum per particle is in a fixed order.
         for (std::size_t k = 0; k < owner[g].size(); ++k)
           for (int a = 0; a < D; ++a) acc_[owner[g][k] * D + a] += out[g][k * D + a];
       }
