@@ -30,6 +30,9 @@ CASES = {
                                                "RMS of u - u_law over u_plug, steady (t >= 1 s)", [0.01, 0.005, 0.0025]),
     "bingham_poiseuille_bi_viscosity": ("bingham_poiseuille_bi_viscosity.yaml", "profile_error_vs_law",
                                         "RMS of u - u_law over u_plug, steady (t >= 1 s)", [0.01, 0.005, 0.0025]),
+    "slip_channel": ("slip_channel.yaml", "profile_error",
+                     "RMS of u - (u_slip + parabola) over u_slip + u_max, Murata slip walls, max over t >= 2 s",
+                     [1e-4, 5e-5, 2.5e-5]),
     "dam_break": ("dam_break.yaml", "front_error_T2",
                   "(Z - Z_MartinMoyce) / Z_MartinMoyce at T = 2", [0.04, 0.02, 0.01]),
 }
@@ -130,6 +133,11 @@ def main():
              "* Newtonian Poiseuille, 10 across: < 2 % at every listed time (second-order scheme: 1.4 % measured).",
              "* Bingham plug flow, 10 across, mu_max = 11 eta_b: < 11 % against the law's own steady flow "
              "(discretisation alone, 8.5 % measured, order ~1.5) and < 12 % against the ideal plug flow.",
+             "* Murata slip channel, 10 across (tests/verification/test_murata_slip.cpp): slip velocity within 3 % of "
+             "u_slip + u_max of (tau_w - tau_sy)/eta_s (2.2 % measured), profile RMS < 3.3 % (2.5 %); below tau_sy the "
+             "residual slip < 6 % of u_max (4.5 %; the mirrored no-slip wall has 1.4 %); free slip: mean velocity F t "
+             "within 0.5 % (-0.03 %); no slip and Murata: mean within 3.5 % and 4 % of the analytic means (+2.4 %, "
+             "+2.9 %). First order: the first fluid layer's viscous coupling lacks the pairs across the free-slip wall.",
              "* Dam break, dx = 0.02: front within 20 % of Martin & Moyce at T = 1, 2, 3 (SPH runs ahead of the "
              "experiment by 5-15 % in every code; the experiment's gate opened in finite time).",
              "Each bound is about 1.3x the measured value: a regression or a loss of convergence fails.", "",
@@ -155,6 +163,12 @@ def main():
                 p = order(diffs[k - 1], diffs[k], rows[k - 1]["dx"], r["dx"]) if 0 < k < len(diffs) else None
                 lines.append(f"| {r['dx']:g} | {m['front_Z_T1']:.3f} | {m['front_Z_T2']:.3f} | {m['front_Z_T3']:.3f} | "
                              f"{fmt(d)} | {fmt(p, '.2f')} |")
+        if name == "slip_channel":
+            lines += ["", "Slip velocity (mean of u - parabola over the fluid, averaged over t >= 2 s; exact "
+                      f"{rows[0]['metrics']['profile_slip_velocity_exact']:.4g} m/s) and its modulation by the wall "
+                      "lattice (max - min over that window): " +
+                      ", ".join(f"{r['metrics']['profile_slip_velocity']:.5g} m/s ({r['metrics']['profile_slip_velocity_spread']:.2g}) "
+                                f"at {r['dx']:g} m" for r in rows) + "."]
         if name.startswith("bingham"):
             lines += ["", "Against the ideal plug flow (discretisation + regularisation): " +
                       ", ".join(f"{r['metrics']['profile_error']:.4f} at {r['dx']:g} m" for r in rows) + "."]

@@ -4,7 +4,7 @@
 # tau_sy = 2e-4 Pa the fluid slips at u_slip = (tau_w - tau_sy)/eta_s = 1.25e-4 m/s, and the profile
 # is u_slip plus the no-slip parabola F/(2 nu) y (L - y) (maximum 1.25e-4 m/s, Re = 0.25).
 # The slowest mode decays at about 3 1/s (Robin wall, Biot number eta_s L/(2 mu) = 1.2): steady by 2 s.
-# Variants (tests/verification/test_sph_verification.cpp, SlipChannel*):
+# Variants (tests/verification/test_murata_slip.cpp; tests/slow/test_murata_slip_convergence.cpp at 20 across):
 #   --set boundaries.plates.yield_stress=1e-3 --set probes.0.slip_yield_stress=1e-3
 #       tau_w < tau_sy: the wall sticks, the no-slip parabola
 #   --set 'boundaries.plates={viscous: no_slip}' / '{viscous: free_slip}'   the same channel without the law

@@ -101,7 +101,8 @@ CF_PLUGIN_ENTRY(registrar) {
   info.summary = "Murata's visco-plastic wall slip resistance (dissertation 5-13), per wall";
   info.formula =
       "tau_s = eta_s |u_s| + tau_sy on slip (stick below tau_sy), regularised tau_s = eta_s u + tau_sy u / sqrt(u^2 + eps^2); "
-      "traction times dx^(d-1) on fluid particles within dx of the wall, against their tangential velocity";
+      "traction times dx^(d-1) on the fluid particles within dx of the wall surface (weight 1 to 0.75 dx, 0 from 1.25 dx), "
+      "against their tangential velocity; u_s = v_t - max(s, dx/4) tau / mu_app, the velocity at the wall";
   auto param = [](const char* name, const char* unit, const char* what, double def, bool positive) {
     return cf::ParamSpec{.name = name, .unit = unit, .description = what, .default_value = def, .min = 0,
                          .min_inclusive = !positive, .choices = {}};
