@@ -34,5 +34,19 @@ TEST(SlowConvergence, MurataStickFirstOrder) {
   EXPECT_GT(std::log(e1 / e2) / std::log(2.0), 0.8);
 }
 
+// 3D, 10 across (area dx^2 per wall-adjacent particle): measured +2.2 % of the scale, as in 2D.
+TEST(SlowConvergence, MurataSlipChannel3D) {
+  const std::string out = scratch_dir("slow_slip_channel_3d");
+  Result r = run_cfsim("run " + source_path("configs/verification/slip_channel_3d.yaml") + " -o " + out +
+                       " -q --threads 2 --set output.vtk=false");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto s = read_json(out + "/summary.json");
+  EXPECT_EQ(s["dimension"], 3);
+  const auto& m = s["metrics"];
+  EXPECT_NEAR(m["profile_slip_velocity"].get<double>(), m["profile_slip_velocity_exact"].get<double>(),
+              0.03 * m["profile_scale"].get<double>());
+  EXPECT_LT(m["profile_error"].get<double>(), 0.033);
+}
+
 }  // namespace
 }  // namespace cf::test
