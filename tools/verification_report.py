@@ -134,7 +134,7 @@ def main():
              "* Bingham plug flow, 10 across, mu_max = 11 eta_b: < 11 % against the law's own steady flow "
              "(discretisation alone, 8.5 % measured, order ~1.5) and < 12 % against the ideal plug flow.",
              "* Murata slip channel, 10 across (tests/verification/test_murata_slip.cpp): slip velocity within 3 % of "
-             "u_slip + u_max of (tau_w - tau_sy)/eta_s (2.2 % measured), profile RMS < 3.3 % (2.5 %); below tau_sy the "
+             "the scale u_slip + u_max of u_slip = (tau_w - tau_sy)/eta_s (2.2 % measured), profile RMS < 3.3 % (2.5 %); below tau_sy the "
              "residual slip < 6 % of u_max (4.5 %; the mirrored no-slip wall has 1.4 %); free slip: mean velocity F t "
              "within 0.5 % (-0.03 %); no slip and Murata: mean within 3.5 % and 4 % of the analytic means (+2.4 %, "
              "+2.9 %). First order: the first fluid layer's viscous coupling lacks the pairs across the free-slip wall.",

@@ -24,7 +24,8 @@ namespace cf {
 // 2: BoundaryLaw lost keeps_viscous_coupling().
 // 3: BoundaryLaw gained input() and evaluate_particles(BoundaryParticleBatch) (per-particle wall
 //    laws such as murata_slip); evaluate(BoundaryPairBatch) is no longer pure; BoundaryContext
-//    gained fluid_density and max_time_step; PluginInfo gained replaces_wall_viscosity.
+//    gained fluid_density, max_time_step and explicit_viscosity; PluginInfo gained
+//    replaces_wall_viscosity.
 inline constexpr int kPluginAbiVersion = 3;
 
 enum class PluginKind { constitutive, contact, boundary };
@@ -159,6 +160,9 @@ struct BoundaryContext {
   double fluid_height = 0;     // tallest fluid region, m
   double fluid_density = 0;    // smallest reference density of the scene's materials, kg/m³
   double max_time_step = 0;    // no SPH step is longer (cfl·H/c0, or time.dt_max if smaller), s
+  // true: viscosity is explicit, so every step also obeys Morris's Δt ≤ 0.125 H² ρ0 / max μ_app,
+  // which bounds a wall stress ∝ μ; false (implicit viscosity, or none): only max_time_step holds.
+  bool explicit_viscosity = false;
 };
 
 class BoundaryLaw {

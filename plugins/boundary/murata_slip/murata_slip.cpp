@@ -17,9 +17,10 @@
 // shear across the fluid between the wall and the particle, u = v_t − s' τ/μ (s' = max(s, Δx/4),
 // the no-slip mirror's cap; μ the particle's μ_app), so τ solves τ = τ_s(v_t − s' τ/μ). Without it
 // the law would be applied Δx/2 inside the fluid, a first-order error in u_s. The same term keeps
-// the stick branch as stiff as a no-slip wall and no stiffer (slope ≤ μ/s'), which the viscous
-// time-step limit integrates. An inviscid fluid has no such term: there the slope is capped at
-// ρ Δx / (2 Δt_max), the stiffest the explicit step integrates.
+// the stick branch as stiff as a no-slip wall and no stiffer (slope ≤ μ/s'), which the explicit
+// viscous time-step limit integrates. Without that limit (implicit viscosity) or without viscosity
+// the slope is capped at k = ρ Δx / (2 Δt_max): τ ≤ k v_t, the stiffest the explicit
+// predictor–corrector integrates without overshoot (the traction is an explicit force).
 //
 // YAML:   boundaries: {channel: {law: murata_slip, preset: mortar_no6}}
 //         boundaries: {plates: {law: murata_slip, yield_stress: 1.5, slip_viscosity: 40}}
@@ -39,6 +40,7 @@ class MurataSlip final : public cf::BoundaryLaw {
     dx_ = ctx.spacing;
     area_ = ctx.dim == 2 ? dx_ : dx_ * dx_;
     k_max_ = ctx.fluid_density * dx_ / (2 * ctx.max_time_step);
+    viscous_limit_ = ctx.explicit_viscosity;
   }
   cf::BoundaryInput input() const override { return cf::BoundaryInput::particles; }
   double range() const override { return 1.25 * dx_; }
@@ -49,7 +51,11 @@ class MurataSlip final : public cf::BoundaryLaw {
   // Wall shear stress of a particle moving at v (≥ 0) tangentially, at s from the wall, viscosity mu.
   double wall_stress(double v, double s, double mu) const {
     if (v == 0) return 0;
-    if (!(mu > 0)) return std::min(traction(v), k_max_ * v);
+    const double tau = mu > 0 ? extrapolated_stress(v, s, mu) : traction(v);
+    return mu > 0 && viscous_limit_ ? tau : std::min(tau, k_max_ * v);
+  }
+  // τ = τ_s(v − r τ), r = max(s, Δx/4)/μ: the law at the wall, below a sheared fluid layer.
+  double extrapolated_stress(double v, double s, double mu) const {
     const double r = std::max(s, 0.25 * dx_) / mu;  // u = v − r τ
     // g(u) = u + r τ_s(u) − v rises from −v at u = 0 to r τ_s(v) ≥ 0 at u = v: safeguarded Newton.
     double lo = 0, hi = v, u = v / (1 + r * (eta_s_ + tau_sy_ / eps_));  // the root of the linearised law
@@ -89,6 +95,7 @@ class MurataSlip final : public cf::BoundaryLaw {
  private:
   double tau_sy_, eta_s_, eps_;
   double dx_ = 0, area_ = 0, k_max_ = 0;
+  bool viscous_limit_ = false;  // explicit viscosity: the step already bounds a stress ∝ μ
 };
 
 }  // namespace
