@@ -339,7 +339,7 @@ TEST(Loader, CfsimPluginsListsEveryShippedPluginWithItsParameters) {
   }
   for (const char* shipped : {"cfplugin_constitutive_newtonian.so", "cfplugin_constitutive_bingham.so",
                               "cfplugin_constitutive_regularized_bingham.so", "cfplugin_constitutive_bi_viscosity.so",
-                              "cfplugin_boundary_repulsive.so"})
+                              "cfplugin_boundary_repulsive.so", "cfplugin_boundary_murata_slip.so"})
     EXPECT_TRUE(expected.count(shipped)) << shipped;
   // The listing in blocks: a heading line per plugin, its details indented below it.
   std::vector<std::string> blocks;

@@ -27,7 +27,8 @@
 // A murata_slip wall is free slip in the viscous sums (PluginInfo::replaces_wall_viscosity).
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
+#include <limits>
+#include <memory>
 
 #include "plugin/plugin_api.hpp"
 
