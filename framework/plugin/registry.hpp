@@ -49,8 +49,8 @@ class PluginLoader {
 
   std::vector<std::string> dirs_;
   std::vector<std::string> opened_;  // library paths already loaded
-  // A deque: loading a further library must not move the registrations that scenes already point
-  // to (PluginUse::plugin).
+  // A deque: loading a further library must not move the registrations that require() handed out
+  // (a scene keeps a pointer to each of its plugins' registration).
   std::deque<RegisteredPlugin> plugins_;
 };
 
