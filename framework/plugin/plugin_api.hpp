@@ -21,7 +21,10 @@
 
 namespace cf {
 
-inline constexpr int kPluginAbiVersion = 2;  // 2: BoundaryLaw lost keeps_viscous_coupling()
+// 2: BoundaryLaw lost keeps_viscous_coupling(). 3: the contact part redesigned (ContactBatch with
+// arms, spin, bonds and accumulated outputs; ContactLaw::stiffness(); ParamSpec::combine;
+// PluginInfo::contact_role).
+inline constexpr int kPluginAbiVersion = 3;
 
 enum class PluginKind { constitutive, contact, boundary };
 
@@ -48,6 +51,10 @@ struct ParamSpec {
   bool min_inclusive = true;
   bool max_inclusive = true;
   std::vector<std::string> choices;
+  // Contact laws: how a DEM scene combines the values two entities (particle materials, walls)
+  // give into the value of their contact (scene key dem.combine: series_min). `equal`: both must
+  // give the same value, otherwise the scene has to give the pair's value under `contacts:`.
+  enum class Combine { equal, series, min, max, mean } combine = Combine::equal;
 
   bool required() const { return std::isnan(default_value); }
 };
@@ -55,6 +62,11 @@ struct ParamSpec {
 // A per-particle (or per-contact) array the plugin owns and the engine allocates, reorders,
 // writes to VTK (if `output`) and checkpoints (if `restart`).
 struct FieldSpec {
+  // A contact law's vector state (a tangential spring) has dim components, an angular one (a bond
+  // moment) 3 in 3D and 1 in 2D: declare those with components = kVector or kSpin. Such state is
+  // of i relative to j (a displacement of i, a force or moment on i); when the engine swaps which
+  // particle of a contact is i (after a reorder), it negates them. Other fields are kept as they are.
+  static constexpr int kVector = -1, kSpin = -2;
   std::string name;
   int components = 1;
   bool output = true;
@@ -145,27 +157,63 @@ class BoundaryLaw {
 };
 
 // ------------------------------------------------------------------------------------------------
-// Contact laws (DEM): forces for a batch of contacts.
+// Contact laws (DEM). One call per batch of contacts of one pair type (two particle materials, or a
+// material and a wall), never per contact. The engine finds the contacts, keeps their state, and
+// applies the outputs; a law is algebra on the batch. Called concurrently on different batches:
+// evaluate() must not throw and must write only its outputs, its state and `bonded`.
+//
+// Geometry: i is a particle, j a particle or a wall. In 3D vectors have 3 components and angular
+// quantities (`spin`) 3; in 2D (discs in the x–y plane) vectors have 2 and angular quantities 1
+// (about z). Arrays are interleaved per contact (x0 y0 z0 x1 ...).
+enum class ContactPair : std::uint8_t { particle_particle = 0, particle_wall = 1 };
+
 struct ContactBatch {
   int dim = 3;
+  int spin = 3;                         // components of angular quantities: 3 (3D) or 1 (2D)
   std::size_t n = 0;
-  const double* normal = nullptr;        // unit normal from i to j, dim per contact
-  const double* overlap = nullptr;       // > 0 when overlapping, m
-  const double* rel_velocity = nullptr;  // at the contact point, v_i − v_j, dim per contact
-  const double* eff_mass = nullptr;      // m_i m_j / (m_i + m_j), kg
-  const double* eff_radius = nullptr;    // r_i r_j / (r_i + r_j), m
-  double dt = 0;
-  double* force = nullptr;               // out: force on i, dim per contact
-  double* torque_arm_force = nullptr;    // out: tangential force on i at the contact, dim
-  double* const* state = nullptr;        // per-contact FieldSpec arrays, this batch's offset
+  ContactPair pair = ContactPair::particle_particle;
+  double dt = 0;                        // step the state advances by
+  const double* normal = nullptr;       // unit normal from the centre of i towards j (the wall), dim
+  const double* overlap = nullptr;      // δ = r_i + r_j − |x_j − x_i| (wall: r_i − distance), m;
+                                        // ≤ 0 (a gap) only for bonded contacts
+  const double* rel_velocity = nullptr; // at the contact point, (v_i + ω_i × a_i) − (v_j + ω_j × a_j), dim
+  const double* rel_omega = nullptr;    // ω_i − ω_j, spin (a wall does not rotate)
+  const double* arm_i = nullptr;        // a_i: contact point − centre of i, dim
+  const double* arm_j = nullptr;        // a_j: contact point − centre of j (0 for a wall), dim
+  const double* eff_mass = nullptr;     // m_i m_j / (m_i + m_j), wall: m_i; kg (a clump member: its clump's mass)
+  const double* eff_radius = nullptr;   // r_i r_j / (r_i + r_j), wall: r_i; m
+  const double* min_radius = nullptr;   // min(r_i, r_j), wall: r_i; m (a parallel bond's r̄ = λ min(r_i, r_j))
+  const std::uint8_t* fresh = nullptr;  // 1 on the first step of a contact (its state is all zero)
+  std::uint8_t* bonded = nullptr;       // in/out: 1 while the contact carries a bond; a law sets 0 to
+                                        // break it, irreversibly (the engine never bonds it again)
+  double* const* state = nullptr;       // the law's per-contact FieldSpec arrays, declaration order
+  // Outputs, accumulated (+=) over the laws of the pair type; the engine zeroes them first.
+  double* force = nullptr;              // on i, dim; j (a particle) receives −force at the contact point
+  double* torque_i = nullptr;           // on i about its centre, spin: a_i × force plus any couple
+  double* torque_j = nullptr;           // on j about its centre, spin: a_j × (−force) plus any couple
+};
+
+// Largest stiffnesses a contact of the law can have, N/m, for the critical time step.
+struct ContactStiffness {
+  double normal = 0;
+  double shear = 0;
 };
 
 class ContactLaw {
  public:
   virtual ~ContactLaw() = default;
   virtual void evaluate(const ContactBatch& batch) const = 0;
-  virtual double max_stiffness() const = 0;  // for the critical time step
+  virtual ContactStiffness stiffness() const = 0;
+  // A bonding law (a parallel bond) returns the largest gap, m, at which it bonds two particles at
+  // the start of the run (0: touching only); a law that makes no bonds returns a negative value.
+  // Bonded contacts are passed while bonded, gap or not.
+  virtual double bond_gap() const { return -1; }
 };
+
+// What a contact plugin is to the method. `force`: a law evaluated on batches. `rigid_link`: the
+// law of a rigid, unbreakable link (a clump): the method merges the linked particles into one rigid
+// body and never evaluates the law on their internal contacts.
+enum class ContactRole { force, rigid_link };
 
 // ------------------------------------------------------------------------------------------------
 // What a library registers: one description per plugin, with a factory.
@@ -176,12 +224,13 @@ struct PluginInfo {
   std::string summary;  // one line
   std::string formula;  // the law, in words and symbols, for `cfsim plugins NAME`
   std::vector<ParamSpec> params;
-  std::vector<FieldSpec> fields;
+  std::vector<FieldSpec> fields;  // per particle; for a contact plugin, per contact
   std::vector<Preset> presets;
   bool needs_normal_stress = false;  // constitutive: fill ConstitutiveBatch::normal_stress
   // constitutive: false when μ_app does not depend on γ̇ (Newtonian); with zero viscosity too, the
   // engine then skips the velocity-gradient pass and allocates no γ̇/μ_app fields.
   bool needs_shear_rate = true;
+  ContactRole contact_role = ContactRole::force;  // contact plugins only
   // Conformance-kit checks the law is exempt from, each with its reason: e.g.
   // {"monotone", "VGM drops its stress at failure by design"}.
   std::map<std::string, std::string> conformance_exemptions;
