@@ -4,7 +4,7 @@ add_library(cfcore STATIC
   geometry/shapes.cpp geometry/fill.cpp
   plugin/registry.cpp
   scene/yaml_cursor.cpp scene/scene.cpp
-  methods/sph/sph.cpp
+  methods/sph/sph.cpp methods/dem/dem.cpp
   probes/analytic.cpp probes/probes.cpp
   io/atomic_file.cpp io/vtk_writer.cpp io/checkpoint.cpp
   app/simulation.cpp)

@@ -19,6 +19,7 @@
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/vtk_writer.hpp"
+#include "methods/dem/dem.hpp"
 #include "methods/sph/sph.hpp"
 #include "plugin/registry.hpp"
 #include "probes/probes.hpp"
@@ -44,7 +45,7 @@ std::unique_ptr<Prepared> prepare(const std::string& file, const std::string& te
   p->loader = std::make_unique<PluginLoader>(PluginLoader::search_path(p->scene.plugin_paths));
   resolve_plugins(p->scene, *p->loader);
   p->probes = make_probes(p->scene);
-  p->method = make_sph(p->scene);
+  p->method = p->scene.method == "dem" ? make_dem(p->scene) : make_sph(p->scene);
   p->method->setup(p->store);
   return p;
 }
@@ -208,6 +209,7 @@ class Runner {
     j["parameters"] = params;
     nlohmann::json metrics = nlohmann::json::object(), errors = nlohmann::json::array();
     for (const auto& pr : p_.probes) pr->finish(metrics, errors);
+    for (const auto& [k, v] : p_.method->metrics()) metrics[k] = v;
     j["metrics"] = metrics;
     j["errors"] = errors;
     write_file_atomic(opts_.out_dir + "/summary.json", j.dump(2) + "\n");

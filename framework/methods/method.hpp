@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -40,6 +41,8 @@ class Method {
   virtual void explain(std::ostream& out) const = 0;
   virtual std::size_t auxiliary_bytes() const = 0;  // neighbour lists and other non-field memory
   virtual std::size_t fluid_count() const = 0;
+  // The method's own end-of-run figures for summary.json's metrics (DEM: energies, contacts).
+  virtual std::map<std::string, double> metrics() const { return {}; }
 };
 
 }  // namespace cf

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -14,7 +15,7 @@ namespace cf {
 namespace {
 
 const std::vector<std::string> kTopKeys = {"name",      "description", "method", "dimension", "domain", "gravity",
-                                           "plugin_paths", "sph",      "materials", "boundaries", "regions", "time",
+                                           "plugin_paths", "sph",      "dem",       "materials", "boundaries", "regions", "time",
                                            "output",    "probes",      "run"};
 const std::vector<std::string> kShapeKeys = {"box", "cylinder", "cone", "polygon", "plane", "walls"};
 
@@ -172,6 +173,131 @@ ProbeSpec parse_probe(const YamlCursor& c) {
   return p;
 }
 
+// The particles of a DEM region: radius, and a lattice or given centres.
+void parse_dem_region(const YamlCursor& r, RegionSpec& spec, int dim, const std::string& file) {
+  YamlCursor rad = r.child("radius");
+  if (rad.is_map()) {
+    rad.allow_keys({"min", "max"});
+    spec.radius_min = rad.quantity("min", "m", Range::positive());
+    spec.radius_max = rad.quantity("max", "m", Range::positive());
+    if (spec.radius_max < spec.radius_min) rad.child("max").fail("max must be at least min");
+  } else {
+    spec.radius_min = spec.radius_max = r.quantity("radius", "m", Range::positive());
+  }
+  spec.spacing = r.quantity("spacing", "m", Range::non_negative(), 0.0);
+  if (spec.spacing > 0 && spec.spacing < 2 * spec.radius_max)
+    r.child("spacing").fail(fmt::format("spacing must be at least the largest diameter, {:g} m, or the particles start overlapping",
+                                        2 * spec.radius_max));
+  spec.jitter = r.quantity("jitter", "m", Range::non_negative(), 0.0);
+  if (r.has("angular_velocity")) spec.angular_velocity = r.vector("angular_velocity", "1/s", dim == 3 ? 3 : 1);
+  if (!r.has("points")) return;
+  spec.has_points = true;
+  YamlCursor pts = r.child("points");
+  if (pts.is_sequence()) {
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      std::vector<double> v = pts.element(i).list("m", Range{});
+      if (static_cast<int>(v.size()) != dim) pts.element(i).fail(fmt::format("expected a list of {} coordinates", dim));
+      spec.points.push_back({v[0], v[1], dim == 3 ? v[2] : 0});
+    }
+  } else {
+    // A file of centres, one "x y [z]" per line, relative to the scene file.
+    std::string name = r.text("points");
+    const std::string base = file.find('/') == std::string::npos ? "." : file.substr(0, file.rfind('/'));
+    if (name.empty() || name[0] != '/') name = base + "/" + name;
+    std::ifstream in(name);
+    if (!in) pts.fail(fmt::format("cannot read the points file {}", name));
+    std::string line;
+    for (int ln = 1; std::getline(in, line); ++ln) {
+      std::istringstream ls(line);
+      Vec3 x{0, 0, 0};
+      int got = 0;
+      while (got < dim && ls >> x[got]) ++got;
+      if (got == 0 && line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      if (got != dim) throw InputError(SourceLocation{name, ln, 1, pts.path()}, fmt::format("expected {} coordinates (m)", dim));
+      spec.points.push_back(x);
+    }
+  }
+  if (spec.points.empty()) pts.fail("the region has no points");
+}
+
+void parse_dem(const YamlCursor& d, Scene& s, int dim) {
+  d.allow_keys({"safety_factor", "skin", "damping", "combine", "max_contacts", "walls", "contacts", "clumps"});
+  s.dem.safety_factor = d.quantity("safety_factor", "", {0, 1, false, true}, 0.2);
+  s.dem.skin = d.quantity("skin", "m", Range::non_negative(), 0.0);
+  s.dem.damping = d.quantity("damping", "", {0, 1, true, false}, 0.0);
+  s.dem.per_pair = d.word("combine", {"series_min", "per_pair"}, "series_min") == "per_pair";
+  s.dem.max_contacts = static_cast<int>(d.integer("max_contacts", Range::closed(1, 32), 0));
+  std::vector<std::string> names;
+  for (const auto& m : s.materials) names.push_back(m.name);
+  if (d.has("walls")) {
+    YamlCursor ws = d.child("walls");
+    ws.expect_map();
+    for (const auto& name : ws.keys()) {
+      YamlCursor w = ws.child(name);
+      w.expect_map();
+      if (std::find(names.begin(), names.end(), name) != names.end())
+        w.fail(fmt::format("'{}' names a material already; walls and materials need distinct names", name));
+      WallSpec spec;
+      spec.name = name;
+      spec.where = w.loc();
+      std::vector<std::string> shapes;
+      for (const auto& k : kShapeKeys)
+        if (k != "walls" && w.has(k)) shapes.push_back(k);
+      if (shapes.size() != 1) w.fail("a wall has exactly one shape: box, cylinder, cone, polygon or plane");
+      spec.shape = parse_shape(w, shapes[0], dim);
+      spec.inside = w.word("side", {"outside", "inside"}, "outside") == "inside";
+      if (w.has("motion")) spec.motion = parse_motion(w.child("motion"), dim);
+      std::vector<std::string> reserved = {"law", "preset", "side", "motion", shapes[0]};
+      if (w.has("law")) spec.law = plugin_use(w, PluginKind::contact, reserved);
+      else w.allow_keys(reserved);
+      s.dem.walls.push_back(std::move(spec));
+      names.push_back(name);
+    }
+  }
+  if (d.has("contacts")) {
+    YamlCursor cs = d.child("contacts");
+    cs.expect_sequence();
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      YamlCursor c = cs.element(i);
+      c.expect_map();
+      ContactPairSpec spec;
+      spec.where = c.loc();
+      YamlCursor between = c.child("between");
+      if (!between.is_sequence() || between.size() != 2) between.fail("expected two names: [material, material or wall]");
+      for (std::size_t k = 0; k < 2; ++k) {
+        std::string n = between.element(k).node().Scalar();
+        if (std::find(names.begin(), names.end(), n) == names.end()) {
+          std::string near = nearest(n, names);
+          between.element(k).fail(fmt::format("no material or wall '{}'{}; defined: {}", n,
+                                              near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near), fmt::join(names, ", ")));
+        }
+        (k == 0 ? spec.a : spec.b) = n;
+      }
+      spec.law = plugin_use(c, PluginKind::contact, {"between", "law", "preset"});
+      s.dem.contacts.push_back(std::move(spec));
+    }
+  }
+  if (d.has("clumps")) {
+    YamlCursor cl = d.child("clumps");
+    cl.expect_map();
+    cl.allow_keys({"law", "members"});
+    s.dem.clump_law = plugin_use(cl, PluginKind::contact, {"law", "members"});
+    YamlCursor ms = cl.child("members");
+    ms.expect_sequence();
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      YamlCursor c = ms.element(i);
+      ClumpSpec spec;
+      spec.where = c.loc();
+      for (double v : c.list("", Range::non_negative())) {
+        if (v != std::floor(v)) c.fail("particle ids are whole numbers");
+        spec.members.push_back(static_cast<std::int64_t>(v));
+      }
+      if (spec.members.size() < 2) c.fail("a clump links at least two particles; a clump of one particle is a plain particle");
+      s.dem.clumps.push_back(std::move(spec));
+    }
+  }
+}
+
 Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides) {
   Scene s;
   s.file = file;
@@ -191,7 +317,8 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
 
   s.name = top.text("name");
   s.description = top.text("description", "");
-  s.method = top.word("method", {"sph"});
+  s.method = top.word("method", {"sph", "dem"});
+  const bool dem = s.method == "dem";
   const int dim = static_cast<int>(top.integer("dimension", Range::closed(2, 3)));
   s.domain.dim = dim;
 
@@ -225,6 +352,14 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
     }
   }
 
+  if (dem) {
+    if (top.has("sph")) top.child("sph").fail("an sph section belongs to method: sph; this scene is method: dem");
+    if (top.has("boundaries"))
+      top.child("boundaries").fail("DEM walls are surfaces of shapes, not particles: give them under dem.walls");
+  } else if (top.has("dem")) {
+    top.child("dem").fail("a dem section belongs to method: dem; this scene is method: sph");
+  }
+  if (!dem) {
   YamlCursor sph = top.child("sph");
   sph.allow_keys({"spacing", "smoothing_ratio", "sound_speed", "artificial_viscosity", "cfl", "max_density_error",
                   "skin", "viscosity"});
@@ -238,6 +373,7 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
   s.sph.implicit_viscosity = sph.word("viscosity", {"explicit", "implicit"}, "explicit") == "implicit";
   if (s.sph.implicit_viscosity)
     sph.child("viscosity").fail("'implicit' viscosity is not available in this version; use 'explicit'");
+  }
 
   YamlCursor mats = top.child("materials");
   mats.expect_map();
@@ -248,7 +384,9 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
     MaterialSpec spec;
     spec.name = name;
     spec.density = m.quantity("density", "kg/m^3", Range::positive());
-    spec.law = plugin_use(m, PluginKind::constitutive, {"law", "density", "preset"});
+    if (!dem) spec.law = plugin_use(m, PluginKind::constitutive, {"law", "density", "preset"});
+    else if (m.has("law")) spec.law = plugin_use(m, PluginKind::contact, {"law", "density", "preset"});
+    else m.allow_keys({"density"});
     s.materials.push_back(std::move(spec));
   }
 
@@ -277,11 +415,14 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
   for (size_t i = 0; i < regs.size(); ++i) {
     YamlCursor r = regs.element(i);
     std::vector<std::string> allowed = {"name", "material", "boundary", "minus", "offset", "velocity", "pressure"};
+    if (dem) allowed = {"name", "material", "minus", "offset", "velocity", "angular_velocity", "radius", "spacing", "jitter", "points"};
     allowed.insert(allowed.end(), kShapeKeys.begin(), kShapeKeys.end());
+    if (dem) allowed.erase(std::find(allowed.begin(), allowed.end(), "walls"));
     r.allow_keys(allowed);
     RegionSpec spec;
     spec.where = r.loc();
     spec.name = r.text("name", fmt::format("region{}", i));
+    if (dem && !r.has("material")) r.fail("a DEM region needs a material (its particles' density and contact properties)");
     if (r.has("material") == r.has("boundary"))
       r.fail(r.has("material") ? "a region names a material (fluid) or a boundary, not both"
                                : "a region needs a material (fluid) or a boundary (wall particles)");
@@ -312,10 +453,14 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
     std::vector<std::string> shapes;
     for (const auto& k : kShapeKeys)
       if (r.has(k)) shapes.push_back(k);
-    if (shapes.size() != 1)
+    if (dem) parse_dem_region(r, spec, dim, file);
+    if (spec.has_points) {
+      if (!shapes.empty()) r.fail("a region with points has no shape");
+    } else if (shapes.size() != 1)
       r.fail(fmt::format("a region has exactly one shape, one of {}; this one has {}", fmt::join(kShapeKeys, ", "),
                          shapes.empty() ? std::string("none") : fmt::format("{}: {}", shapes.size(), fmt::join(shapes, ", "))));
-    if (shapes[0] == "walls") {
+    if (spec.has_points) {
+    } else if (shapes[0] == "walls") {
       YamlCursor w = r.child("walls");
       w.allow_keys({"min", "max", "sides", "layers"});
       spec.walls = true;
@@ -353,6 +498,8 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
     s.regions.push_back(std::move(spec));
   }
 
+  if (dem) parse_dem(top.child("dem"), s, dim);
+
   YamlCursor t = top.child("time");
   t.allow_keys({"end", "dt_max", "max_steps"});
   s.time.end = t.quantity("end", "s", Range::positive());
@@ -385,13 +532,100 @@ std::string quote_range(const ParamSpec& p) {
   return Range{p.min, p.max, p.min_inclusive, p.max_inclusive}.str();
 }
 
+// The contact law of every pair type: a material with each material (itself included) and each
+// wall. Given per pair under dem.contacts, or combined from the two entities' values by each
+// parameter's rule (stiffnesses in series, friction the minimum, ...).
+void combine_pairs(Scene& s) {
+  const std::size_t nm = s.materials.size();
+  auto entity = [&](std::size_t k) -> const PluginUse& { return k < nm ? s.materials[k].law : s.dem.walls[k - nm].law; };
+  auto entity_name = [&](std::size_t k) { return k < nm ? s.materials[k].name : s.dem.walls[k - nm].name; };
+  auto entity_path = [&](std::size_t k) { return k < nm ? "materials." + s.materials[k].name : "dem.walls." + s.dem.walls[k - nm].name; };
+  auto index_of = [&](const std::string& n) {
+    for (std::size_t k = 0; k < nm + s.dem.walls.size(); ++k)
+      if (entity_name(k) == n) return k;
+    return std::size_t(-1);
+  };
+  std::map<std::pair<std::size_t, std::size_t>, const ContactPairSpec*> given;
+  for (const auto& c : s.dem.contacts) {
+    std::size_t a = index_of(c.a), b = index_of(c.b);
+    if (a >= nm && b >= nm) throw InputError(c.where, "a contact pair needs at least one material: walls do not touch walls");
+    if (a > b) std::swap(a, b);
+    if (!given.emplace(std::make_pair(a, b), &c).second)
+      throw InputError(c.where, fmt::format("the pair [{}, {}] is given twice under dem.contacts", c.a, c.b));
+  }
+  s.dem.pairs.clear();
+  for (std::size_t a = 0; a < nm; ++a)
+    for (std::size_t b = a; b < nm + s.dem.walls.size(); ++b) {
+      DemPair pair;
+      pair.material = static_cast<int>(a);
+      pair.wall = b >= nm;
+      pair.other = static_cast<int>(pair.wall ? b - nm : b);
+      pair.label = entity_name(a) + "-" + entity_name(b);
+      const std::string path = "contacts." + pair.label;
+      if (auto it = given.find({a, b}); it != given.end()) {
+        const PluginUse& use = it->second->law;
+        pair.plugin = use.plugin;
+        pair.values = use.values;
+      } else {
+        const PluginUse &ua = entity(a), &ub = entity(b);
+        const SourceLocation where{s.file, 0, 0, "dem.contacts"};
+        if (s.dem.per_pair)
+          throw InputError(where, fmt::format("dem.combine is per_pair but the pair [{}, {}] is not under dem.contacts",
+                                              entity_name(a), entity_name(b)));
+        if (ua.name.empty() || ub.name.empty())
+          throw InputError(ua.name.empty() ? where : ub.where,
+                           fmt::format("no contact law for the pair [{}, {}]: {} names none; give it a law or the pair under "
+                                       "dem.contacts",
+                                       entity_name(a), entity_name(b), entity_name(ua.name.empty() ? a : b)));
+        if (ua.name != ub.name)
+          throw InputError(ub.where, fmt::format("{} and {} name different contact laws ({}, {}): give the pair under dem.contacts",
+                                                 entity_name(a), entity_name(b), ua.name, ub.name));
+        pair.plugin = ua.plugin;
+        std::map<std::string, double> v;
+        for (const auto& p : ua.plugin->info.params) {
+          const double x = ua.values[p.name], y = ub.values[p.name];
+          using C = ParamSpec::Combine;
+          double c = x;
+          std::string rule = "equal";
+          switch (p.combine) {
+            case C::series: c = (x + y) > 0 ? x * y / (x + y) : 0, rule = "series"; break;
+            case C::min: c = std::min(x, y), rule = "min"; break;
+            case C::max: c = std::max(x, y), rule = "max"; break;
+            case C::mean: c = 0.5 * (x + y), rule = "mean"; break;
+            case C::equal:
+              if (x != y)
+                throw InputError(ub.where, fmt::format("{} and {} give different {} ({:g}, {:g}); this parameter is not combined: "
+                                                       "give the pair under dem.contacts",
+                                                       entity_name(a), entity_name(b), p.name, x, y));
+              break;
+          }
+          v[p.name] = c;
+          s.values.push_back({path + "." + p.name, c, p.unit,
+                              a == b ? entity_path(a) : fmt::format("{} of {}, {}", rule, entity_path(a), entity_path(b))});
+        }
+        pair.values = ParamValues(v);
+      }
+      try {
+        pair.law = pair.plugin->info.make_contact(pair.values);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(SourceLocation{s.file, 0, 0, path}, fmt::format("contact '{}' of {}: {}", pair.plugin->info.name, pair.label, e.what()));
+      }
+      s.dem.pairs.push_back(std::move(pair));
+    }
+}
+
 }  // namespace
 
 std::vector<PluginUse*> Scene::plugin_uses() {
   std::vector<PluginUse*> uses;
-  for (auto& m : materials) uses.push_back(&m.law);
+  for (auto& m : materials)
+    if (!m.law.name.empty()) uses.push_back(&m.law);
   for (auto& b : boundaries)
     if (b.law) uses.push_back(&*b.law);
+  for (auto& w : dem.walls)
+    if (!w.law.name.empty()) uses.push_back(&w.law);
+  for (auto& c : dem.contacts) uses.push_back(&c.law);
+  if (!dem.clump_law.name.empty()) uses.push_back(&dem.clump_law);
   return uses;
 }
 
@@ -421,10 +655,22 @@ void resolve_plugins(Scene& scene, PluginLoader& loader) {
   YamlContext ctx;
   ctx.file = scene.file;
   ctx.overridden.insert(scene.overridden.begin(), scene.overridden.end());
+  // Every library first: loading one moves the loader's registrations, so the references kept
+  // below are taken once nothing more is loaded.
+  for (PluginUse* use : scene.plugin_uses()) loader.require(use->kind, use->name, use->where);
   for (PluginUse* use : scene.plugin_uses()) {
     const RegisteredPlugin& rp = loader.require(use->kind, use->name, use->where);
     const PluginInfo& info = rp.info;
     use->plugin = &rp;
+    if (use->kind == PluginKind::contact) {
+      const bool link = info.contact_role == ContactRole::rigid_link;
+      if (use == &scene.dem.clump_law && !link)
+        throw InputError(use->where, fmt::format("clumps need a rigid-link law (such as clump); '{}' computes contact forces", use->name));
+      if (use != &scene.dem.clump_law && link)
+        throw InputError(use->where, fmt::format("'{}' is a rigid-link law: it links the particles of dem.clumps and computes no "
+                                                 "contact forces",
+                                                 use->name));
+    }
     std::map<std::string, double> values;
     std::map<std::string, std::string> source;
     for (const auto& p : info.params)
@@ -498,11 +744,19 @@ void resolve_plugins(Scene& scene, PluginLoader& loader) {
       } else if (use->kind == PluginKind::boundary) {
         if (!info.make_boundary) throw std::invalid_argument("the plugin is not a boundary law");
         use->boundary = info.make_boundary(use->values);
+      } else if (use == &scene.dem.clump_law) {
+        // A rigid link has nothing to build: the method merges the clumps' particles.
+      } else if (!info.make_contact) {
+        throw std::invalid_argument("the plugin is not a contact law");
+      } else {
+        // An entity's values are checked here; its contacts' laws are built by combine_pairs().
+        info.make_contact(use->values);
       }
     } catch (const std::invalid_argument& e) {
       throw InputError(use->where, fmt::format("{} '{}': {}", to_string(use->kind), use->name, e.what()));
     }
   }
+  if (scene.method == "dem") combine_pairs(scene);
 }
 
 }  // namespace cf

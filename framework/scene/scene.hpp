@@ -45,12 +45,13 @@ struct PluginUse {
   ParamValues values;
   std::shared_ptr<ConstitutiveLaw> constitutive;
   std::shared_ptr<BoundaryLaw> boundary;
+  std::shared_ptr<ContactLaw> contact;  // DEM: only for the laws of contact pairs (DemPair)
 };
 
 struct MaterialSpec {
   std::string name;
   double density = 0;
-  PluginUse law;
+  PluginUse law;  // DEM: the material's contact properties; name empty when it gives none
 };
 
 struct BoundarySpec {
@@ -74,6 +75,61 @@ struct RegionSpec {
   Vec3 offset{0, 0, 0};  // lattice offset, in spacings
   Vec3 velocity{0, 0, 0};
   bool hydrostatic = false;
+  // DEM particles: radii uniform in [radius_min, radius_max]; on a lattice of `spacing` (0: 2.1
+  // radius_max) jittered by up to ±jitter per axis, or at given centres (`points`).
+  double radius_min = 0, radius_max = 0;
+  double spacing = 0, jitter = 0;
+  std::vector<Vec3> points;
+  bool has_points = false;
+  Vec3 angular_velocity{0, 0, 0};
+};
+
+// DEM: a wall is the surface of a solid from the shared geometry, with prescribed motion.
+struct WallSpec {
+  std::string name;
+  SourceLocation where;
+  std::shared_ptr<Shape> shape;
+  bool inside = false;  // particles inside the solid (a container) rather than outside it
+  VelocityProgram motion;
+  PluginUse law;  // contact properties of the wall; name empty when it gives none
+};
+
+// DEM: contact parameters given for one pair of entities (two materials, or a material and a wall).
+struct ContactPairSpec {
+  SourceLocation where;
+  std::string a, b;
+  PluginUse law;
+};
+
+// DEM: the contact law of one pair type, combined from its entities or given per pair.
+struct DemPair {
+  int material = -1;
+  int other = -1;  // a material or a wall
+  bool wall = false;
+  std::string label;  // "grains-grains", "grains-floor"
+  const RegisteredPlugin* plugin = nullptr;
+  ParamValues values;
+  std::shared_ptr<ContactLaw> law;
+};
+
+// DEM: a rigid clump made of the particles with these ids (ids count the particles from 0 in
+// region order, as the regions create them).
+struct ClumpSpec {
+  SourceLocation where;
+  std::vector<std::int64_t> members;
+};
+
+struct DemSpec {
+  double safety_factor = 0.2;  // of the critical step sqrt(m_min / k_max)
+  double skin = 0;             // neighbour skin, m; 0: a tenth of the largest diameter
+  double damping = 0;          // Cundall's local damping coefficient (0: none)
+  bool per_pair = false;       // combine: per_pair (every pair given) or series_min
+  int max_contacts = 0;        // contact slots per particle; 0: 12 (3D) or 6 (2D)
+  std::vector<WallSpec> walls;
+  std::vector<ContactPairSpec> contacts;
+  std::vector<ClumpSpec> clumps;
+  PluginUse clump_law;  // the rigid-link plugin the clumps name (dem.clumps.law)
+  std::vector<DemPair> pairs;  // filled by resolve_plugins()
 };
 
 struct ProbeSpec {
@@ -118,6 +174,7 @@ struct Scene {
   Domain domain;
   Vec3 gravity{0, 0, 0};
   SphSpec sph;
+  DemSpec dem;
   std::vector<MaterialSpec> materials;
   std::vector<BoundarySpec> boundaries;
   std::vector<RegionSpec> regions;

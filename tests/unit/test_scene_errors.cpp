@@ -86,7 +86,7 @@ const std::vector<BadScene>& bad_scenes() {
        "{file}:11:11: YAML syntax error: end of map flow not found (a '{' before this point is never closed with '}')"},
       {"unknown_top_key", "gravity:", "gravty:", {},
        "{file}:5:1: gravty: unknown key 'gravty' (did you mean 'gravity'?); valid keys: name, description, method, "
-       "dimension, domain, gravity, plugin_paths, sph, materials, boundaries, regions, time, output, probes, run"},
+       "dimension, domain, gravity, plugin_paths, sph, dem, materials, boundaries, regions, time, output, probes, run"},
       {"unknown_deep_key", "box: {min:", "box: {mn:", {},
        "{file}:14:43: regions.0.box.mn: unknown key 'mn' (did you mean 'min'?); valid keys: min, max"},
       {"unknown_sph_key", "  sound_speed: 20\n", "  sound_speed: 20\n  cfll: 0.3\n", {},
@@ -111,7 +111,7 @@ const std::vector<BadScene>& bad_scenes() {
       {"time_for_length", "spacing: 0.02", "spacing: \"4 s\"", {},
        "{file}:7:12: sph.spacing: '4 s' has dimension s, expected m (a quantity in m)"},
       {"unknown_method", "method: sph", "method: sphh", {},
-       "{file}:2:9: method: 'sphh' is not one of sph (did you mean 'sph'?)"},
+       "{file}:2:9: method: 'sphh' is not one of sph, dem (did you mean 'sph'?)"},
       {"dimension_4", "dimension: 2", "dimension: 4", {}, "{file}:3:12: dimension: expected an integer in [2, 3], got 4"},
       {"unknown_material", "material: water,", "material: watr,", {},
        "{file}:14:30: regions.0.material: no material 'watr' under materials (did you mean 'water'?); defined: water"},

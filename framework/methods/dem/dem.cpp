@@ -1,0 +1,908 @@
+#include "methods/dem/dem.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include "core/errors.hpp"
+#include "core/pair_slabs.hpp"
+#include "geometry/fill.hpp"
+#include "neighbors/neighbor_search.hpp"
+#include "plugin/registry.hpp"
+
+namespace cf {
+namespace {
+
+constexpr std::size_t kBlock = 128;              // particles per block; a block's contacts make the batches
+constexpr std::int32_t kEmpty = -1;              // a free contact slot
+constexpr std::uint32_t kWall = UINT32_MAX;      // batch partner index of a wall contact
+inline std::int32_t wall_partner(int w) { return -2 - w; }  // slot partner code of wall w
+
+std::uint64_t splitmix64(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+double uniform01(std::uint64_t& state) { return static_cast<double>(splitmix64(state) >> 11) * 0x1.0p-53; }
+
+// One per-contact state array of a law, held per particle slot in the store.
+struct StateField {
+  std::string name;  // in the store
+  int comps = 1;     // per contact
+  bool odd = false;  // a vector or angular quantity of i relative to j: negated when i and j swap
+  double* data = nullptr;
+};
+
+struct LawUse {
+  ContactLaw* law = nullptr;
+  std::vector<int> fields;  // indices into Dem::fields_, declaration order
+};
+
+struct PairType {
+  ContactPair kind = ContactPair::particle_particle;
+  std::string label;
+  std::vector<LawUse> laws;
+  std::vector<int> fields;  // all fields of its laws, in order (batch state arrays)
+  bool bonds = false;
+  double bond_gap = -1;
+  ContactStiffness k;
+};
+
+// The contacts of one pair type gathered from a block of particles.
+struct Buffer {
+  std::vector<double> normal, overlap, rv, rw, ai, aj, meff, reff, rmin, force, ti, tj;
+  std::vector<std::uint8_t> fresh, bonded;
+  std::vector<std::uint32_t> i, j;
+  std::vector<std::size_t> slot;
+  std::vector<std::vector<double>> state;
+  void clear() {
+    for (auto* v : {&normal, &overlap, &rv, &rw, &ai, &aj, &meff, &reff, &rmin}) v->clear();
+    fresh.clear(), bonded.clear(), i.clear(), j.clear(), slot.clear();
+    for (auto& s : state) s.clear();
+  }
+};
+
+using Quat = std::array<double, 4>;  // w, x, y, z
+
+Quat qmul(const Quat& a, const Quat& b) {
+  return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3], a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+          a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1], a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
+}
+// R(q) v, and R(q)ᵀ v.
+Vec3 rotate(const Quat& q, const Vec3& v, bool transpose = false) {
+  const Quat c = transpose ? Quat{q[0], -q[1], -q[2], -q[3]} : q;
+  const Quat p = qmul(qmul(c, {0, v[0], v[1], v[2]}), {c[0], -c[1], -c[2], -c[3]});
+  return {p[1], p[2], p[3]};
+}
+Quat quat_from_matrix(const Eigen::Matrix3d& R) {
+  Eigen::Quaterniond q(R);
+  q.normalize();
+  return {q.w(), q.x(), q.y(), q.z()};
+}
+
+// One clump: its constants and its state (mirrored on the members' fields every step).
+struct Body {
+  double mass = 0;
+  Vec3 inertia{0, 0, 0};  // principal moments
+  Vec3 X{0, 0, 0}, V{0, 0, 0}, W{0, 0, 0};
+  Quat q{1, 0, 0, 0};
+  std::vector<std::int64_t> ids;
+};
+
+template <int D>
+class Dem final : public Method {
+  static constexpr int S = D == 3 ? 3 : 1;  // angular components
+  static constexpr int W = D + S;           // slab width: force, torque
+
+ public:
+  explicit Dem(Scene& scene);
+  void setup(ParticleStore& store) override;
+  bool prepare(ParticleStore& store) override;
+  StepStats advance(ParticleStore& store) override;
+  void resume(ParticleStore& store) override;
+  MethodClock& clock() override { return clock_; }
+  void explain(std::ostream& out) const override;
+  std::size_t auxiliary_bytes() const override {
+    std::size_t b = search_.allocated_bytes() + slabs_.bytes();
+    for (const auto& tb : tbuf_)
+      for (const auto& buf : tb) b += 8 * buf.slot.capacity() * (6 * D + 3 * S + 6);  // about: doubles per contact
+    return b;
+  }
+  std::size_t fluid_count() const override { return n_; }
+  std::map<std::string, double> metrics() const override;
+
+ private:
+  void declare(ParticleStore& store);
+  void bind(ParticleStore& store);
+  void migrate_slots();
+  void contact_forces(double t, double dt, bool bond_pass);
+  void flush(Buffer& b, const PairType& pt, double* slab, double dt) const;
+  void wall_state(int w, double t, Vec3& shift, Vec3& vel) const;
+  double wall_distance(int w, const Vec3& shift, const double* x, double* normal) const;
+  int pair_index(int mi, int other, bool wall) const { return pair_of_[mi * (nm_ + nw_) + (wall ? nm_ + other : other)]; }
+  double inertia_factor() const { return D == 3 ? 0.4 : 0.5; }  // I = c m r²: solid sphere, disc
+  [[noreturn]] void fail(const std::string& what, std::size_t i, double dt);
+  void setup_clumps();
+  void body_forces();
+  void refresh_index();
+  void place_members(const Body& b);
+  void kick_body(Body& b, double half);
+  double body_mass(std::size_t i) const { return clump_ && clump_[i] >= 0 ? bodies_[clump_[i]].mass : m_[i]; }
+  bool free_particle(std::size_t i) const { return !clump_ || clump_[i] < 0; }
+
+  Scene& scene_;
+  NeighborSearch search_;
+  PairSlabs slabs_;
+  MethodClock clock_;
+  int nm_ = 0, nw_ = 0, K_ = 0;
+  std::size_t n_ = 0;
+  double r_max_ = 0, dt_ = 0, dt_crit_ = 0;
+  std::string limiter_;
+  bool bonds_ = false;
+  std::vector<PairType> pairs_;
+  std::vector<int> pair_of_;
+  std::vector<StateField> fields_;
+  bool overflow_ = false;
+  std::vector<std::vector<Buffer>> tbuf_;  // per thread, per pair type
+  std::vector<Body> bodies_;
+  std::vector<std::uint32_t> index_of_;  // particle id → index, refreshed after every reorder
+  std::int32_t* clump_ = nullptr;        // clump of each particle, −1: none
+  double *offset_ = nullptr, *orient_ = nullptr;
+
+  double *x_, *v_, *w_, *r_, *m_, *f_, *t_, *x_build_;
+  std::int32_t *mat_, *partner_;
+  std::uint8_t* bonded_ = nullptr;
+  std::int64_t* id_;
+};
+
+template <int D>
+double max_radius(const Scene& s) {
+  double r = 0;
+  for (const auto& reg : s.regions) r = std::max(r, reg.radius_max);
+  return r;
+}
+
+template <int D>
+Dem<D>::Dem(Scene& scene)
+    : scene_(scene),
+      search_(scene.domain, 2 * max_radius<D>(scene),
+              scene.dem.skin > 0 ? scene.dem.skin : 0.2 * max_radius<D>(scene), NeighborSearch::Pairs::half),
+      nm_(static_cast<int>(scene.materials.size())),
+      nw_(static_cast<int>(scene.dem.walls.size())),
+      K_(scene.dem.max_contacts > 0 ? scene.dem.max_contacts : (D == 3 ? 12 : 6)),
+      r_max_(max_radius<D>(scene)) {
+  pair_of_.assign(nm_ * (nm_ + nw_), -1);
+  double gap = 0;
+  for (const DemPair& dp : scene.dem.pairs) {
+    PairType pt;
+    pt.kind = dp.wall ? ContactPair::particle_wall : ContactPair::particle_particle;
+    pt.label = dp.label;
+    LawUse use;
+    use.law = dp.law.get();
+    for (const FieldSpec& fs : dp.plugin->info.fields) {
+      const std::string name = dp.plugin->info.name + "." + fs.name;
+      int idx = -1;
+      for (std::size_t k = 0; k < fields_.size(); ++k)
+        if (fields_[k].name == name) idx = static_cast<int>(k);
+      if (idx < 0) {
+        const int c = fs.components == FieldSpec::kVector ? D : fs.components == FieldSpec::kSpin ? S : fs.components;
+        fields_.push_back({name, c, fs.components == FieldSpec::kVector || fs.components == FieldSpec::kSpin, nullptr});
+        idx = static_cast<int>(fields_.size()) - 1;
+      }
+      use.fields.push_back(idx);
+      pt.fields.push_back(idx);
+    }
+    pt.laws.push_back(use);
+    pt.bond_gap = dp.law->bond_gap();
+    pt.bonds = pt.bond_gap >= 0;
+    pt.k = dp.law->stiffness();
+    bonds_ |= pt.bonds;
+    gap = std::max(gap, pt.bond_gap);
+    const int idx = static_cast<int>(pairs_.size());
+    pairs_.push_back(std::move(pt));
+    const int a = dp.material, b = dp.wall ? nm_ + dp.other : dp.other;
+    pair_of_[a * (nm_ + nw_) + b] = idx;
+    if (!dp.wall) pair_of_[b * (nm_ + nw_) + a] = idx;
+  }
+  if (gap > 0) search_ = NeighborSearch(scene.domain, 2 * r_max_ + gap, search_.radius() - 2 * r_max_, NeighborSearch::Pairs::half);
+}
+
+template <int D>
+void Dem<D>::declare(ParticleStore& s) {
+  auto f = [&](const std::string& name, int comps, bool out, bool restart, FieldType t = FieldType::f64) {
+    s.declare({name, t, comps, out, restart, "dem"});
+  };
+  f("position", D, true, true);
+  f("velocity", D, true, true);
+  f("angular_velocity", S, true, true);
+  f("radius", 1, true, true);
+  f("mass", 1, false, true);
+  f("material", 1, true, true, FieldType::i32);
+  // The forces of the step's end start the next step (velocity Verlet): a resumed run needs them.
+  f("force", D, false, true);
+  f("torque", S, false, true);
+  f("position_at_build", D, false, true);
+  f("contact.partner", K_, false, true, FieldType::i32);
+  if (bonds_) f("contact.bonded", K_, false, true, FieldType::u8);
+  for (const auto& sf : fields_) s.declare({sf.name, FieldType::f64, sf.comps * K_, false, true, sf.name.substr(0, sf.name.find('.'))});
+  if (!scene_.dem.clumps.empty()) {
+    f("clump", 1, true, true, FieldType::i32);
+    f("clump.offset", D, false, true);     // the member's offset in the clump's principal frame
+    f("clump.orientation", 4, true, true);  // the clump's quaternion (w, x, y, z), on each member
+  }
+}
+
+template <int D>
+void Dem<D>::bind(ParticleStore& s) {
+  x_ = s.f64("position"), v_ = s.f64("velocity"), w_ = s.f64("angular_velocity"), r_ = s.f64("radius");
+  m_ = s.f64("mass"), f_ = s.f64("force"), t_ = s.f64("torque"), x_build_ = s.f64("position_at_build");
+  mat_ = s.i32("material"), partner_ = s.i32("contact.partner"), id_ = s.ids();
+  if (bonds_) bonded_ = s.u8("contact.bonded");
+  for (auto& sf : fields_) sf.data = s.f64(sf.name);
+  if (!scene_.dem.clumps.empty()) clump_ = s.i32("clump"), offset_ = s.f64("clump.offset"), orient_ = s.f64("clump.orientation");
+}
+
+template <int D>
+void Dem<D>::refresh_index() {
+  index_of_.resize(n_);
+  for (std::size_t i = 0; i < n_; ++i) index_of_[id_[i]] = static_cast<std::uint32_t>(i);
+}
+
+// Members follow their clump: x = X + R o, v = V + ω × (x − X), ω the clump's.
+template <int D>
+void Dem<D>::place_members(const Body& b) {
+  if constexpr (D == 3) {
+    for (std::int64_t id : b.ids) {
+      const std::size_t i = index_of_[id];
+      const Vec3 d = rotate(b.q, {offset_[i * 3], offset_[i * 3 + 1], offset_[i * 3 + 2]});
+      const Vec3 wd = {b.W[1] * d[2] - b.W[2] * d[1], b.W[2] * d[0] - b.W[0] * d[2], b.W[0] * d[1] - b.W[1] * d[0]};
+      for (int a = 0; a < 3; ++a) {
+        x_[i * 3 + a] = b.X[a] + d[a], v_[i * 3 + a] = b.V[a] + wd[a], w_[i * 3 + a] = b.W[a];
+        orient_[i * 4 + a] = b.q[a];
+      }
+      orient_[i * 4 + 3] = b.q[3];
+    }
+  }
+}
+
+// Half a kick of a clump by the force and torque on its first member (each member holds the
+// clump's): V += h F/M, L += h T with L = R I Rᵀ ω.
+template <int D>
+void Dem<D>::kick_body(Body& b, double half) {
+  const std::size_t i0 = index_of_[b.ids[0]];
+  Vec3 pi = rotate(b.q, b.W, true);
+  for (int a = 0; a < 3; ++a) pi[a] *= b.inertia[a];
+  Vec3 L = rotate(b.q, pi);
+  for (int a = 0; a < 3; ++a) b.V[a] += half * f_[i0 * 3 + a] / b.mass, L[a] += half * t_[i0 * 3 + a];
+  Vec3 w = rotate(b.q, L, true);
+  for (int a = 0; a < 3; ++a) w[a] /= b.inertia[a];
+  b.W = rotate(b.q, w);
+}
+
+// Each clump's force and torque about its centre, from its members' contact forces and torques
+// (already in f_, t_ with the members' weight), put on every member.
+template <int D>
+void Dem<D>::body_forces() {
+  if constexpr (D == 3) {
+    for (const Body& b : bodies_) {
+      Vec3 F{0, 0, 0}, T{0, 0, 0};
+      for (std::int64_t id : b.ids) {
+        const std::size_t i = index_of_[id];
+        const double* f = f_ + i * 3;
+        const double d[3] = {x_[i * 3] - b.X[0], x_[i * 3 + 1] - b.X[1], x_[i * 3 + 2] - b.X[2]};
+        for (int a = 0; a < 3; ++a) F[a] += f[a], T[a] += t_[i * 3 + a];
+        T[0] += d[1] * f[2] - d[2] * f[1], T[1] += d[2] * f[0] - d[0] * f[2], T[2] += d[0] * f[1] - d[1] * f[0];
+      }
+      for (std::int64_t id : b.ids) {
+        const std::size_t i = index_of_[id];
+        for (int a = 0; a < 3; ++a) f_[i * 3 + a] = F[a], t_[i * 3 + a] = T[a];
+      }
+    }
+  }
+}
+
+template <int D>
+void Dem<D>::setup_clumps() {
+  const auto& specs = scene_.dem.clumps;
+  if (specs.empty()) return;
+  if (D != 3)
+    throw InputError(specs[0].where, "clumps are 3D in this version (a 2D scene's discs cannot be clumped yet)");
+  std::fill_n(clump_, n_, -1);
+  for (std::size_t c = 0; c < specs.size(); ++c) {
+    Body b;
+    std::vector<Vec3> xs;
+    std::vector<double> ms, rs;
+    Vec3 p{0, 0, 0};
+    double mtot = 0;
+    for (std::int64_t id : specs[c].members) {
+      if (id >= static_cast<std::int64_t>(n_))
+        throw InputError(specs[c].where, fmt::format("particle {} does not exist: the regions create ids 0 to {}", id, n_ - 1));
+      const std::size_t i = static_cast<std::size_t>(id);  // ids are still the creation order here
+      if (clump_[i] >= 0)
+        throw InputError(specs[c].where, fmt::format("particle {} is already in clump {}; a particle belongs to one clump", id, clump_[i]));
+      clump_[i] = static_cast<std::int32_t>(c);
+      b.ids.push_back(id);
+      xs.push_back({x_[i * 3], x_[i * 3 + 1], x_[i * 3 + 2]});
+      ms.push_back(m_[i]), rs.push_back(r_[i]);
+      for (int a = 0; a < 3; ++a) p[a] += m_[i] * v_[i * 3 + a];
+      mtot += m_[i];
+    }
+    const RigidBody rb = rigid_body(xs, ms, rs);
+    b.mass = rb.mass, b.inertia = rb.principal, b.X = rb.centre;
+    for (int a = 0; a < 3; ++a) b.V[a] = p[a] / mtot;
+    // The members' spin, the same for all in a region, becomes the clump's.
+    b.W = {w_[b.ids[0] * 3], w_[b.ids[0] * 3 + 1], w_[b.ids[0] * 3 + 2]};
+    Eigen::Matrix3d R;
+    for (int k = 0; k < 3; ++k)
+      for (int a = 0; a < 3; ++a) R(a, k) = rb.axes[k][a];
+    b.q = quat_from_matrix(R);
+    for (std::size_t k = 0; k < b.ids.size(); ++k) {
+      const std::size_t i = static_cast<std::size_t>(b.ids[k]);
+      const Vec3 o = rotate(b.q, {xs[k][0] - b.X[0], xs[k][1] - b.X[1], xs[k][2] - b.X[2]}, true);
+      for (int a = 0; a < 3; ++a) offset_[i * 3 + a] = o[a];
+    }
+    bodies_.push_back(std::move(b));
+  }
+  refresh_index();
+  for (const Body& b : bodies_) place_members(b);
+}
+
+template <int D>
+void Dem<D>::wall_state(int w, double t, Vec3& shift, Vec3& vel) const {
+  const VelocityProgram& prog = scene_.dem.walls[w].motion;
+  shift = prog.empty() ? Vec3{0, 0, 0} : prog.displacement(t);
+  vel = prog.empty() ? Vec3{0, 0, 0} : prog.at(t);
+}
+
+// Distance from the centre x to wall w (positive on the particles' side) and, when the particle
+// can touch it, the unit normal from the centre towards the wall.
+template <int D>
+double Dem<D>::wall_distance(int w, const Vec3& shift, const double* x, double* normal) const {
+  const WallSpec& ws = scene_.dem.walls[w];
+  Vec3 p{0, 0, 0};
+  for (int a = 0; a < D; ++a) p[a] = x[a] - shift[a];
+  const double sd = ws.shape->signed_distance(p);
+  const double dist = ws.inside ? -sd : sd;
+  if (normal && dist < r_max_) {
+    Vec3 on, nrm;
+    ws.shape->closest_point(p, on, nrm);
+    for (int a = 0; a < D; ++a) normal[a] = ws.inside ? nrm[a] : -nrm[a];
+  }
+  return dist;
+}
+
+template <int D>
+void Dem<D>::setup(ParticleStore& store) {
+  declare(store);
+  struct Seed {
+    Vec3 x, v, w;
+    double r;
+    std::int32_t mat;
+    int region;
+  };
+  std::vector<Seed> seeds;
+  for (std::size_t ri = 0; ri < scene_.regions.size(); ++ri) {
+    const RegionSpec& reg = scene_.regions[ri];
+    std::uint64_t rng = scene_.seed * 0x100000001B3ULL + ri;
+    std::vector<Vec3> pts = reg.points;
+    if (!reg.has_points) {
+      Lattice lattice;
+      lattice.dim = D;
+      lattice.spacing = reg.spacing > 0 ? reg.spacing : 2.1 * reg.radius_max;
+      lattice.offset = reg.offset;
+      std::vector<const Shape*> minus;
+      for (const auto& m : reg.minus) minus.push_back(m.get());
+      pts = fill_region(lattice, *reg.shape, minus);
+      if (pts.empty())
+        throw InputError(reg.where, fmt::format("region '{}' holds no particle at spacing {:g} m", reg.name, lattice.spacing));
+    }
+    for (const Vec3& p : pts) {
+      Seed sd{p, reg.velocity, reg.angular_velocity, reg.radius_min, reg.material, static_cast<int>(ri)};
+      if (reg.jitter > 0)
+        for (int a = 0; a < D; ++a) sd.x[a] += (2 * uniform01(rng) - 1) * reg.jitter;
+      if (reg.radius_max > reg.radius_min) sd.r = reg.radius_min + (reg.radius_max - reg.radius_min) * uniform01(rng);
+      if (!scene_.domain.inside(sd.x.data()))
+        throw InputError(reg.where, fmt::format("region '{}' has a particle outside the domain (at [{:g}, {:g}, {:g}])", reg.name,
+                                                sd.x[0], sd.x[1], sd.x[2]));
+      seeds.push_back(sd);
+    }
+  }
+  n_ = seeds.size();
+  store.resize(n_);
+  bind(store);
+  for (std::size_t i = 0; i < n_; ++i) {
+    const Seed& sd = seeds[i];
+    for (int a = 0; a < D; ++a) x_[i * D + a] = sd.x[a], v_[i * D + a] = sd.v[a];
+    for (int a = 0; a < S; ++a) w_[i * S + a] = sd.w[a];
+    r_[i] = sd.r;
+    const double rho = scene_.materials[sd.mat].density;
+    // Discs are cylinders of unit thickness (1 m), as in PFC's 2D codes.
+    m_[i] = D == 3 ? rho * 4.0 / 3.0 * M_PI * sd.r * sd.r * sd.r : rho * M_PI * sd.r * sd.r;
+    mat_[i] = sd.mat;
+    std::fill_n(partner_ + i * K_, K_, kEmpty);
+  }
+  setup_clumps();
+  // A particle that starts touching or behind a wall would be shot out or trapped: refuse it.
+  for (int w = 0; w < nw_; ++w) {
+    Vec3 shift, vel;
+    wall_state(w, 0, shift, vel);
+    for (std::size_t i = 0; i < n_; ++i) {
+      const double d = wall_distance(w, shift, x_ + i * D, nullptr);
+      if (d < r_[i]) {
+        const WallSpec& ws = scene_.dem.walls[w];
+        throw InputError(ws.where, fmt::format("wall '{}' overlaps particle {} of region '{}' at the start (centre [{:g}, {:g}, "
+                                               "{:g}], distance {:g} m < radius {:g} m{}): move the wall or the region",
+                                               ws.name, i, scene_.regions[seeds[i].region].name, x_[i * D], x_[i * D + 1],
+                                               D == 3 ? x_[i * D + 2] : 0.0, d, r_[i],
+                                               d < 0 ? ", the centre is on the wall's far side" : ""));
+      }
+    }
+  }
+  // The critical step from the stiffest contact and the smallest mass: translation sqrt(m/k_n),
+  // rotation sqrt(I/(r² k_s)) = sqrt(c m / k_s).
+  double m_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n_; ++i) m_min = std::min(m_min, m_[i]);
+  dt_crit_ = std::numeric_limits<double>::infinity();
+  for (const auto& pt : pairs_) {
+    if (pt.k.normal > 0) dt_crit_ = std::min(dt_crit_, std::sqrt(m_min / pt.k.normal));
+    if (pt.k.shear > 0) dt_crit_ = std::min(dt_crit_, std::sqrt(inertia_factor() * m_min / pt.k.shear));
+  }
+  dt_ = scene_.dem.safety_factor * dt_crit_, limiter_ = "critical";
+  if (scene_.time.dt_max > 0 && scene_.time.dt_max < dt_) dt_ = scene_.time.dt_max, limiter_ = "dt_max";
+  if (!std::isfinite(dt_))
+    throw InputError(SourceLocation{scene_.file, 0, 0, "time.dt_max"},
+                     "no contact law has a stiffness to set the time step: give time.dt_max");
+
+  auto order = search_.sorted_order(x_, n_);
+  store.reorder(order);
+  bind(store);
+  std::copy(x_, x_ + n_ * D, x_build_);
+  search_.build(x_build_, n_);
+  refresh_index();
+  if (bonds_) contact_forces(0, 0, true);
+  contact_forces(0, 0, false);
+  for (std::size_t i = 0; i < n_; ++i) {
+    for (int a = 0; a < D; ++a) f_[i * D + a] = slabs_.sum(i, a) + m_[i] * scene_.gravity[a];
+    for (int a = 0; a < S; ++a) t_[i * S + a] = slabs_.sum(i, D + a);
+  }
+  body_forces();
+}
+
+// After a reorder every contact goes back to the slots of its lower-index particle.
+template <int D>
+void Dem<D>::migrate_slots() {
+  std::vector<std::uint32_t> index_of(n_);
+  for (std::size_t i = 0; i < n_; ++i) index_of[id_[i]] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n_; ++i)
+    for (int s = 0; s < K_; ++s) {
+      const std::int32_t p = partner_[i * K_ + s];
+      if (p < 0) continue;
+      const std::size_t j = index_of[p];
+      if (j > i) continue;
+      int t = 0;
+      while (t < K_ && partner_[j * K_ + t] != kEmpty) ++t;
+      if (t == K_) {
+        overflow_ = true;
+        partner_[i * K_ + s] = kEmpty;
+        continue;
+      }
+      partner_[j * K_ + t] = static_cast<std::int32_t>(id_[i]);
+      if (bonded_) bonded_[j * K_ + t] = bonded_[i * K_ + s];
+      // The contact is now seen from the other particle: i and j swap.
+      for (auto& sf : fields_)
+        for (int c = 0; c < sf.comps; ++c) {
+          const double v = sf.data[(i * K_ + s) * sf.comps + c];
+          sf.data[(j * K_ + t) * sf.comps + c] = sf.odd ? -v : v;
+        }
+      partner_[i * K_ + s] = kEmpty;
+    }
+}
+
+template <int D>
+bool Dem<D>::prepare(ParticleStore& store) {
+  if (!search_.needs_rebuild(x_, n_)) return false;
+  auto order = search_.sorted_order(x_, n_);
+  store.reorder(order);
+  bind(store);
+  refresh_index();
+  migrate_slots();
+  std::copy(x_, x_ + n_ * D, x_build_);
+  search_.build(x_build_, n_);
+  return true;
+}
+
+template <int D>
+void Dem<D>::resume(ParticleStore& store) {
+  n_ = store.size();
+  bind(store);
+  refresh_index();
+  migrate_slots();  // a no-op for a store in the order it was saved in
+  search_.build(x_build_, n_);
+  // The clumps' state from their members: centre and momentum, the spin and orientation they carry.
+  const auto& specs = scene_.dem.clumps;
+  bodies_.clear();
+  for (std::size_t c = 0; c < specs.size() && D == 3; ++c) {
+    Body b;
+    b.ids = specs[c].members;
+    std::vector<Vec3> xs;
+    std::vector<double> ms, rs;
+    for (std::int64_t id : b.ids) {
+      const std::size_t i = index_of_[id];
+      const Vec3 o{offset_[i * 3], offset_[i * 3 + 1], offset_[i * 3 + 2]};
+      xs.push_back(o), ms.push_back(m_[i]), rs.push_back(r_[i]);
+      for (int a = 0; a < 3; ++a) b.X[a] += m_[i] * x_[i * 3 + a], b.V[a] += m_[i] * v_[i * 3 + a];
+    }
+    const RigidBody rb = rigid_body(xs, ms, rs);  // in the principal frame already: diagonal
+    b.mass = rb.mass;
+    for (int a = 0; a < 3; ++a) b.inertia[a] = rb.tensor[a][a], b.X[a] /= b.mass, b.V[a] /= b.mass;
+    const std::size_t i0 = index_of_[b.ids[0]];
+    b.W = {w_[i0 * 3], w_[i0 * 3 + 1], w_[i0 * 3 + 2]};
+    b.q = {orient_[i0 * 4], orient_[i0 * 4 + 1], orient_[i0 * 4 + 2], orient_[i0 * 4 + 3]};
+    bodies_.push_back(std::move(b));
+  }
+}
+
+// Contact forces and torques of the current positions into the slabs. With bond_pass, creates the
+// bonds of the start instead: every pair within its law's bond gap gets a bonded slot.
+template <int D>
+void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
+  slabs_.prepare(n_, W);
+  std::vector<Vec3> wshift(nw_), wvel(nw_);
+  for (int w = 0; w < nw_; ++w) wall_state(w, t, wshift[w], wvel[w]);
+  const std::size_t blocks = (n_ + kBlock - 1) / kBlock;
+  // Batch buffers kept from step to step: their capacity is reused.
+  tbuf_.resize(omp_get_max_threads());
+  for (auto& buf : tbuf_) {
+    buf.resize(pairs_.size());
+    for (std::size_t p = 0; p < pairs_.size(); ++p) buf[p].state.resize(pairs_[p].fields.size());
+  }
+  bool overflow = false;
+#pragma omp parallel reduction(|| : overflow)
+  {
+    slabs_.clear_own();
+    double* slab = slabs_.slab();
+    std::vector<Buffer>& buf = tbuf_[omp_get_thread_num()];
+#pragma omp for schedule(static)
+    for (std::size_t blk = 0; blk < blocks; ++blk) {
+      const std::size_t s0 = blk * kBlock, s1 = std::min(n_, s0 + kBlock);
+      for (std::size_t i = s0; i < s1; ++i) {
+        std::int32_t* part = partner_ + i * K_;
+        std::uint32_t seen = 0;
+        const double ri = r_[i];
+        const double* xi = x_ + i * D;
+        // Finds or makes the slot of partner `code`; -1 when the particle has no free slot.
+        auto slot_of = [&](std::int32_t code, bool create, bool& fresh) {
+          fresh = false;
+          for (int s = 0; s < K_; ++s)
+            if (part[s] == code) return s;
+          if (!create) return -1;
+          for (int s = 0; s < K_; ++s)
+            if (part[s] == kEmpty) {
+              part[s] = code;
+              const std::size_t g = i * K_ + s;
+              if (bonded_) bonded_[g] = bond_pass;
+              for (auto& sf : fields_) std::fill_n(sf.data + g * sf.comps, sf.comps, 0.0);
+              fresh = true;
+              return s;
+            }
+          overflow = true;
+          return -1;
+        };
+        auto push = [&](int pi, int s, std::uint32_t j, bool fresh, const double* nrm, double delta, const double* ai,
+                        const double* aj, const double* vrel, const double* wrel, double meff, double reff, double rmin) {
+          Buffer& b = buf[pi];
+          const std::size_t g = i * K_ + s;
+          b.normal.insert(b.normal.end(), nrm, nrm + D);
+          b.overlap.push_back(delta);
+          b.rv.insert(b.rv.end(), vrel, vrel + D);
+          b.rw.insert(b.rw.end(), wrel, wrel + S);
+          b.ai.insert(b.ai.end(), ai, ai + D);
+          b.aj.insert(b.aj.end(), aj, aj + D);
+          b.meff.push_back(meff), b.reff.push_back(reff), b.rmin.push_back(rmin);
+          b.fresh.push_back(fresh), b.bonded.push_back(bonded_ ? bonded_[g] : 0);
+          b.i.push_back(static_cast<std::uint32_t>(i)), b.j.push_back(j), b.slot.push_back(g);
+          const PairType& pt = pairs_[pi];
+          for (std::size_t f = 0; f < pt.fields.size(); ++f) {
+            const StateField& sf = fields_[pt.fields[f]];
+            b.state[f].insert(b.state[f].end(), sf.data + g * sf.comps, sf.data + (g + 1) * sf.comps);
+          }
+          seen |= 1u << s;
+          if (b.i.size() >= 4 * kBlock) flush(b, pt, slab, dt);
+        };
+        // ω × a (3D), or ω a⊥ (2D).
+        auto spin_velocity = [](const double* w, const double* a, double* out) {
+          if constexpr (D == 3) {
+            out[0] = w[1] * a[2] - w[2] * a[1], out[1] = w[2] * a[0] - w[0] * a[2], out[2] = w[0] * a[1] - w[1] * a[0];
+          } else {
+            out[0] = -w[0] * a[1], out[1] = w[0] * a[0];
+          }
+        };
+        for (const std::uint32_t* it = search_.begin(i); it != search_.end(i); ++it) {
+          const std::uint32_t j = *it;
+          if (clump_ && clump_[i] >= 0 && clump_[i] == clump_[j]) continue;  // rigid: no internal contact
+          const int pi = pair_index(mat_[i], mat_[j], false);
+          double d[3] = {0, 0, 0};
+          for (int a = 0; a < D; ++a) d[a] = x_[j * D + a] - xi[a];
+          scene_.domain.min_image(d);
+          double d2 = 0;
+          for (int a = 0; a < D; ++a) d2 += d[a] * d[a];
+          const double rsum = ri + r_[j];
+          const PairType& pt = pairs_[pi];
+          const double reach = bond_pass ? rsum + pt.bond_gap : rsum;
+          if (bond_pass && !pt.bonds) continue;
+          if (d2 >= reach * reach && !bonds_) continue;
+          const std::int32_t code = static_cast<std::int32_t>(id_[j]);
+          bool fresh = false;
+          int s = slot_of(code, false, fresh);
+          const bool bonded = s >= 0 && bonded_ && bonded_[i * K_ + s];
+          if (d2 >= reach * reach && !bonded) continue;
+          if (s < 0 && (s = slot_of(code, true, fresh)) < 0) continue;
+          if (bond_pass) {
+            seen |= 1u << s;
+            continue;
+          }
+          const double dist = std::sqrt(d2);
+          double n[D], ai[D], aj[D], vrel[D], wrel[S], vi[D], vj[D];
+          const double delta = rsum - dist;
+          for (int a = 0; a < D; ++a) n[a] = d[a] / dist, ai[a] = (ri - 0.5 * delta) * n[a], aj[a] = -(r_[j] - 0.5 * delta) * n[a];
+          spin_velocity(w_ + i * S, ai, vi);
+          spin_velocity(w_ + j * S, aj, vj);
+          for (int a = 0; a < D; ++a) vrel[a] = v_[i * D + a] + vi[a] - v_[j * D + a] - vj[a];
+          for (int a = 0; a < S; ++a) wrel[a] = w_[i * S + a] - w_[j * S + a];
+          const double mi = body_mass(i), mj = body_mass(j);
+          push(pi, s, j, fresh, n, delta, ai, aj, vrel, wrel, mi * mj / (mi + mj), ri * r_[j] / rsum,
+               std::min(ri, r_[j]));
+        }
+        if (!bond_pass)
+          for (int w = 0; w < nw_; ++w) {
+            double n[D];
+            const double dist = wall_distance(w, wshift[w], xi, n);
+            const std::int32_t code = wall_partner(w);
+            if (dist >= ri) continue;
+            bool fresh = false;
+            int s = slot_of(code, true, fresh);
+            if (s < 0) continue;
+            double ai[D], aj[D], vrel[D], vi[D];
+            for (int a = 0; a < D; ++a) ai[a] = dist * n[a], aj[a] = 0;
+            spin_velocity(w_ + i * S, ai, vi);
+            for (int a = 0; a < D; ++a) vrel[a] = v_[i * D + a] + vi[a] - wvel[w][a];
+            push(pair_index(mat_[i], w, true), s, kWall, fresh, n, ri - dist, ai, aj, vrel, w_ + i * S, body_mass(i), ri, ri);
+          }
+        // A slot whose contact ended this step is freed: its history goes with it.
+        for (int s = 0; s < K_; ++s)
+          if (part[s] != kEmpty && !(seen >> s & 1u)) part[s] = kEmpty;
+      }
+      for (std::size_t p = 0; p < pairs_.size(); ++p) flush(buf[p], pairs_[p], slab, dt);
+    }
+  }
+  overflow_ = overflow_ || overflow;
+}
+
+template <int D>
+void Dem<D>::flush(Buffer& b, const PairType& pt, double* slab, double dt) const {
+  const std::size_t n = b.i.size();
+  if (n == 0) return;
+  b.force.assign(n * D, 0.0), b.ti.assign(n * S, 0.0), b.tj.assign(n * S, 0.0);
+  ContactBatch cb;
+  cb.dim = D, cb.spin = S, cb.n = n, cb.pair = pt.kind, cb.dt = dt;
+  cb.normal = b.normal.data(), cb.overlap = b.overlap.data(), cb.rel_velocity = b.rv.data(), cb.rel_omega = b.rw.data();
+  cb.arm_i = b.ai.data(), cb.arm_j = b.aj.data(), cb.eff_mass = b.meff.data(), cb.eff_radius = b.reff.data();
+  cb.min_radius = b.rmin.data(), cb.fresh = b.fresh.data(), cb.bonded = b.bonded.data();
+  cb.force = b.force.data(), cb.torque_i = b.ti.data(), cb.torque_j = b.tj.data();
+  std::size_t f0 = 0;
+  std::vector<double*> st;
+  for (const LawUse& lu : pt.laws) {
+    st.clear();
+    for (std::size_t f = 0; f < lu.fields.size(); ++f) st.push_back(b.state[f0 + f].data());
+    cb.state = st.data();
+    lu.law->evaluate(cb);
+    f0 += lu.fields.size();
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t g = b.slot[k];
+    for (std::size_t f = 0; f < pt.fields.size(); ++f) {
+      const StateField& sf = fields_[pt.fields[f]];
+      std::copy_n(b.state[f].data() + k * sf.comps, sf.comps, sf.data + g * sf.comps);
+    }
+    if (bonded_) bonded_[g] = b.bonded[k];
+    double* si = slab + static_cast<std::size_t>(b.i[k]) * W;
+    for (int a = 0; a < D; ++a) si[a] += b.force[k * D + a];
+    for (int a = 0; a < S; ++a) si[D + a] += b.ti[k * S + a];
+    if (b.j[k] != kWall) {
+      double* sj = slab + static_cast<std::size_t>(b.j[k]) * W;
+      for (int a = 0; a < D; ++a) sj[a] -= b.force[k * D + a];
+      for (int a = 0; a < S; ++a) sj[D + a] += b.tj[k * S + a];
+    }
+  }
+  b.clear();
+}
+
+template <int D>
+StepStats Dem<D>::advance(ParticleStore&) {
+  const double t = clock_.time;
+  StepStats st{dt_, limiter_};
+  if (t + st.dt > scene_.time.end) st.dt = scene_.time.end - t, st.limiter = "end";
+  const double dt = st.dt, half = 0.5 * dt;
+  const double c = inertia_factor();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (!free_particle(i)) continue;
+    const double im = 1 / m_[i], iI = 1 / (c * m_[i] * r_[i] * r_[i]);
+    for (int a = 0; a < D; ++a) {
+      v_[i * D + a] += half * f_[i * D + a] * im;
+      x_[i * D + a] += dt * v_[i * D + a];
+    }
+    for (int a = 0; a < S; ++a) w_[i * S + a] += half * t_[i * S + a] * iI;
+    if (scene_.domain.any_periodic()) scene_.domain.wrap(x_ + i * D);
+  }
+  for (Body& b : bodies_) {
+    kick_body(b, half);
+    for (int a = 0; a < 3; ++a) b.X[a] += dt * b.V[a];
+    // Free rotation by the symplectic splitting of Dullweber, Leimkuhler & McLachlan (1997):
+    // exact rotations about the principal axes 1, 2, 3, 2, 1 for dt/2, dt/2, dt, dt/2, dt/2.
+    Vec3 pi = rotate(b.q, b.W, true);
+    for (int a = 0; a < 3; ++a) pi[a] *= b.inertia[a];
+    auto spin = [&](int k, double h) {
+      const double phi = h * pi[k] / b.inertia[k];
+      const int u = (k + 1) % 3, v = (k + 2) % 3;
+      const double cs = std::cos(phi), sn = std::sin(phi), pu = pi[u], pv = pi[v];
+      pi[u] = cs * pu + sn * pv, pi[v] = -sn * pu + cs * pv;  // body momentum turns back by φ
+      Quat r{std::cos(0.5 * phi), 0, 0, 0};
+      r[1 + k] = std::sin(0.5 * phi);
+      b.q = qmul(b.q, r);
+    };
+    spin(0, half), spin(1, half), spin(2, dt), spin(1, half), spin(0, half);
+    const double qn = std::sqrt(b.q[0] * b.q[0] + b.q[1] * b.q[1] + b.q[2] * b.q[2] + b.q[3] * b.q[3]);
+    for (double& e : b.q) e /= qn;
+    Vec3 w{pi[0] / b.inertia[0], pi[1] / b.inertia[1], pi[2] / b.inertia[2]};
+    b.W = rotate(b.q, w);
+    place_members(b);
+  }
+  contact_forces(t + dt, dt, false);
+  if (overflow_) {
+    overflow_ = false;
+    fail(fmt::format("more than dem.max_contacts = {} contacts on one particle; raise dem.max_contacts", K_), 0, dt);
+  }
+  // First particle whose new state is not finite or has left the domain.
+  std::size_t first = n_;
+  const double alpha = scene_.dem.damping;
+#pragma omp parallel for schedule(static) reduction(min : first)
+  for (std::size_t i = 0; i < n_; ++i) {
+    bool ok = scene_.domain.inside(x_ + i * D);
+    for (int a = 0; a < W; ++a) ok = ok && std::isfinite(slabs_.sum(i, a));
+    for (int a = 0; a < D; ++a) ok = ok && std::isfinite(x_[i * D + a]) && std::isfinite(v_[i * D + a]);
+    if (!ok) first = std::min(first, i);
+  }
+  if (first < n_) {
+    const std::size_t i = first;
+    std::string what = scene_.domain.inside(x_ + i * D) ? "a force, position or velocity that is not finite" : "left the domain";
+    fail(what, i, dt);
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (!free_particle(i)) {
+      for (int a = 0; a < D; ++a) f_[i * D + a] = slabs_.sum(i, a) + m_[i] * scene_.gravity[a];
+      for (int a = 0; a < S; ++a) t_[i * S + a] = slabs_.sum(i, D + a);
+      continue;
+    }
+    const double im = 1 / m_[i], iI = 1 / (c * m_[i] * r_[i] * r_[i]);
+    for (int a = 0; a < D; ++a) {
+      double F = slabs_.sum(i, a) + m_[i] * scene_.gravity[a];
+      // Cundall's local damping opposes the motion with a fraction of the unbalanced force.
+      if (alpha > 0 && v_[i * D + a] != 0) F -= alpha * std::abs(F) * (v_[i * D + a] > 0 ? 1 : -1);
+      f_[i * D + a] = F;
+      v_[i * D + a] += half * F * im;
+    }
+    for (int a = 0; a < S; ++a) {
+      double T = slabs_.sum(i, D + a);
+      if (alpha > 0 && w_[i * S + a] != 0) T -= alpha * std::abs(T) * (w_[i * S + a] > 0 ? 1 : -1);
+      t_[i * S + a] = T;
+      w_[i * S + a] += half * T * iI;
+    }
+  }
+  body_forces();
+  for (Body& b : bodies_) {
+    kick_body(b, half);
+    place_members(b);
+  }
+  clock_.time = t + dt;
+  clock_.dt = dt;
+  ++clock_.step;
+  return st;
+}
+
+// Puts the particles back to the start of the step (the first half-kick and the drift undone from
+// the forces of the step before, which are still in place) and stops the run.
+template <int D>
+void Dem<D>::fail(const std::string& what, std::size_t i, double dt) {
+  const double c = inertia_factor();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n_; ++k) {
+    for (int a = 0; a < D; ++a) {
+      x_[k * D + a] -= dt * v_[k * D + a];
+      v_[k * D + a] -= 0.5 * dt * f_[k * D + a] / m_[k];
+    }
+    for (int a = 0; a < S; ++a) w_[k * S + a] -= 0.5 * dt * t_[k * S + a] / (c * m_[k] * r_[k] * r_[k]);
+  }
+  throw UnstableError(fmt::format("step {} (t = {:.6g} s, dt = {:.3g} s): particle {} has {}; the state of the step before is "
+                                  "kept (a time step well below the critical {:.3g} s keeps contacts stable)",
+                                  clock_.step + 1, clock_.time + dt, dt, id_[i], what, dt_crit_));
+}
+
+template <int D>
+std::map<std::string, double> Dem<D>::metrics() const {
+  double ke = 0, ke_rot = 0, zmax = -std::numeric_limits<double>::infinity(), zsum = 0;
+  std::size_t pp = 0;
+  const double c = inertia_factor();
+  for (std::size_t i = 0; i < n_; ++i) {
+    for (int a = 0; a < D; ++a) ke += 0.5 * m_[i] * v_[i * D + a] * v_[i * D + a];
+    for (int a = 0; a < S; ++a) ke_rot += 0.5 * c * m_[i] * r_[i] * r_[i] * w_[i * S + a] * w_[i * S + a];
+    zmax = std::max(zmax, x_[i * D + D - 1]);
+    zsum += x_[i * D + D - 1];
+    for (int s = 0; s < K_; ++s) pp += partner_[i * K_ + s] >= 0;
+  }
+  return {{"kinetic_energy_J", ke},
+          {"rotational_energy_J", ke_rot},
+          {"max_height_m", zmax},
+          {"mean_height_m", n_ ? zsum / n_ : 0},
+          {"contacts_per_particle", n_ ? 2.0 * pp / n_ : 0},
+          {"time_step_s", dt_},
+          {"critical_time_step_s", dt_crit_}};
+}
+
+template <int D>
+void Dem<D>::explain(std::ostream& out) const {
+  out << fmt::format("method: dem, {}D {}, {} particles, {} walls\n", D, D == 3 ? "spheres" : "discs (unit thickness)", n_, nw_);
+  out << fmt::format("  time step {:.4g} s ({}; critical {:.4g} s, safety factor {:g}), neighbour skin {:g} m, {} contact "
+                     "slots per particle\n",
+                     dt_, limiter_, dt_crit_, scene_.dem.safety_factor, search_.radius() - 2 * r_max_, K_);
+  for (const auto& pt : pairs_) {
+    out << fmt::format("  contact {} ({}): ", pt.label, pt.kind == ContactPair::particle_wall ? "particle-wall" : "particle-particle");
+    for (const DemPair& dp : scene_.dem.pairs)
+      if (dp.label == pt.label) out << dp.plugin->info.name;
+    out << fmt::format(", k_n = {:g} N/m, k_s = {:g} N/m{}\n", pt.k.normal, pt.k.shear, pt.bonds ? ", bonds" : "");
+  }
+}
+
+}  // namespace
+
+RigidBody rigid_body(const std::vector<Vec3>& x, const std::vector<double>& mass, const std::vector<double>& radius) {
+  RigidBody b;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    b.mass += mass[k];
+    for (int a = 0; a < 3; ++a) b.centre[a] += mass[k] * x[k][a];
+  }
+  for (int a = 0; a < 3; ++a) b.centre[a] /= b.mass;
+  Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const Eigen::Vector3d d(x[k][0] - b.centre[0], x[k][1] - b.centre[1], x[k][2] - b.centre[2]);
+    I += (0.4 * mass[k] * radius[k] * radius[k] + mass[k] * d.squaredNorm()) * Eigen::Matrix3d::Identity() -
+         mass[k] * d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
+  Eigen::Matrix3d R = eig.eigenvectors();
+  if (R.determinant() < 0) R.col(2) = -R.col(2);  // a rotation, not a reflection
+  for (int k = 0; k < 3; ++k) {
+    b.principal[k] = eig.eigenvalues()(k);
+    for (int a = 0; a < 3; ++a) b.axes[k][a] = R(a, k), b.tensor[k][a] = I(k, a);
+  }
+  return b;
+}
+
+std::unique_ptr<Method> make_dem(Scene& scene) {
+  try {
+    if (scene.domain.dim == 2) return std::make_unique<Dem<2>>(scene);
+    return std::make_unique<Dem<3>>(scene);
+  } catch (const std::invalid_argument& e) {  // the neighbour search refuses the domain
+    throw InputError(SourceLocation{scene.file, 0, 0, "domain"}, e.what());
+  }
+}
+
+}  // namespace cf

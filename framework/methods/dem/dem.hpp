@@ -1,0 +1,34 @@
+// Discrete element method (SPEC §4): spheres in 3D, discs in 2D (unit thickness), translation and
+// rotation by velocity Verlet, contacts from the shared neighbour search, walls from the shared
+// geometry, contact forces from the scene's contact plugins called on batches of one pair type.
+//
+// Contact state lives in the particle store: each particle has `max_contacts` slots holding the
+// persistent id of a partner (a particle of higher index, or a wall) and the laws' per-contact
+// state, so it is reordered with the particles and checkpointed with them. A contact's slots are
+// owned by its lower-index particle; after a reorder they move to the new owner.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "methods/method.hpp"
+#include "scene/scene.hpp"
+
+namespace cf {
+
+std::unique_ptr<Method> make_dem(Scene& scene);
+
+// A rigid clump of spheres: mass, centre, and the inertia tensor about the centre,
+// I = Σ [⅖ m_i r_i² 1 + m_i (|d_i|² 1 − d_i d_iᵀ)], d_i = x_i − X, diagonalised: principal moments
+// (ascending) and the principal axes (right-handed, axes[k] the k-th unit axis).
+struct RigidBody {
+  double mass = 0;
+  Vec3 centre{0, 0, 0};
+  Vec3 principal{0, 0, 0};
+  std::array<Vec3, 3> axes{};
+  std::array<std::array<double, 3>, 3> tensor{};
+};
+RigidBody rigid_body(const std::vector<Vec3>& x, const std::vector<double>& mass, const std::vector<double>& radius);
+
+}  // namespace cf
