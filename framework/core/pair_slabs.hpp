@@ -29,6 +29,16 @@ class PairSlabs {
     for (int t = 0; t < threads_; ++t) s += data_[(static_cast<std::size_t>(t) * n_ + i) * width_ + k];
     return s;
   }
+  // After the pair loop: adds the other threads' rows of particle i into thread 0's slab, in
+  // thread order, and returns that row (sum() of each component, without re-adding later).
+  double* fold(std::size_t i) {
+    double* row = data_.data() + i * width_;
+    for (int t = 1; t < threads_; ++t)
+      for (int k = 0; k < width_; ++k) row[k] += data_[(static_cast<std::size_t>(t) * n_ + i) * width_ + k];
+    return row;
+  }
+  // The row fold() left for particle i.
+  const double* fold_row(std::size_t i) const { return data_.data() + i * width_; }
   std::size_t bytes() const { return data_.capacity() * sizeof(double); }
 
  private:

@@ -731,6 +731,7 @@ StepStats Dem<D>::advance(ParticleStore&) {
   if (t + st.dt > scene_.time.end) st.dt = scene_.time.end - t, st.limiter = "end";
   const double dt = st.dt, half = 0.5 * dt;
   const double c = inertia_factor();
+  const bool periodic = scene_.domain.any_periodic();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n_; ++i) {
     if (!free_particle(i)) continue;
@@ -740,7 +741,7 @@ StepStats Dem<D>::advance(ParticleStore&) {
       x_[i * D + a] += dt * v_[i * D + a];
     }
     for (int a = 0; a < S; ++a) w_[i * S + a] += half * t_[i * S + a] * iI;
-    if (scene_.domain.any_periodic()) scene_.domain.wrap(x_ + i * D);
+    if (periodic) scene_.domain.wrap(x_ + i * D);
   }
   for (Body& b : bodies_) {
     kick_body(b, half);
@@ -776,7 +777,8 @@ StepStats Dem<D>::advance(ParticleStore&) {
 #pragma omp parallel for schedule(static) reduction(min : first)
   for (std::size_t i = 0; i < n_; ++i) {
     bool ok = scene_.domain.inside(x_ + i * D);
-    for (int a = 0; a < W; ++a) ok = ok && std::isfinite(slabs_.sum(i, a));
+    const double* row = slabs_.fold(i);
+    for (int a = 0; a < W; ++a) ok = ok && std::isfinite(row[a]);
     for (int a = 0; a < D; ++a) ok = ok && std::isfinite(x_[i * D + a]) && std::isfinite(v_[i * D + a]);
     if (!ok) first = std::min(first, i);
   }
@@ -787,21 +789,22 @@ StepStats Dem<D>::advance(ParticleStore&) {
   }
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n_; ++i) {
+    const double* row = slabs_.fold_row(i);
     if (!free_particle(i)) {
-      for (int a = 0; a < D; ++a) f_[i * D + a] = slabs_.sum(i, a) + m_[i] * scene_.gravity[a];
-      for (int a = 0; a < S; ++a) t_[i * S + a] = slabs_.sum(i, D + a);
+      for (int a = 0; a < D; ++a) f_[i * D + a] = row[a] + m_[i] * scene_.gravity[a];
+      for (int a = 0; a < S; ++a) t_[i * S + a] = row[D + a];
       continue;
     }
     const double im = 1 / m_[i], iI = 1 / (c * m_[i] * r_[i] * r_[i]);
     for (int a = 0; a < D; ++a) {
-      double F = slabs_.sum(i, a) + m_[i] * scene_.gravity[a];
+      double F = row[a] + m_[i] * scene_.gravity[a];
       // Cundall's local damping opposes the motion with a fraction of the unbalanced force.
       if (alpha > 0 && v_[i * D + a] != 0) F -= alpha * std::abs(F) * (v_[i * D + a] > 0 ? 1 : -1);
       f_[i * D + a] = F;
       v_[i * D + a] += half * F * im;
     }
     for (int a = 0; a < S; ++a) {
-      double T = slabs_.sum(i, D + a);
+      double T = row[D + a];
       if (alpha > 0 && w_[i * S + a] != 0) T -= alpha * std::abs(T) * (w_[i * S + a] > 0 ? 1 : -1);
       t_[i * S + a] = T;
       w_[i * S + a] += half * T * iI;
