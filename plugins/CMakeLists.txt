@@ -8,3 +8,5 @@ cfsim_add_plugin(murata_slip KIND boundary SOURCES boundary/murata_slip/murata_s
 
 # Each plugin's tests (plugins/<kind>/<name>/test_*.cpp) build into `plugin_tests`, defined in
 # plugins/tests.cmake, which tests/CMakeLists.txt includes once cfsim_test() exists.
+cfsim_add_plugin(linear KIND contact SOURCES contact/linear/linear.cpp)
+cfsim_add_plugin(clump KIND contact SOURCES contact/clump/clump.cpp)
