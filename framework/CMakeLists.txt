@@ -17,3 +17,8 @@ target_link_libraries(cfcore PUBLIC cfsim::plugin_api Eigen3::Eigen yaml-cpp fmt
 add_executable(cfsim app/cfsim.cpp)
 target_link_libraries(cfsim PRIVATE cfcore CLI11::CLI11)
 install(TARGETS cfsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# DEM set-up of the standing-time model: formulas, touching pairs, clump seeding, bond placement.
+target_sources(cfcore PRIVATE
+  methods/dem/standing_time.cpp methods/dem/contact_graph.cpp
+  methods/dem/clump_seeding.cpp methods/dem/bond_placement.cpp)
