@@ -4,7 +4,7 @@
 //
 // It is evaluated once, before the flow, at the scene's standing time; the DEM method turns N_h
 // into clumps (clump_seeding.hpp) and hands k_n(t), k_s(t) to the parallel bonds. Why this is part
-// of the DEM configuration rather than a plugin: framework/methods/dem/README.md.
+// of the DEM configuration rather than a plugin: framework/methods/dem/STANDING_TIME.md.
 //
 // Units are SI: times in seconds (the formulas 4-24..4-28 need seconds; in minutes N_f/N goes
 // negative), N a number concentration in 1/m³, bond stiffnesses per unit area in N/m³.

@@ -50,21 +50,21 @@ struct Section {
   double inertia = 0;  // I, m⁴
 };
 
-// r̄ = λ min(r_i, r_j). Set-up time only: throws on λ ≤ 0 or a radius ≤ 0.
+// r̄ = λ min(r_i, r_j). Throws on λ ≤ 0 or a radius ≤ 0 (checked once, not in the force loop).
 inline double bond_radius(double lambda, double ri, double rj) {
   if (!(lambda > 0)) throw std::invalid_argument("parallel bond: radius multiplier must be > 0");
   if (!(ri > 0) || !(rj > 0)) throw std::invalid_argument("parallel bond: particle radii must be > 0");
   return lambda * std::min(ri, rj);
 }
 
-inline Section section_3d(double lambda, double ri, double rj) {
-  const double r = bond_radius(lambda, ri, rj), pi = std::numbers::pi;
+// A circle of radius r̄ (spheres, 3D).
+inline Section section_3d(double r) {
+  const double pi = std::numbers::pi;
   return {r, pi * r * r, 0.5 * pi * r * r * r * r, 0.25 * pi * r * r * r * r};
 }
 
-inline Section section_2d(double lambda, double ri, double rj, double thickness) {
-  if (!(thickness > 0)) throw std::invalid_argument("parallel bond: 2D thickness must be > 0");
-  const double r = bond_radius(lambda, ri, rj);
+// A rectangle of half-width r̄ and thickness t (discs, 2D).
+inline Section section_2d(double r, double thickness) {
   return {r, 2 * r * thickness, 0.0, 2.0 / 3.0 * thickness * r * r * r};
 }
 

@@ -61,17 +61,17 @@ void expect_breaks_within_one_step(double intact, double step, double analytic) 
 }  // namespace
 
 TEST(ParallelBondKernel, SectionOfASphereBond) {
-  const pb::Section s = pb::section_3d(0.5, kRi, kRj);
+  const pb::Section s = pb::section_3d(pb::bond_radius(0.5, kRi, kRj));
   const double r = 0.5e-3;
   EXPECT_DOUBLE_EQ(s.radius, r);  // λ min(r_i, r_j)
   EXPECT_DOUBLE_EQ(s.area, kPi * r * r);
   EXPECT_DOUBLE_EQ(s.polar, 0.5 * kPi * r * r * r * r);
   EXPECT_DOUBLE_EQ(s.inertia, 0.25 * kPi * r * r * r * r);
-  EXPECT_DOUBLE_EQ(pb::section_3d(0.5, kRj, kRi).radius, r);  // symmetric in the pair
+  EXPECT_DOUBLE_EQ(pb::bond_radius(0.5, kRj, kRi), r);  // symmetric in the pair
 }
 
 TEST(ParallelBondKernel, SectionOfADiscBondIsPfc2dRectangle) {
-  const pb::Section s = pb::section_2d(0.5, kRi, kRj, 1.0);
+  const pb::Section s = pb::section_2d(pb::bond_radius(0.5, kRi, kRj), 1.0);
   const double r = 0.5e-3;
   EXPECT_DOUBLE_EQ(s.area, 2 * r);
   EXPECT_DOUBLE_EQ(s.inertia, 2.0 / 3.0 * r * r * r);
@@ -79,14 +79,13 @@ TEST(ParallelBondKernel, SectionOfADiscBondIsPfc2dRectangle) {
 }
 
 TEST(ParallelBondKernel, RejectsANonPositiveRadiusMultiplier) {
-  EXPECT_THROW(pb::section_3d(0.0, kRi, kRj), std::invalid_argument);
-  EXPECT_THROW(pb::section_3d(-0.5, kRi, kRj), std::invalid_argument);
-  EXPECT_THROW(pb::section_2d(0.5, kRi, 0.0, 1.0), std::invalid_argument);
-  EXPECT_THROW(pb::section_2d(0.5, kRi, kRj, 0.0), std::invalid_argument);
+  EXPECT_THROW(pb::bond_radius(0.0, kRi, kRj), std::invalid_argument);
+  EXPECT_THROW(pb::bond_radius(-0.5, kRi, kRj), std::invalid_argument);
+  EXPECT_THROW(pb::bond_radius(0.5, kRi, 0.0), std::invalid_argument);
 }
 
 TEST(ParallelBondKernel, TensionStiffnessAndBreakingLoad) {
-  const pb::Section s = pb::section_3d(0.5, kRi, kRj);
+  const pb::Section s = pb::section_3d(pb::bond_radius(0.5, kRi, kRj));
   const double v = 1e-3;  // opening 1 nm per step
   const BondRun r = drive(s, kN, {v, 0, 0}, kZero, 10000);
   ASSERT_TRUE(r.broke);
@@ -101,7 +100,7 @@ TEST(ParallelBondKernel, TensionStiffnessAndBreakingLoad) {
 }
 
 TEST(ParallelBondKernel, ShearStiffnessAndBreakingLoad) {
-  const pb::Section s = pb::section_3d(0.5, kRi, kRj);
+  const pb::Section s = pb::section_3d(pb::bond_radius(0.5, kRi, kRj));
   const double v = 1e-3;  // j slides along +y
   const BondRun r = drive(s, kN, {0, v, 0}, kZero, 10000);
   ASSERT_TRUE(r.broke);
@@ -116,7 +115,7 @@ TEST(ParallelBondKernel, ShearStiffnessAndBreakingLoad) {
 }
 
 TEST(ParallelBondKernel, TwistStiffnessAndBreakingMoment) {
-  const pb::Section s = pb::section_3d(0.5, kRi, kRj);
+  const pb::Section s = pb::section_3d(pb::bond_radius(0.5, kRi, kRj));
   const double w = 1.0;  // rad/s about the normal
   const BondRun r = drive(s, kN, kZero, {w, 0, 0}, 100000);
   ASSERT_TRUE(r.broke);
@@ -129,7 +128,7 @@ TEST(ParallelBondKernel, TwistStiffnessAndBreakingMoment) {
 }
 
 TEST(ParallelBondKernel, BendingStiffnessAndBreakingMoment) {
-  const pb::Section s = pb::section_3d(0.5, kRi, kRj);
+  const pb::Section s = pb::section_3d(pb::bond_radius(0.5, kRi, kRj));
   const double w = 1.0;  // rad/s about z, in the contact plane
   const BondRun r = drive(s, kN, kZero, {0, 0, w}, 100000);
   ASSERT_TRUE(r.broke);
@@ -143,7 +142,7 @@ TEST(ParallelBondKernel, BendingStiffnessAndBreakingMoment) {
 
 TEST(ParallelBondKernel, TensionAndBendingAddOnTheRim) {
   // σ = −F_n/A + |M_s| r̄/I: half the tensile strength from each breaks the bond at once.
-  const pb::Section s = pb::section_3d(0.5, kRi, kRj);
+  const pb::Section s = pb::section_3d(pb::bond_radius(0.5, kRi, kRj));
   pb::State b;
   b.fn = -0.49 * kParams.sigma_c * s.area;
   b.ms = {0, 0.49 * kParams.sigma_c * s.inertia / s.radius, 0};
@@ -154,7 +153,7 @@ TEST(ParallelBondKernel, TensionAndBendingAddOnTheRim) {
 }
 
 TEST(ParallelBondKernel, CompressionNeverBreaks) {
-  const pb::Section s = pb::section_3d(0.5, kRi, kRj);
+  const pb::Section s = pb::section_3d(pb::bond_radius(0.5, kRi, kRj));
   // Closing by 100 times the tensile breaking opening: σ = −k_n δ stays negative.
   const double v = -1e-3;
   const BondRun r = drive(s, kN, {v, 0, 0}, kZero, 100000);
@@ -167,7 +166,7 @@ TEST(ParallelBondKernel, CompressionNeverBreaks) {
 }
 
 TEST(ParallelBondKernel, BreakageIsIrreversible) {
-  const pb::Section s = pb::section_3d(0.5, kRi, kRj);
+  const pb::Section s = pb::section_3d(pb::bond_radius(0.5, kRi, kRj));
   BondRun r = drive(s, kN, {1e-3, 0, 0}, kZero, 10000);
   ASSERT_TRUE(r.broke);
   // Closing again, then shearing and bending: a broken bond carries nothing and stays broken.
@@ -182,7 +181,7 @@ TEST(ParallelBondKernel, BreakageIsIrreversible) {
 }
 
 TEST(ParallelBondKernel, DiscBondStiffnessesAndNoTwist) {
-  const pb::Section s = pb::section_2d(0.5, kRi, kRj, 1.0);
+  const pb::Section s = pb::section_2d(pb::bond_radius(0.5, kRi, kRj), 1.0);
   pb::State b;
   // One step of opening and of in-plane spin.
   const pb::Loads l = pb::update(kParams, s, b, kN, {1e-3, 0, 0}, {0, 0, 1.0}, kDt);
@@ -197,7 +196,7 @@ TEST(ParallelBondKernel, DiscBondStiffnessesAndNoTwist) {
 TEST(ParallelBondKernel, ShearForceFollowsTheTurningContactPlane) {
   // Build a shear force along +y, then let the normal turn by 10° about z: the force stays in
   // the new contact plane with its magnitude.
-  const pb::Section s = pb::section_3d(0.5, kRi, kRj);
+  const pb::Section s = pb::section_3d(pb::bond_radius(0.5, kRi, kRj));
   pb::State b;
   pb::update(kParams, s, b, kN, {0, 1e-3, 0}, kZero, 100 * kDt);
   const double before = pb::norm(b.fs);
@@ -213,7 +212,7 @@ TEST(ParallelBondKernel, TableValuesNeedATenthOfAMetreOfOpening) {
   // SPEC §5.2 note on units: with Table 4.2 in SI (k_n0 = 5500 N/m³, σ_c = 550 Pa) the bond breaks
   // in tension only after δ = σ_c/k_n = 0.1 m, and adds k_n A ≈ 0.0043 N/m for r̄ = 0.5 mm.
   const pb::Params table{5500, 600, 550, 22};
-  const pb::Section s = pb::section_3d(0.5, kRi, kRj);
+  const pb::Section s = pb::section_3d(pb::bond_radius(0.5, kRi, kRj));
   pb::State b;
   const double dt = 1e-3;
   const Vec3 v{1.0, 0, 0};  // 1 mm per step
