@@ -7,3 +7,4 @@ cfsim_add_plugin(repulsive KIND boundary SOURCES boundary/repulsive/repulsive.cp
 # Each plugin's tests (plugins/<kind>/<name>/test_*.cpp) build into `plugin_tests`, defined in
 # plugins/tests.cmake, which tests/CMakeLists.txt includes once cfsim_test() exists.
 cfsim_add_plugin(linear KIND contact SOURCES contact/linear/linear.cpp)
+cfsim_add_plugin(parallel_bond KIND contact SOURCES contact/parallel_bond/parallel_bond.cpp)

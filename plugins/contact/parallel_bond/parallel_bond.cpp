@@ -14,7 +14,7 @@
 #include <cmath>
 #include <memory>
 
-#include "contact/parallel_bond/parallel_bond_kernel.hpp"
+#include "parallel_bond_kernel.hpp"
 #include "plugin/plugin_api.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-// Parallel-bond kernel (Potyondy & Cundall 2004; dissertation 4-3..4-11; SPEC §4): two bonded
+// Parallel bond (Potyondy & Cundall 2004; dissertation 4-3..4-11; SPEC §4). The kernel: two bonded
 // particles pulled apart, sheared, twisted and bent at a constant relative rate. Each load path
 // checks the stiffness against k A, k J or k I, and the breaking point against the analytic one:
 //   tension  δ_b = σ_c / k_n,        F_b = σ_c A
@@ -6,14 +6,19 @@
 //   twist    θ_b = τ_c / (k_s r̄),   M_b = τ_c J / r̄
 //   bending  θ_b = σ_c / (k_n r̄),   M_b = σ_c I / r̄
 // The bond breaks within one step of the analytic point (the tolerance is one step's increment;
-// the loads are then within one increment of k times it).
+// the loads are then within one increment of k times it). Then the plugin on the engine's contact
+// batches: the sign conventions of the API, momentum balance, release on breakage, walls, 2D.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 
 #include "contact/parallel_bond/parallel_bond_kernel.hpp"
+#include "testing/law_testing.hpp"
 
 namespace {
 
@@ -222,4 +227,156 @@ TEST(ParallelBondKernel, TableValuesNeedATenthOfAMetreOfOpening) {
   EXPECT_LE(steps * 1e-3, 0.1 + 1e-12);
   EXPECT_GE(steps * 1e-3, 0.099 - 1e-12);
   EXPECT_NEAR(table.kn * s.area, 5500 * kPi * 0.25e-6, 1e-15);
+}
+
+// ------------------------------------------------------------------------------------------------
+// The plugin on the engine's contact batches (plugin_api.hpp, ABI 3): loaded from the build's
+// plugin folder as a scene loads it.
+namespace {
+
+const cf::RegisteredPlugin& plugin() { return cf::plugin_testing::load_plugin(cf::PluginKind::contact, "parallel_bond"); }
+
+std::unique_ptr<cf::ContactLaw> make_law(bool rectangle = false, double gap = 0) {
+  return plugin().info.make_contact(cf::ParamValues({{"radius_multiplier", 0.5},
+                                                     {"normal_stiffness", kParams.kn},
+                                                     {"shear_stiffness", kParams.ks},
+                                                     {"tensile_strength", kParams.sigma_c},
+                                                     {"shear_strength", kParams.tau_c},
+                                                     {"bond_gap", gap},
+                                                     {"section", rectangle ? 1.0 : 0.0},
+                                                     {"thickness", 1.0},
+                                                     {"stiffness_radius", 2e-3}}));
+}
+
+// One contact between sphere i at the origin and sphere j on +x, touching at x = r_i, as the
+// engine hands it over: relative motion of i against j.
+struct OneContact {
+  int dim = 3, spin = 3;
+  double normal[3] = {1, 0, 0}, overlap = 0, vrel[3] = {0, 0, 0}, wrel[3] = {0, 0, 0};
+  double arm_i[3] = {kRi, 0, 0}, arm_j[3] = {-kRj, 0, 0};
+  double meff = 1e-5, reff = kRi * kRj / (kRi + kRj), rmin = kRj;
+  std::uint8_t fresh = 0, bonded = 1;
+  double fn = 0, fs[3] = {0, 0, 0}, mn = 0, ms[3] = {0, 0, 0};
+  double* state[4] = {&fn, fs, &mn, ms};
+  double force[3] = {0, 0, 0}, torque_i[3] = {0, 0, 0}, torque_j[3] = {0, 0, 0};
+  cf::ContactPair pair = cf::ContactPair::particle_particle;
+
+  cf::ContactBatch batch() {
+    cf::ContactBatch b;
+    b.dim = dim, b.spin = spin, b.n = 1, b.pair = pair, b.dt = kDt;
+    b.normal = normal, b.overlap = &overlap, b.rel_velocity = vrel, b.rel_omega = wrel;
+    b.arm_i = arm_i, b.arm_j = arm_j, b.eff_mass = &meff, b.eff_radius = &reff, b.min_radius = &rmin;
+    b.fresh = &fresh, b.bonded = &bonded, b.state = state;
+    b.force = force, b.torque_i = torque_i, b.torque_j = torque_j;
+    return b;
+  }
+  void step(const cf::ContactLaw& law) {
+    for (double* o : {force, torque_i, torque_j}) std::fill_n(o, 3, 0.0);
+    law.evaluate(batch());
+  }
+};
+
+}  // namespace
+
+TEST(ParallelBondPlugin, SchemaRejectsANonPositiveRadiusMultiplier) {
+  const auto find = cf::plugin_testing::param_lookup(plugin().info);
+  const cf::ParamSpec& lambda = find("radius_multiplier");
+  EXPECT_EQ(lambda.min, 0.0);
+  EXPECT_FALSE(lambda.min_inclusive);
+  EXPECT_TRUE(lambda.required());
+  EXPECT_EQ(find("normal_stiffness").unit, "N/m^3");
+  EXPECT_EQ(find("tensile_strength").unit, "Pa");
+  EXPECT_FALSE(find("tensile_strength").min_inclusive);
+  EXPECT_EQ(plugin().info.fields.size(), 4u);
+}
+
+TEST(ParallelBondPlugin, StiffnessIsThatOfTheLargestBond) {
+  const auto law = make_law();
+  const double r = 0.5 * 2e-3, area = kPi * r * r;
+  EXPECT_DOUBLE_EQ(law->stiffness().normal, kParams.kn * area);
+  EXPECT_DOUBLE_EQ(law->stiffness().shear, kParams.ks * area);
+  EXPECT_DOUBLE_EQ(make_law(true)->stiffness().normal, kParams.kn * 2 * r * 1.0);
+  EXPECT_EQ(law->bond_gap(), 0.0);
+  EXPECT_EQ(make_law(false, 5e-5)->bond_gap(), 5e-5);
+}
+
+TEST(ParallelBondPlugin, OpeningPullsThePairTogetherThenBreaksAndReleasesTheBond) {
+  const auto law = make_law();
+  OneContact c;
+  c.vrel[0] = -1e-3;  // i moves away from j: the pair opens by 1 nm a step
+  const pb::Section s = pb::section_3d(0.5 * kRj);
+  int steps = 0;
+  for (; steps < 10000 && c.bonded; ++steps) {
+    c.step(*law);
+    if (!c.bonded) break;
+    const double opening = (steps + 1) * 1e-9;
+    ASSERT_NEAR(c.force[0], kParams.kn * s.area * opening, 1e-9 * kParams.kn * s.area * opening);
+    ASSERT_EQ(c.torque_i[1] * c.torque_i[1] + c.torque_i[2] * c.torque_i[2], 0.0);  // central force
+  }
+  ASSERT_FALSE(c.bonded);
+  expect_breaks_within_one_step(steps * 1e-9, 1e-9, kParams.sigma_c / kParams.kn);
+  // Released: the state is zero and nothing is added any more.
+  EXPECT_EQ(c.fn, 0.0);
+  c.step(*law);
+  EXPECT_EQ(c.force[0], 0.0);
+}
+
+TEST(ParallelBondPlugin, AnyMotionConservesMomentumAndAngularMomentum) {
+  // i at the origin, j at (r_i + r_j) x: the forces are opposite, and the torques about the
+  // origin, x_i × F + x_j × (−F) + torque_i + torque_j, cancel.
+  const auto law = make_law();
+  OneContact c;
+  c.vrel[0] = 2e-4, c.vrel[1] = -3e-4, c.vrel[2] = 5e-4;
+  c.wrel[0] = 0.3, c.wrel[1] = -0.2, c.wrel[2] = 0.4;
+  for (int k = 0; k < 200; ++k) c.step(*law);
+  ASSERT_TRUE(c.bonded);
+  const double xj[3] = {kRi + kRj, 0, 0};
+  const double total[3] = {c.torque_i[0] + c.torque_j[0] - (xj[1] * c.force[2] - xj[2] * c.force[1]),
+                           c.torque_i[1] + c.torque_j[1] - (xj[2] * c.force[0] - xj[0] * c.force[2]),
+                           c.torque_i[2] + c.torque_j[2] - (xj[0] * c.force[1] - xj[1] * c.force[0])};
+  const double scale = pb::norm({c.torque_i[0], c.torque_i[1], c.torque_i[2]});
+  ASSERT_GT(scale, 0);
+  for (double t : total) EXPECT_NEAR(t, 0.0, 1e-12 * scale);
+}
+
+TEST(ParallelBondPlugin, BendingCoupleActsOppositeOnTheTwoParticles) {
+  const auto law = make_law();
+  OneContact c;
+  c.wrel[2] = -1.0;  // j turns +z against i
+  c.step(*law);
+  const pb::Section s = pb::section_3d(0.5 * kRj);
+  // i is dragged along (+z), j held back: k_n I θ each way, no force.
+  EXPECT_NEAR(c.torque_i[2], kParams.kn * s.inertia * 1e-6, 1e-12 * kParams.kn * s.inertia * 1e-6);
+  EXPECT_NEAR(c.torque_j[2], -kParams.kn * s.inertia * 1e-6, 1e-12 * kParams.kn * s.inertia * 1e-6);
+  EXPECT_EQ(pb::norm({c.force[0], c.force[1], c.force[2]}), 0.0);
+}
+
+TEST(ParallelBondPlugin, UnbondedContactsAndWallsGetNothing) {
+  const auto law = make_law();
+  OneContact free_pair;
+  free_pair.bonded = 0;
+  free_pair.vrel[0] = 1e-3;
+  free_pair.step(*law);
+  EXPECT_EQ(free_pair.force[0], 0.0);
+  EXPECT_EQ(free_pair.fn, 0.0);
+  OneContact wall;
+  wall.pair = cf::ContactPair::particle_wall;
+  wall.vrel[0] = 1e-3;
+  wall.step(*law);
+  EXPECT_EQ(wall.bonded, 0);  // a wall is never bonded: released at once
+  EXPECT_EQ(wall.force[0], 0.0);
+}
+
+TEST(ParallelBondPlugin, DiscsUseTheRectangularSectionAndOneSpinComponent) {
+  const auto law = make_law(true);
+  OneContact c;
+  c.dim = 2, c.spin = 1;
+  c.vrel[0] = -1e-3;  // opening, 2 components per vector now
+  c.wrel[0] = -1.0;   // j turns +z against i: the one spin component
+  c.step(*law);
+  const pb::Section s = pb::section_2d(0.5 * kRj, 1.0);
+  EXPECT_NEAR(c.force[0], kParams.kn * s.area * 1e-9, 1e-12 * kParams.kn * s.area * 1e-9);
+  EXPECT_NEAR(c.torque_i[0], kParams.kn * s.inertia * 1e-6, 1e-12 * kParams.kn * s.inertia * 1e-6);
+  EXPECT_NEAR(c.torque_j[0], -kParams.kn * s.inertia * 1e-6, 1e-12 * kParams.kn * s.inertia * 1e-6);
+  EXPECT_EQ(c.mn, 0.0);
 }
