@@ -83,9 +83,9 @@ def main():
             rows.append(("gravity current to 1 s", f"mu = {mu:g} Pa.s", mode, s))
 
     lines = ["# Implicit against explicit viscosity", "",
-             "Made by `/usr/bin/python3 tools/implicit_report.py --threads %d` on %s (%d cores, a machine shared with "
-             "other work: the ratios are from runs made one after the other in one invocation)." %
-             (args.threads, time.strftime("%Y-%m-%d"), os.cpu_count()), "",
+             "Made by `/usr/bin/python3 tools/implicit_report.py --threads %d` on %s with cfsim %s (%d cores, a "
+             "machine shared with other work: the ratios are from runs made one after the other in one invocation)." %
+             (args.threads, time.strftime("%Y-%m-%d"), rows[0][3]["git_revision"], os.cpu_count()), "",
              "![wall time](implicit_viscosity.png)", "",
              "| case | stiffness | mode | steps | dt min (s) | wall s | CG iterations mean / max | error | explicit/implicit wall |",
              "|---|---|---|---|---|---|---|---|---|"]
