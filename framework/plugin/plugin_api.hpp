@@ -24,7 +24,7 @@ namespace cf {
 // 2: BoundaryLaw lost keeps_viscous_coupling().
 // 3: BoundaryLaw gained input() and evaluate_particles(BoundaryParticleBatch) (per-particle wall
 //    laws such as murata_slip); evaluate(BoundaryPairBatch) is no longer pure; BoundaryContext
-//    gained fluid_density, max_time_step and explicit_viscosity; PluginInfo gained
+//    gained fluid_density, max_time_step, explicit_viscosity and implicit_traction; PluginInfo gained
 //    replaces_wall_viscosity and contact_role; the contact part redesigned (ContactBatch with
 //    arms, spin, bonds and accumulated outputs; ContactLaw::stiffness(); ParamSpec::combine).
 inline constexpr int kPluginAbiVersion = 3;
@@ -173,6 +173,10 @@ struct BoundaryContext {
   // true: viscosity is explicit, so every step also obeys Morris's Δt ≤ 0.125 H² ρ0 / max μ_app,
   // which bounds a wall stress ∝ μ; false (implicit viscosity, or none): only max_time_step holds.
   bool explicit_viscosity = false;
+  // true: implicit viscosity, and a per-particle law's traction is integrated implicitly, as a drag
+  // f (I − n nᵀ)(v − v_wall) with f = |a| / |v_t| from the law's own answer: the law need not bound
+  // the stiffness of its stick branch for the step.
+  bool implicit_traction = false;
 };
 
 class BoundaryLaw {

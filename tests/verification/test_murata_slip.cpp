@@ -67,9 +67,9 @@ TEST(SlipChannel, FreeSlipNoSlipAndMurata) {
   EXPECT_LT(murata_mean, free_mean);
 }
 
-// With the implicit viscous solve the step (acoustic here, 776 steps instead of 1421) is not bounded
-// by mu, so the law caps its stick slope at rho dx / (2 dt_max) = 12.8 Pa.s/m: the slip above tau_sy
-// is unchanged (+2.2 %), and below it the wall creeps: residual slip 16 % of u_max (measured).
+// With the implicit viscous solve (776 acoustic steps instead of 1421 viscous-limited ones) the
+// slip traction is part of the solve, as a drag of its secant coefficient: slip +2.2 % above tau_sy,
+// and below it the residual slip is 4.5 % of u_max, the same as with explicit viscosity (measured).
 TEST(SlipChannel, ImplicitViscosity) {
   auto slip = run_channel("implicit_slip", "--set sph.viscosity=implicit");
   const auto& m = slip["metrics"];
@@ -77,7 +77,7 @@ TEST(SlipChannel, ImplicitViscosity) {
   EXPECT_LT(m["profile_error"].get<double>(), 0.033);
   auto stick = run_channel("implicit_stick", "--set sph.viscosity=implicit --set boundaries.plates.yield_stress=1e-3 "
                                              "--set probes.0.slip_yield_stress=1e-3");
-  EXPECT_LT(std::abs(stick["metrics"]["profile_slip_velocity"].get<double>()), 0.21 * 1.25e-4);
+  EXPECT_LT(std::abs(stick["metrics"]["profile_slip_velocity"].get<double>()), 0.06 * 1.25e-4);
 }
 
 // A murata_slip wall needs the wall surface (normals and depths of a walls: region); a box of wall

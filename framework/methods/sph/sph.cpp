@@ -89,7 +89,7 @@ class Sph final : public Method {
   void component_dots(const double* a, const double* b, double* out) const;
   void normal_stresses();
   std::size_t column_of(const double* x) const;
-  void boundary_forces();
+  void boundary_forces(bool corrector);
   void pressures();
   void check(ParticleStore& store, double dt);
   void restore_last_good();
@@ -136,6 +136,12 @@ class Sph final : public Method {
   // graph Laplacian over fluid pairs; one matrix for all D components, stored as CSR rows over the
   // fluid particles. pair_w_ is per entry of the half neighbour list.
   std::vector<double> pair_w_, diag_, wall_rhs_, vals_;
+  // Implicit viscosity with per-particle wall laws (murata_slip): the corrector turns each law's
+  // traction into a drag along the wall, its secant coefficient per unit mass (1/s) per component
+  // (the diagonal of f (I − n nᵀ)), and that coefficient times the wall's velocity; both go into
+  // the solve, so the stick branch is as stiff as the law makes it.
+  std::vector<double> wall_drag_, wall_drag_vel_;
+  bool implicit_wall_laws_ = false;
   std::vector<std::uint32_t> row_start_, cols_, row_fill_;
   std::vector<double> vstar_, rhs_, cg_r_, cg_z_, cg_p_, cg_ap_, picard_prev_;
 };
@@ -418,10 +424,12 @@ void Sph<D>::setup(ParticleStore& store) {
   ctx.max_time_step = scene_.sph.cfl * h_ / c0_;
   if (scene_.time.dt_max > 0) ctx.max_time_step = std::min(ctx.max_time_step, scene_.time.dt_max);
   ctx.explicit_viscosity = viscous_ && !implicit_;
+  ctx.implicit_traction = implicit_;
   for (auto& grp : groups_)
     if (grp.law) {
       grp.law->prepare(ctx);
       grp.per_particle = grp.law->input() == BoundaryInput::particles;
+      implicit_wall_laws_ |= grp.per_particle && implicit_;
       grp.range = std::min(grp.law->range(), search_.radius());
     }
   // A per-particle wall law measures the distance to the wall surface from the wall particles'
@@ -628,7 +636,7 @@ typename Sph<D>::Rates Sph<D>::evaluate(ParticleStore&, bool commit, double dt) 
   else if (periodic) rates.max_vterm = pair_pass<true, false>();
   else if (explicit_viscous) rates.max_vterm = pair_pass<false, true>();
   else rates.max_vterm = pair_pass<false, false>();
-  if (any_boundary_law_) boundary_forces();
+  if (any_boundary_law_) boundary_forces(commit);
   if (implicit_ && !commit)
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n_fluid_ * D; ++i) acc_[i] += visc_acc_[i];
@@ -733,7 +741,7 @@ double Sph<D>::pair_pass() {
 template <int D>
 std::size_t Sph<D>::auxiliary_bytes() const {
   std::size_t b = search_.allocated_bytes() + slabs_.bytes() + law_state_backup_.capacity() * sizeof(double);
-  for (const auto* v : {&pair_w_, &diag_, &wall_rhs_, &vals_, &vstar_, &rhs_, &cg_r_, &cg_z_, &cg_p_, &cg_ap_, &picard_prev_})
+  for (const auto* v : {&pair_w_, &diag_, &wall_rhs_, &wall_drag_, &wall_drag_vel_, &vals_, &vstar_, &rhs_, &cg_r_, &cg_z_, &cg_p_, &cg_ap_, &picard_prev_})
     b += v->capacity() * sizeof(double);
   for (const auto* v : {&row_start_, &cols_, &row_fill_}) b += v->capacity() * sizeof(std::uint32_t);
   return b;
@@ -742,7 +750,8 @@ std::size_t Sph<D>::auxiliary_bytes() const {
 // Rows of M + Δt L over the fluid particles, at the current positions, densities and μ_app.
 // The Morris term of the explicit pass, a_i = −Σ_j m_j k_ij (v_i − v_j), gives the symmetric
 // weights w_ij = Δt m_i m_j k_ij ≥ 0; a no-slip wall particle has a known velocity, so it adds to
-// the diagonal and to the right-hand side only. The matrix is symmetric positive definite.
+// the diagonal and to the right-hand side only, as does a per-particle wall law's drag (whose
+// diagonal differs per component). The matrix is symmetric positive definite.
 template <int D>
 void Sph<D>::assemble_viscous_matrix(double dt) {
   const int nm = static_cast<int>(scene_.materials.size());
@@ -750,7 +759,7 @@ void Sph<D>::assemble_viscous_matrix(double dt) {
   const std::uint32_t* list0 = search_.begin(0);
   const std::size_t entries = search_.end(n_fluid_ - 1) - list0;
   pair_w_.assign(entries, 0.0);
-  diag_.assign(n_fluid_, 0.0);
+  diag_.assign(n_fluid_ * D, 0.0);
   wall_rhs_.assign(n_fluid_ * D, 0.0);
 #pragma omp parallel for schedule(static, 64)
   for (std::size_t i = 0; i < n_fluid_; ++i) {
@@ -774,8 +783,7 @@ void Sph<D>::assemble_viscous_matrix(double dt) {
       if (j_fluid) {
         pair_w_[it - list0] = w;
       } else {
-        diag_[i] += w;
-        for (int a = 0; a < D; ++a) wall_rhs_[i * D + a] += w * v_[j * D + a];
+        for (int a = 0; a < D; ++a) diag_[i * D + a] += w, wall_rhs_[i * D + a] += w * v_[j * D + a];
       }
     }
   }
@@ -789,14 +797,20 @@ void Sph<D>::assemble_viscous_matrix(double dt) {
   vals_.resize(row_start_[n_fluid_]);
   row_fill_.assign(row_start_.begin(), row_start_.end() - 1);
   for (std::size_t i = 0; i < n_fluid_; ++i) {
-    diag_[i] += m_[i];
+    for (int a = 0; a < D; ++a) {
+      diag_[i * D + a] += m_[i];
+      if (implicit_wall_laws_) {
+        diag_[i * D + a] += dt * m_[i] * wall_drag_[i * D + a];
+        wall_rhs_[i * D + a] += dt * m_[i] * wall_drag_vel_[i * D + a];
+      }
+    }
     for (const std::uint32_t* it = search_.begin(i); it != search_.end(i); ++it) {
       const double w = pair_w_[it - list0];
       if (w == 0) continue;
       const std::uint32_t j = *it;
       cols_[row_fill_[i]] = j, vals_[row_fill_[i]++] = -w;
       cols_[row_fill_[j]] = static_cast<std::uint32_t>(i), vals_[row_fill_[j]++] = -w;
-      diag_[i] += w, diag_[j] += w;
+      for (int a = 0; a < D; ++a) diag_[i * D + a] += w, diag_[j * D + a] += w;
     }
   }
 }
@@ -806,7 +820,7 @@ void Sph<D>::apply_viscous_matrix(const double* x, double* y) const {
 #pragma omp parallel for schedule(static, 64)
   for (std::size_t i = 0; i < n_fluid_; ++i) {
     double s[D];
-    for (int a = 0; a < D; ++a) s[a] = diag_[i] * x[i * D + a];
+    for (int a = 0; a < D; ++a) s[a] = diag_[i * D + a] * x[i * D + a];
     for (std::uint32_t k = row_start_[i]; k < row_start_[i + 1]; ++k)
       for (int a = 0; a < D; ++a) s[a] += vals_[k] * x[cols_[k] * D + a];
     for (int a = 0; a < D; ++a) y[i * D + a] = s[a];
@@ -832,7 +846,8 @@ void Sph<D>::component_dots(const double* a, const double* b, double* out) const
   }
 }
 
-// Jacobi-preconditioned conjugate gradients, the D velocity components in lock-step (one matrix).
+// Jacobi-preconditioned conjugate gradients, the D velocity components in lock-step (their
+// matrices share the off-diagonal part).
 // A component stops when |r_c| <= tolerance |b|, |b| over all components, so that a component
 // that hardly moves is not solved to a relative precision the others do not need.
 template <int D>
@@ -851,7 +866,7 @@ int Sph<D>::conjugate_gradients(const double* b, double* x, bool& converged) {
   const double stop2 = iv.tolerance * iv.tolerance * b_norm2;
   apply_viscous_matrix(x, ap);
 #pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k) r[k] = b[k] - ap[k], z[k] = r[k] / diag_[k / D], p[k] = z[k];
+  for (std::size_t k = 0; k < n; ++k) r[k] = b[k] - ap[k], z[k] = r[k] / diag_[k], p[k] = z[k];
   component_dots(r, z, rz);
   component_dots(r, r, rr);
   bool active[D];
@@ -877,7 +892,7 @@ int Sph<D>::conjugate_gradients(const double* b, double* x, bool& converged) {
       const int c = static_cast<int>(k % D);
       x[k] += alpha[c] * p[k];
       r[k] -= alpha[c] * ap[k];
-      z[k] = r[k] / diag_[k / D];
+      z[k] = r[k] / diag_[k];
     }
     component_dots(r, z, rz_new);
     component_dots(r, r, rr);
@@ -932,8 +947,11 @@ void Sph<D>::viscous_solve(double dt, StepStats& st) {
 // Wall laws act on fluid–boundary pairs or on wall-adjacent fluid particles, gathered per block of
 // fluid particles and per wall group so that each plugin is called once per batch.
 template <int D>
-void Sph<D>::boundary_forces() {
+void Sph<D>::boundary_forces(bool corrector) {
   const int nm = static_cast<int>(scene_.materials.size());
+  // With implicit wall laws the predictor has their effect in the last solve's viscous
+  // acceleration; the corrector hands them to the solve as a drag.
+  if (implicit_wall_laws_ && corrector) wall_drag_.assign(n_fluid_ * D, 0.0), wall_drag_vel_.assign(n_fluid_ * D, 0.0);
   const std::size_t blocks = (n_fluid_ + kBlock - 1) / kBlock;
 #pragma omp parallel
   {
@@ -977,7 +995,7 @@ void Sph<D>::boundary_forces() {
           owner[g].push_back(static_cast<std::uint32_t>(i));
         }
         for (std::size_t g = 0; g < ng; ++g) {
-          if (!groups_[g].per_particle || !std::isfinite(nearest_r2[g])) continue;
+          if (!groups_[g].per_particle || !std::isfinite(nearest_r2[g]) || (implicit_wall_laws_ && !corrector)) continue;
           const std::uint32_t j = nearest[g];
           double d[3] = {0, 0, 0}, along = 0;
           for (int a = 0; a < D; ++a) d[a] = x_[i * D + a] - x_[j * D + a];
@@ -1023,6 +1041,28 @@ void Sph<D>::boundary_forces() {
           batch.fluid_density = rho[g].data();
           batch.accel = out[g].data();
           groups_[g].law->evaluate(batch);
+        }
+        if (groups_[g].per_particle && implicit_wall_laws_) {
+          // The law returns a = −f v_t: f = |a| / |v_t|. The part of f (I − n nᵀ) off its diagonal
+          // (oblique walls only) stays an explicit force.
+          for (std::size_t k = 0; k < owner[g].size(); ++k) {
+            const double* n = &nrm[g][k * D];
+            const double* rel = &rv[g][k * D];
+            double vn = 0, vt2 = 0, a2 = 0;
+            for (int a = 0; a < D; ++a) vn += rel[a] * n[a];
+            for (int a = 0; a < D; ++a) vt2 += (rel[a] - vn * n[a]) * (rel[a] - vn * n[a]), a2 += out[g][k * D + a] * out[g][k * D + a];
+            if (vt2 == 0) continue;
+            const double f = std::sqrt(a2 / vt2);
+            const std::size_t i = owner[g][k];
+            for (int a = 0; a < D; ++a) {
+              const double vw = v_[i * D + a] - rel[a];
+              wall_drag_[i * D + a] += f * (1 - n[a] * n[a]);
+              wall_drag_vel_[i * D + a] += f * (1 - n[a] * n[a]) * vw;
+              for (int c = 0; c < D; ++c)
+                if (c != a) acc_[i * D + a] += f * n[a] * n[c] * rel[c];
+            }
+          }
+          continue;
         }
         // Entries are in ascending i order: the sum per particle is in a fixed order.
         for (std::size_t k = 0; k < owner[g].size(); ++k)

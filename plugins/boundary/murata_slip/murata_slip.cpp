@@ -18,9 +18,10 @@
 // the no-slip mirror's cap; μ the particle's μ_app), so τ solves τ = τ_s(v_t − s' τ/μ). Without it
 // the law would be applied Δx/2 inside the fluid, a first-order error in u_s. The same term keeps
 // the stick branch as stiff as a no-slip wall and no stiffer (slope ≤ μ/s'), which the explicit
-// viscous time-step limit integrates. Without that limit (implicit viscosity) or without viscosity
+// viscous time-step limit integrates. With implicit viscosity the engine integrates the traction
+// implicitly (BoundaryContext::implicit_traction), so the law is used as it is. Without viscosity
 // the slope is capped at k = ρ Δx / (2 Δt_max): τ ≤ k v_t, the stiffest the explicit
-// predictor–corrector integrates without overshoot (the traction is an explicit force).
+// predictor–corrector integrates without overshoot (the traction is then an explicit force).
 //
 // YAML:   boundaries: {channel: {law: murata_slip, preset: mortar_no6}}
 //         boundaries: {plates: {law: murata_slip, yield_stress: 1.5, slip_viscosity: 40}}
@@ -41,7 +42,7 @@ class MurataSlip final : public cf::BoundaryLaw {
     dx_ = ctx.spacing;
     area_ = ctx.dim == 2 ? dx_ : dx_ * dx_;
     k_max_ = ctx.fluid_density * dx_ / (2 * ctx.max_time_step);
-    viscous_limit_ = ctx.explicit_viscosity;
+    viscous_limit_ = ctx.explicit_viscosity || ctx.implicit_traction;
   }
   cf::BoundaryInput input() const override { return cf::BoundaryInput::particles; }
   double range() const override { return 1.25 * dx_; }
@@ -96,7 +97,8 @@ class MurataSlip final : public cf::BoundaryLaw {
  private:
   double tau_sy_, eta_s_, eps_;
   double dx_ = 0, area_ = 0, k_max_ = 0;
-  bool viscous_limit_ = false;  // explicit viscosity: the step already bounds a stress ∝ μ
+  // explicit viscosity: the step already bounds a stress ∝ μ; implicit: the solve integrates it
+  bool viscous_limit_ = false;
 };
 
 }  // namespace

@@ -18,7 +18,8 @@ const cf::RegisteredPlugin& plugin() { return load_plugin(cf::PluginKind::bounda
 constexpr double kDx = 0.004, kRho = 2100, kDt = 1e-4;
 
 // explicit_viscosity: the engine's explicit viscous step limit holds (the default of a viscous scene).
-std::unique_ptr<cf::BoundaryLaw> make(double tau_sy, double eta_s, double eps = 1e-6, int dim = 2, bool explicit_viscosity = true) {
+std::unique_ptr<cf::BoundaryLaw> make(double tau_sy, double eta_s, double eps = 1e-6, int dim = 2, bool explicit_viscosity = true,
+                                      bool implicit_traction = false) {
   auto law = plugin().info.make_boundary(
       cf::ParamValues({{"yield_stress", tau_sy}, {"slip_viscosity", eta_s}, {"stick_velocity", eps}}));
   cf::BoundaryContext ctx;
@@ -30,6 +31,7 @@ std::unique_ptr<cf::BoundaryLaw> make(double tau_sy, double eta_s, double eps = 
   ctx.fluid_density = kRho;
   ctx.max_time_step = kDt;
   ctx.explicit_viscosity = explicit_viscosity;
+  ctx.implicit_traction = implicit_traction;
   law->prepare(ctx);
   return law;
 }
@@ -229,20 +231,21 @@ TEST(MurataSlipPlugin, InviscidStickSlopeIsCappedForTheTimeStep) {
   EXPECT_NEAR(stress_of(accel1(*law, p)), tau_s(2, 100, 1e-9, 1.0), 1e-9 * 102);
 }
 
-// With implicit viscosity the step is not limited by mu, so the viscous stick branch (slope mu/s')
-// is capped as the inviscid one: tau <= rho Dx / (2 dt_max) v.
-TEST(MurataSlipPlugin, ImplicitViscosityCapsTheStickSlope) {
+// With implicit viscosity the engine integrates the traction implicitly (implicit_traction), so the
+// viscous stick branch (slope mu/s') is the law's own, as with explicit viscosity. Only a viscous
+// fluid whose step bounds neither (no implicit traction, no explicit viscous limit) would need the
+// cap rho Dx / (2 dt_max) v of the inviscid case.
+TEST(MurataSlipPlugin, ImplicitTractionKeepsTheStiffStick) {
   const double mu = 800, s = 0.5 * kDx, v = 1e-5;  // mu v / s = 4 Pa > tau_sy: would stick hard
   const double k_max = kRho * kDx / (2 * kDt);
   Particle p;
   p.s = s, p.mu = mu, p.v = {v, 0};
-  auto implicit = make(5, 100, 1e-9, 2, false);
-  EXPECT_NEAR(stress_of(accel1(*implicit, p)), k_max * v, 1e-9 * k_max * v);
+  auto implicit = make(5, 100, 1e-9, 2, false, true);
   auto explicit_law = make(5, 100, 1e-9, 2, true);
-  EXPECT_GT(stress_of(accel1(*explicit_law, p)), 2 * k_max * v);  // the explicit step allows the stiff stick
-  // Where the law itself is softer than the cap, both agree: a fast slip.
-  p.v = {0.2, 0};
+  auto unbounded = make(5, 100, 1e-9, 2, false, false);
   EXPECT_DOUBLE_EQ(stress_of(accel1(*implicit, p)), stress_of(accel1(*explicit_law, p)));
+  EXPECT_GT(stress_of(accel1(*implicit, p)), 2 * k_max * v);
+  EXPECT_NEAR(stress_of(accel1(*unbounded, p)), k_max * v, 1e-9 * k_max * v);
 }
 
 TEST(MurataSlipPlugin, BatchEqualsSingleParticles) {
