@@ -87,7 +87,10 @@ std::unique_ptr<Prepared> prepare(const std::string& file, const std::string& te
   p->method = p->scene.method == "dem" ? make_dem(p->scene) : make_sph(p->scene);
   p->method->setup(p->store);
   for (const auto& pr : p->probes) pr->check_fields(p->store);
-  if (auto w = compressibility_warning(p->scene, p->store, p->method->fluid_count())) p->warnings.push_back(*w);
+  p->warnings = p->method->warnings();
+  // The weak-compressibility criterion is SPH's: a DEM scene has no sound speed.
+  if (p->scene.method == "sph")
+    if (auto w = compressibility_warning(p->scene, p->store, p->method->fluid_count())) p->warnings.push_back(*w);
   return p;
 }
 

@@ -47,6 +47,8 @@ class Method {
   virtual std::size_t fluid_count() const = 0;
   // The method's own end-of-run figures for summary.json's metrics (DEM: energies, contacts).
   virtual std::map<std::string, double> metrics() const { return {}; }
+  // Set-up findings the user must see (printed at the start, in summary.json's warnings).
+  virtual std::vector<std::string> warnings() const { return {}; }
 };
 
 }  // namespace cf

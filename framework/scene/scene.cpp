@@ -235,8 +235,79 @@ void parse_dem_region(const YamlCursor& r, RegionSpec& spec, int dim, const std:
   if (spec.points.empty()) pts.fail("the region has no points");
 }
 
+// dem.standing_time: a named mortar (Table 4.3) with key-by-key overrides; without a preset every
+// input is given. Temperatures are read in kelvin (SI, "22 degC" converts) and kept in °C, as the
+// formulas take them.
+void parse_standing_time(const YamlCursor& st, Scene& s) {
+  StandingTimeSpec& spec = s.dem.standing_time;
+  st.expect_map();
+  st.allow_keys({"preset", "time", "temperature", "activation_energy", "setting_time", "water_binder", "number_concentration",
+                 "water_viscosity", "clock_origin", "bond_stiffness_growth", "clump_size", "clump_gap"});
+  spec.given = true;
+  spec.where = st.loc();
+  const dem::MortarPreset* preset = nullptr;
+  if (st.has("preset")) {
+    spec.preset = st.text("preset");
+    try {
+      preset = &dem::mortar_preset(spec.preset);
+    } catch (const InputError& e) {
+      st.child("preset").fail(e.what());
+    }
+    spec.inputs = preset->inputs;
+  }
+  // A key given wins; else the preset's value (recorded with the preset as its source); else, for
+  // the mortar's inputs, the key is required.
+  auto input = [&](const YamlCursor& c, const std::string& key, const std::string& unit, const Range& range, double from_preset) {
+    if (c.has(key) || !preset) return c.quantity(key, unit, range);
+    s.values.push_back({c.path() + "." + key, from_preset, unit, "preset " + preset->name});
+    return from_preset;
+  };
+  dem::StandingTimeInputs& in = spec.inputs;
+  spec.time = st.quantity("time", "s", Range::non_negative());
+  in.temperature_c = input(st, "temperature", "K", Range::positive(), in.temperature_c + 273.15) - 273.15;
+  if (st.has("activation_energy") && st.child("activation_energy").is_map()) {
+    // E from the binder by (4-15) with the corrected admixture factor (4-16).
+    YamlCursor ae = st.child("activation_energy");
+    ae.allow_keys({"c3a", "c4af", "blaine", "fly_ash", "fly_ash_cao", "slag"});
+    const Range fraction = Range::closed(0, 1);
+    const double f_e = dem::admixture_factor(ae.quantity("fly_ash", "", fraction, 0.0), ae.quantity("fly_ash_cao", "", fraction, 0.0),
+                                             ae.quantity("slag", "", fraction, 0.0));
+    if (f_e <= 0) ae.fail(fmt::format("the admixture factor f_e of (4-16) is {:g}; it must be > 0", f_e));
+    in.activation_energy = dem::activation_energy(f_e, ae.quantity("c3a", "", {0, 1, false, true}),
+                                                  ae.quantity("c4af", "", {0, 1, false, true}),
+                                                  ae.quantity("blaine", "m^2/kg", Range::positive()));
+    s.values.push_back({ae.path(), in.activation_energy, "J/mol", "derived (4-15, 4-16)"});
+  } else {
+    in.activation_energy = input(st, "activation_energy", "J/mol", Range::non_negative(), in.activation_energy);
+  }
+  in.setting_time = input(st, "setting_time", "s", Range::positive(), in.setting_time);
+  in.water_binder = input(st, "water_binder", "", Range::positive(), in.water_binder);
+  in.number_concentration = input(st, "number_concentration", "1/m^3", Range::positive(), in.number_concentration);
+  in.water_viscosity = input(st, "water_viscosity", "Pa.s", Range::positive(), in.water_viscosity);
+  in.clock_origin = st.quantity("clock_origin", "s", Range::non_negative(), preset ? in.clock_origin : 0.0);
+  if (st.has("bond_stiffness_growth") || !preset) {
+    YamlCursor g = st.child("bond_stiffness_growth");
+    g.expect_map();
+    g.allow_keys({"normal", "shear"});
+    in.dkn = g.quantity("normal", "N/m^3", Range::non_negative(), preset ? std::optional<double>(in.dkn) : std::nullopt);
+    in.dks = g.quantity("shear", "N/m^3", Range::non_negative(), preset ? std::optional<double>(in.dks) : std::nullopt);
+  } else {
+    s.values.push_back({st.path() + ".bond_stiffness_growth.normal", in.dkn, "N/m^3", "preset " + preset->name});
+    s.values.push_back({st.path() + ".bond_stiffness_growth.shear", in.dks, "N/m^3", "preset " + preset->name});
+  }
+  if (st.has("clump_size")) {
+    YamlCursor cs = st.child("clump_size");
+    double v = 0;
+    if (!cs.node().IsScalar() || !(std::istringstream(cs.node().Scalar()) >> v) || v != std::floor(v))
+      cs.fail("expected a whole number of particles per clump");
+    if (v < 2) cs.fail(fmt::format("a clump links at least two particles, got clump_size {}; a clump of one particle is a plain particle", cs.node().Scalar()));
+    spec.clump_size = static_cast<std::size_t>(v);
+  }
+  spec.clump_gap = st.quantity("clump_gap", "m", Range::non_negative(), 0.0);
+}
+
 void parse_dem(const YamlCursor& d, Scene& s, int dim) {
-  d.allow_keys({"safety_factor", "skin", "damping", "combine", "max_contacts", "walls", "contacts", "clumps"});
+  d.allow_keys({"safety_factor", "skin", "damping", "combine", "max_contacts", "walls", "contacts", "clumps", "standing_time"});
   s.dem.safety_factor = d.quantity("safety_factor", "", {0, 1, false, true}, 0.2);
   s.dem.skin = d.quantity("skin", "m", Range::non_negative(), 0.0);
   s.dem.damping = d.quantity("damping", "", {0, 1, true, false}, 0.0);
@@ -311,6 +382,7 @@ void parse_dem(const YamlCursor& d, Scene& s, int dim) {
       s.dem.clumps.push_back(std::move(spec));
     }
   }
+  if (d.has("standing_time")) parse_standing_time(d.child("standing_time"), s);
 }
 
 Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides) {
@@ -585,6 +657,7 @@ void combine_pairs(Scene& s) {
       throw InputError(c.where, fmt::format("the pair [{}, {}] is given twice under dem.contacts", c.a, c.b));
   }
   s.dem.pairs.clear();
+  bool bonded_by_standing_time = false;
   for (std::size_t a = 0; a < nm; ++a)
     for (std::size_t b = a; b < nm + s.dem.walls.size(); ++b) {
       DemPair pair;
@@ -636,6 +709,24 @@ void combine_pairs(Scene& s) {
         }
         pair.values = ParamValues(v);
       }
+      const StandingTimeSpec& st = s.dem.standing_time;
+      if (st.given && pair.plugin->info.name == "parallel_bond") {
+        // (4-27, 4-28): the law's stiffnesses are k_n0, k_s0; the bonds get k(t) = (N_f/N) Δk + k_0.
+        dem::StandingTimeInputs in = st.inputs;
+        in.kn0 = pair.values["normal_stiffness"], in.ks0 = pair.values["shear_stiffness"];
+        const dem::StandingTimeState state = dem::evaluate(in, st.time);
+        std::map<std::string, double> v = pair.values.all();
+        v["normal_stiffness"] = state.kn, v["shear_stiffness"] = state.ks;
+        pair.values = ParamValues(v);
+        for (const auto& [key, value] : {std::pair{"normal_stiffness", state.kn}, std::pair{"shear_stiffness", state.ks}}) {
+          const std::string kp = path + "." + key;
+          // A combined pair has its k_0 under this path already: k(t) replaces it there.
+          auto it = std::find_if(s.values.begin(), s.values.end(), [&](const ResolvedValue& r) { return r.path == kp; });
+          if (it != s.values.end()) it->value = value, it->source = "standing_time";
+          else s.values.push_back({kp, value, "N/m^3", "standing_time"});
+        }
+        bonded_by_standing_time = true;
+      }
       try {
         pair.law = pair.plugin->info.make_contact(pair.values);
       } catch (const std::invalid_argument& e) {
@@ -643,6 +734,9 @@ void combine_pairs(Scene& s) {
       }
       s.dem.pairs.push_back(std::move(pair));
     }
+  if (s.dem.standing_time.given && !bonded_by_standing_time)
+    throw InputError(s.dem.standing_time.where, "the standing-time model sets the stiffnesses of parallel bonds, but no contact "
+                                                "pair uses the parallel_bond law: give one (its stiffnesses are k_n0, k_s0)");
 }
 
 }  // namespace

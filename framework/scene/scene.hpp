@@ -14,6 +14,7 @@
 #include "core/errors.hpp"
 #include "geometry/fill.hpp"
 #include "geometry/shapes.hpp"
+#include "methods/dem/standing_time.hpp"
 #include "neighbors/domain.hpp"
 #include "plugin/plugin_api.hpp"
 
@@ -124,6 +125,17 @@ struct ClumpSpec {
   std::vector<std::int64_t> members;
 };
 
+// DEM: the standing-time set-up (dem.standing_time; framework/methods/dem/STANDING_TIME.md).
+struct StandingTimeSpec {
+  bool given = false;
+  SourceLocation where;
+  std::string preset;           // empty: every input given
+  dem::StandingTimeInputs inputs;  // kn0, ks0 come from the parallel_bond law at set-up
+  double time = 0;              // standing time t after mixing, s
+  std::size_t clump_size = 10;
+  double clump_gap = 0;         // m: particles this close count as touching when clumps grow
+};
+
 struct DemSpec {
   double safety_factor = 0.2;  // of the critical step sqrt(m_min / k_max)
   double skin = 0;             // neighbour skin, m; 0: a tenth of the largest diameter
@@ -134,6 +146,7 @@ struct DemSpec {
   std::vector<ContactPairSpec> contacts;
   std::vector<ClumpSpec> clumps;
   PluginUse clump_law;  // the rigid-link plugin the clumps name (dem.clumps.law)
+  StandingTimeSpec standing_time;
   std::vector<DemPair> pairs;  // filled by resolve_plugins()
 };
 

@@ -13,6 +13,8 @@
 #include "core/errors.hpp"
 #include "core/pair_slabs.hpp"
 #include "geometry/fill.hpp"
+#include "methods/dem/clump_seeding.hpp"
+#include "methods/dem/contact_graph.hpp"
 #include "neighbors/neighbor_search.hpp"
 #include "plugin/registry.hpp"
 
@@ -117,6 +119,7 @@ class Dem final : public Method {
   }
   std::size_t fluid_count() const override { return n_; }
   std::map<std::string, double> metrics() const override;
+  std::vector<std::string> warnings() const override { return warnings_; }
 
  private:
   void declare(ParticleStore& store);
@@ -129,7 +132,9 @@ class Dem final : public Method {
   int pair_index(int mi, int other, bool wall) const { return pair_of_[mi * (nm_ + nw_) + (wall ? nm_ + other : other)]; }
   double inertia_factor() const { return D == 3 ? 0.4 : 0.5; }  // I = c m r²: solid sphere, disc
   [[noreturn]] void fail(const std::string& what, std::size_t i, double dt);
+  void seed_standing_time_clumps();
   void setup_clumps();
+  bool has_clumps() const { return !scene_.dem.clumps.empty() || scene_.dem.standing_time.given; }
   void body_forces();
   void refresh_index();
   void place_members(const Body& b);
@@ -155,6 +160,11 @@ class Dem final : public Method {
   std::vector<std::uint32_t> index_of_;  // particle id → index, refreshed after every reorder
   std::int32_t* clump_ = nullptr;        // clump of each particle, −1: none
   double *offset_ = nullptr, *orient_ = nullptr;
+  // The standing-time set-up's figures (dem.standing_time), for metrics and --explain.
+  dem::StandingTimeState standing_{};
+  double clumped_target_ = 0;  // N_h
+  std::size_t clumps_requested_ = 0, clumps_made_ = 0, bonds_placed_ = 0;
+  std::vector<std::string> warnings_;
 
   double *x_, *v_, *w_, *r_, *m_, *f_, *t_, *x_build_;
   std::int32_t *mat_, *partner_;
@@ -232,7 +242,7 @@ void Dem<D>::declare(ParticleStore& s) {
   f("contact.partner", K_, false, true, FieldType::i32);
   if (bonds_) f("contact.bonded", K_, false, true, FieldType::u8);
   for (const auto& sf : fields_) s.declare({sf.name, FieldType::f64, sf.comps * K_, false, true, sf.name.substr(0, sf.name.find('.'))});
-  if (!scene_.dem.clumps.empty()) {
+  if (has_clumps()) {
     f("clump", 1, true, true, FieldType::i32);
     f("clump.offset", D, false, true);     // the member's offset in the clump's principal frame
     f("clump.orientation", 4, true, true);  // the clump's quaternion (w, x, y, z), on each member
@@ -246,7 +256,7 @@ void Dem<D>::bind(ParticleStore& s) {
   mat_ = s.i32("material"), partner_ = s.i32("contact.partner"), id_ = s.ids();
   if (bonds_) bonded_ = s.u8("contact.bonded");
   for (auto& sf : fields_) sf.data = s.f64(sf.name);
-  if (!scene_.dem.clumps.empty()) clump_ = s.i32("clump"), offset_ = s.f64("clump.offset"), orient_ = s.f64("clump.orientation");
+  if (has_clumps()) clump_ = s.i32("clump"), offset_ = s.f64("clump.offset"), orient_ = s.f64("clump.orientation");
 }
 
 template <int D>
@@ -308,13 +318,42 @@ void Dem<D>::body_forces() {
   }
 }
 
+// dem.standing_time: N_h = N (N_h/N) of (4-23) with N the particle count, seeded as clumps of the
+// touching particles; they join dem.clumps and become rigid bodies by the same path.
+template <int D>
+void Dem<D>::seed_standing_time_clumps() {
+  const StandingTimeSpec& st = scene_.dem.standing_time;
+  if (!st.given) return;
+  standing_ = dem::evaluate(st.inputs, st.time);
+  clumped_target_ = standing_.clumped_fraction * static_cast<double>(n_);
+  const auto graph = dem::make_contact_graph(dem::touching_pairs(scene_.domain, x_, r_, n_, st.clump_gap), n_);
+  dem::ClumpSeeding seeding;
+  try {
+    seeding = dem::seed_clumps(graph, scene_.domain, x_, clumped_target_, st.clump_size, scene_.seed);
+  } catch (const InputError& e) {
+    throw InputError(st.where, e.what());
+  }
+  clumps_requested_ = seeding.requested, clumps_made_ = seeding.clumps();
+  for (std::size_t k = 0; k < clumps_made_; ++k) {
+    ClumpSpec spec;
+    spec.where = st.where;
+    spec.members.assign(seeding.members.begin() + k * st.clump_size, seeding.members.begin() + (k + 1) * st.clump_size);
+    scene_.dem.clumps.push_back(std::move(spec));
+  }
+  if (clumps_made_ < clumps_requested_)
+    warnings_.push_back(fmt::format("dem.standing_time: made {} of the {} clumps of {} particles asked for (N_h = {:.1f} of {} "
+                                    "particles): too few free touching particles; raise dem.standing_time.clump_gap or pack "
+                                    "the bed denser",
+                                    clumps_made_, clumps_requested_, st.clump_size, clumped_target_, n_));
+}
+
 template <int D>
 void Dem<D>::setup_clumps() {
   const auto& specs = scene_.dem.clumps;
+  if (clump_) std::fill_n(clump_, n_, -1);
   if (specs.empty()) return;
   if (D != 3)
     throw InputError(specs[0].where, "clumps are 3D in this version (a 2D scene's discs cannot be clumped yet)");
-  std::fill_n(clump_, n_, -1);
   for (std::size_t c = 0; c < specs.size(); ++c) {
     Body b;
     std::vector<Vec3> xs;
@@ -428,6 +467,7 @@ void Dem<D>::setup(ParticleStore& store) {
     mat_[i] = sd.mat;
     std::fill_n(partner_ + i * K_, K_, kEmpty);
   }
+  seed_standing_time_clumps();
   setup_clumps();
   // A particle that starts touching or behind a wall would be shot out or trapped: refuse it.
   for (int w = 0; w < nw_; ++w) {
@@ -468,6 +508,8 @@ void Dem<D>::setup(ParticleStore& store) {
   refresh_index();
   if (bonds_) contact_forces(0, 0, true);
   contact_forces(0, 0, false);
+  if (bonded_)
+    for (std::size_t g = 0; g < n_ * K_; ++g) bonds_placed_ += partner_[g] != kEmpty && bonded_[g];
   for (std::size_t i = 0; i < n_; ++i) {
     for (int a = 0; a < D; ++a) f_[i * D + a] = slabs_.sum(i, a) + m_[i] * scene_.gravity[a];
     for (int a = 0; a < S; ++a) t_[i * S + a] = slabs_.sum(i, D + a);
@@ -637,6 +679,8 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
           const PairType& pt = pairs_[pi];
           const double reach = bond_pass ? rsum + pt.bond_gap : rsum;
           if (bond_pass && !pt.bonds) continue;
+          // A clumped particle meets the others through the linear contact only (SPEC §4, Fig. 4.2 a).
+          if (bond_pass && clump_ && (clump_[i] >= 0 || clump_[j] >= 0)) continue;
           if (d2 >= reach * reach && !bonds_) continue;
           const std::int32_t code = static_cast<std::int32_t>(id_[j]);
           bool fresh = false;
@@ -851,13 +895,29 @@ std::map<std::string, double> Dem<D>::metrics() const {
     zsum += x_[i * D + D - 1];
     for (int s = 0; s < K_; ++s) pp += partner_[i * K_ + s] >= 0;
   }
-  return {{"kinetic_energy_J", ke},
+  std::map<std::string, double> m = {{"kinetic_energy_J", ke},
           {"rotational_energy_J", ke_rot},
           {"max_height_m", zmax},
           {"mean_height_m", n_ ? zsum / n_ : 0},
           {"contacts_per_particle", n_ ? 2.0 * pp / n_ : 0},
           {"time_step_s", dt_},
           {"critical_time_step_s", dt_crit_}};
+  if (!scene_.dem.standing_time.given) return m;
+  m["standing_time.clumped_fraction"] = standing_.clumped_fraction;
+  m["standing_time.flocculated_fraction"] = standing_.flocculated_fraction;
+  m["standing_time.dispersed_fraction"] = standing_.dispersed_fraction;
+  m["standing_time.equivalent_age_s"] = standing_.equivalent_age;
+  m["standing_time.clumped_particles_target"] = clumped_target_;
+  m["standing_time.clump_size"] = static_cast<double>(scene_.dem.standing_time.clump_size);
+  m["standing_time.clumps_requested"] = static_cast<double>(clumps_requested_);
+  m["standing_time.clumps_made"] = static_cast<double>(clumps_made_);
+  m["standing_time.bonds_placed"] = static_cast<double>(bonds_placed_);
+  for (const DemPair& dp : scene_.dem.pairs)
+    if (dp.plugin->info.name == "parallel_bond") {
+      m["standing_time.kn_N_per_m3." + dp.label] = dp.values["normal_stiffness"];
+      m["standing_time.ks_N_per_m3." + dp.label] = dp.values["shear_stiffness"];
+    }
+  return m;
 }
 
 template <int D>
@@ -872,6 +932,12 @@ void Dem<D>::explain(std::ostream& out) const {
       if (dp.label == pt.label) out << dp.plugin->info.name;
     out << fmt::format(", k_n = {:g} N/m, k_s = {:g} N/m{}\n", pt.k.normal, pt.k.shear, pt.bonds ? ", bonds" : "");
   }
+  if (scene_.dem.standing_time.given)
+    out << fmt::format("  standing time {:g} s: t_e = {:g} s, N_h/N = {:.4g}, N_f/N = {:.4g}; {} of {} clumps of {} particles, "
+                       "{} bonds between free particles\n",
+                       scene_.dem.standing_time.time, standing_.equivalent_age, standing_.clumped_fraction,
+                       standing_.flocculated_fraction, clumps_made_, clumps_requested_, scene_.dem.standing_time.clump_size,
+                       bonds_placed_);
 }
 
 }  // namespace

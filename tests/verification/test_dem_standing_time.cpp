@@ -1,0 +1,235 @@
+// The standing-time set-up of the DEM (issue 5, dem.standing_time): on the 343-sphere bed of
+// configs/verification/dem_standing_time.yaml (series_1 mortar, clumps of 5) the set-up makes
+// round(N_h / 5) disjoint clumps of 5 touching particles with N_h from (4-23) for that N, bonds
+// exactly the pairs of free particles within the bond gap, gives the bonds k_n(t), k_s(t) of
+// (4-27, 4-28), and reports all of it in summary.json; the seed sets the realisation; bad inputs
+// are refused with their file:line:col. The closed forms are written out here, not taken from
+// standing_time.cpp.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/particle_store.hpp"
+#include "methods/dem/dem.hpp"
+#include "plugin/registry.hpp"
+#include "scene/scene.hpp"
+#include "support/support.hpp"
+
+namespace {
+
+using cf::test::read_json;
+using cf::test::read_text;
+using cf::test::run_cfsim;
+using cf::test::scratch_dir;
+using cf::test::source_path;
+using cf::test::write_text;
+
+const std::string kScene = "configs/verification/dem_standing_time.yaml";
+constexpr double kRadius = 1e-3, kGap = 5e-5, kSize = 5;
+
+// Series 1 (Table 4.3): E = 44977 J/mol, t_i = 360 min, T = 22 °C; (4-23) with the printed 273 offset.
+double clumped_fraction(double t_min) {
+  return std::min(1.0, t_min / 360.0 * std::exp(44977.0 / 8.3144 * (1.0 / 293.0 - 1.0 / 295.0)));
+}
+// (4-25..4-27) with η = 1 mPa s, N = 1e13 1/m³, T = 295.15 K, Δk_n = 2000, k_n0 = 5500 N/m³ (cao2018).
+double kn_closed_form(double t_min) {
+  const double t = 60 * t_min, eta = 1e-3;
+  const double nd = 3 * eta / (8 * 1.380649e-23 * 295.15 * t * 1e13 + 3 * eta);
+  const double nf = std::max(0.0, 1 - clumped_fraction(t_min) - nd);
+  return nf * 2000 + 5500;
+}
+
+// The bed set up in-process (one thread), with the store's fields at hand.
+struct Bed {
+  std::unique_ptr<cf::Scene> scene;
+  std::unique_ptr<cf::PluginLoader> loader;
+  std::unique_ptr<cf::Method> method;
+  cf::ParticleStore store;
+  std::size_t n = 0;
+
+  Bed(double minutes, int seed) {
+    omp_set_num_threads(1);
+    scene = std::make_unique<cf::Scene>(cf::parse_scene_file(
+        source_path(kScene), {"dem.standing_time.time=" + std::to_string(minutes) + " min", "run.seed=" + std::to_string(seed)}));
+    loader = std::make_unique<cf::PluginLoader>(std::vector<std::string>{CFSIM_PLUGIN_DIR});
+    cf::resolve_plugins(*scene, *loader);
+    method = cf::make_dem(*scene);
+    method->setup(store);
+    n = store.size();
+  }
+  double distance(std::size_t i, std::size_t j) const {
+    const double* x = store.f64("position");
+    double d2 = 0;
+    for (int a = 0; a < 3; ++a) d2 += (x[i * 3 + a] - x[j * 3 + a]) * (x[i * 3 + a] - x[j * 3 + a]);
+    return std::sqrt(d2);
+  }
+  bool near(std::size_t i, std::size_t j) const { return distance(i, j) <= 2 * kRadius + kGap; }
+  // Persistent particle id → its clump (−1: free).
+  std::map<std::int64_t, int> clump_of_id() const {
+    std::map<std::int64_t, int> m;
+    for (std::size_t i = 0; i < n; ++i) m[store.ids()[i]] = store.i32("clump")[i];
+    return m;
+  }
+};
+
+class StandingTimeBed : public ::testing::TestWithParam<double> {};
+
+TEST_P(StandingTimeBed, ClumpsOfTheFormulaCountAndBondsOnlyBetweenFreeParticles) {
+  const double minutes = GetParam();
+  Bed bed(minutes, 1);
+  ASSERT_EQ(bed.n, 343u);  // 7 x 7 x 7 touching spheres
+  const double nh = clumped_fraction(minutes) * bed.n;
+  const auto requested = static_cast<std::size_t>(std::floor(nh / kSize + 0.5));
+  ASSERT_GT(requested, 0u);
+
+  // Disjoint clumps (one clump index per particle) numbered 0..requested-1, of 5 touching particles each.
+  const std::int32_t* clump = bed.store.i32("clump");
+  std::map<int, std::vector<std::size_t>> members;
+  for (std::size_t i = 0; i < bed.n; ++i)
+    if (clump[i] >= 0) members[clump[i]].push_back(i);
+  ASSERT_EQ(members.size(), requested);
+  EXPECT_EQ(members.begin()->first, 0);
+  EXPECT_EQ(members.rbegin()->first, static_cast<int>(requested) - 1);
+  for (const auto& [c, ms] : members) {
+    EXPECT_EQ(ms.size(), static_cast<std::size_t>(kSize)) << "clump " << c;
+    // Connected over touching pairs.
+    std::set<std::size_t> reached{ms[0]};
+    for (bool grew = true; grew;) {
+      grew = false;
+      for (std::size_t a : ms)
+        if (!reached.count(a))
+          for (std::size_t b : std::set<std::size_t>(reached))
+            if (bed.near(a, b)) {
+              reached.insert(a), grew = true;
+              break;
+            }
+    }
+    EXPECT_EQ(reached.size(), ms.size()) << "clump " << c << " is not one touching cluster";
+  }
+
+  // Every bond joins two free particles, and every pair of free particles within the bond gap is bonded.
+  const int K = static_cast<int>(bed.store.decl("contact.partner").components);
+  const std::int32_t* partner = bed.store.i32("contact.partner");
+  const std::uint8_t* bonded = bed.store.u8("contact.bonded");
+  std::map<std::int64_t, std::size_t> index;
+  for (std::size_t i = 0; i < bed.n; ++i) index[bed.store.ids()[i]] = i;
+  std::size_t bonds = 0;
+  for (std::size_t i = 0; i < bed.n; ++i)
+    for (int s = 0; s < K; ++s)
+      if (partner[i * K + s] >= 0 && bonded[i * K + s]) {
+        ++bonds;
+        const std::size_t j = index.at(partner[i * K + s]);
+        EXPECT_TRUE(clump[i] < 0 && clump[j] < 0) << "bond between particles " << i << " and " << j;
+      }
+  std::size_t free_pairs = 0;
+  for (std::size_t i = 0; i < bed.n; ++i)
+    for (std::size_t j = i + 1; j < bed.n; ++j) free_pairs += clump[i] < 0 && clump[j] < 0 && bed.near(i, j);
+  EXPECT_EQ(bonds, free_pairs);
+  EXPECT_GT(bonds, 0u);
+
+  auto m = bed.method->metrics();
+  EXPECT_EQ(m.at("standing_time.clumps_requested"), requested);
+  EXPECT_EQ(m.at("standing_time.clumps_made"), requested);
+  EXPECT_EQ(m.at("standing_time.bonds_placed"), bonds);
+  EXPECT_NEAR(m.at("standing_time.clumped_particles_target"), nh, 1e-9 * nh);
+  EXPECT_NEAR(m.at("standing_time.kn_N_per_m3.paste-paste"), kn_closed_form(minutes), 1e-9 * 5500);
+}
+
+INSTANTIATE_TEST_SUITE_P(Series1, StandingTimeBed, ::testing::Values(26.0, 46.0),
+                         [](const auto& info) { return std::to_string(static_cast<int>(info.param)) + "min"; });
+
+TEST(DemStandingTime, MoreClumpsAt46ThanAt26Minutes) {
+  const auto a = Bed(26, 1).method->metrics(), b = Bed(46, 1).method->metrics();
+  EXPECT_GT(b.at("standing_time.clumps_made"), a.at("standing_time.clumps_made"));
+  EXPECT_GT(b.at("standing_time.clumped_fraction"), a.at("standing_time.clumped_fraction"));
+}
+
+TEST(DemStandingTime, TheSeedSetsTheRealisation) {
+  const auto first = Bed(26, 1).clump_of_id(), again = Bed(26, 1).clump_of_id(), other = Bed(26, 2).clump_of_id();
+  EXPECT_EQ(first, again);
+  auto clumped = [](const std::map<std::int64_t, int>& m) {
+    std::set<std::int64_t> s;
+    for (const auto& [id, c] : m)
+      if (c >= 0) s.insert(id);
+    return s;
+  };
+  EXPECT_EQ(clumped(other).size(), clumped(first).size());
+  EXPECT_NE(clumped(other), clumped(first));
+}
+
+TEST(DemStandingTime, SummaryAndExplainCarryTheFiguresAndTheBondStiffnesses) {
+  const std::string out = scratch_dir("dem_standing_time_summary");
+  auto r = run_cfsim("run " + source_path(kScene) + " -o " + out + " -q --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = read_json(out + "/summary.json");
+  const auto& m = j["metrics"];
+  EXPECT_NEAR(m["standing_time.clumped_fraction"].get<double>(), 0.0819, 5e-5);  // SPEC §4 check value
+  EXPECT_NEAR(m["standing_time.kn_N_per_m3.paste-paste"].get<double>(), kn_closed_form(26), 1e-6);
+  EXPECT_GT(m["standing_time.flocculated_fraction"].get<double>(), 0);
+  EXPECT_GT(m["standing_time.equivalent_age_s"].get<double>(), 26 * 60);  // 22 °C ages faster than 20 °C
+  EXPECT_EQ(m["standing_time.clumps_made"], m["standing_time.clumps_requested"]);
+  EXPECT_TRUE(j["warnings"].empty()) << j["warnings"].dump();
+  bool found = false;
+  for (const auto& p : j["parameters"])
+    if (p["key"] == "contacts.paste-paste.normal_stiffness") {
+      found = true;
+      EXPECT_EQ(p["source"], "standing_time");
+      EXPECT_NEAR(p["value"].get<double>(), kn_closed_form(26), 1e-6);
+    }
+  EXPECT_TRUE(found) << j["parameters"].dump();
+  auto e = run_cfsim("run " + source_path(kScene) + " --explain");
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  EXPECT_NE(e.output.find("[standing_time]"), std::string::npos) << e.output;
+  EXPECT_NE(e.output.find("6 of 6 clumps of 5 particles"), std::string::npos) << e.output;
+}
+
+TEST(DemStandingTime, AShortfallOfClumpsIsReported) {
+  // On a 2.2 mm lattice no sphere touches another: no clump can grow.
+  const std::string out = scratch_dir("dem_standing_time_shortfall");
+  auto r = run_cfsim("run " + source_path(kScene) + " -o " + out + " -q --threads 1 --set regions.0.spacing=2.2mm");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: dem.standing_time: made 0 of the"), std::string::npos) << r.output;
+  const auto j = read_json(out + "/summary.json");
+  EXPECT_EQ(j["metrics"]["standing_time.clumps_made"].get<double>(), 0);
+  EXPECT_GT(j["metrics"]["standing_time.clumps_requested"].get<double>(), 0);
+  ASSERT_EQ(j["warnings"].size(), 1u);
+  EXPECT_NE(j["warnings"][0].get<std::string>().find("made 0 of the"), std::string::npos);
+}
+
+TEST(DemStandingTime, BadInputsAreRefusedWhereTheyAreWritten) {
+  const std::string dir = scratch_dir("dem_standing_time_errors");
+  const std::string text = read_text(source_path(kScene));
+  auto refused = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    t.replace(at, from.size(), to);
+    const std::string file = dir + "/scene.yaml";
+    write_text(file, t);
+    auto r = run_cfsim("validate " + file);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    return r.output.substr(0, r.output.find_last_not_of('\n') + 1);
+  };
+  const std::string f = dir + "/scene.yaml";
+  EXPECT_EQ(refused("clump_size: 5", "clump_size: 1"),
+            "cfsim: " + f + ":15:17: dem.standing_time.clump_size: a clump links at least two particles, got clump_size 1; a clump "
+            "of one particle is a plain particle");
+  EXPECT_EQ(refused("time: 26 min", "time: -5 min"),
+            "cfsim: " + f + ":14:11: dem.standing_time.time: expected a value >= 0 (s), got -5 min");
+  EXPECT_EQ(refused("preset: series_1", "preset: series_9"),
+            "cfsim: " + f + ":13:13: dem.standing_time.preset: standing-time model: unknown mortar preset 'series_9' (did you "
+            "mean 'series_1'?); valid: series_1, series_2, series_3, series_4");
+  EXPECT_EQ(refused("law: parallel_bond, preset: cao2018, stiffness_radius: 1 mm, bond_gap: 0.05 mm",
+                    "law: linear, normal_stiffness: 1, shear_stiffness: 1, friction: 0.5"),
+            "cfsim: " + f + ":13:5: dem.standing_time: the standing-time model sets the stiffnesses of parallel bonds, but no "
+            "contact pair uses the parallel_bond law: give one (its stiffnesses are k_n0, k_s0)");
+}
+
+}  // namespace
