@@ -15,6 +15,7 @@
 #include "geometry/fill.hpp"
 #include "methods/dem/clump_seeding.hpp"
 #include "methods/dem/contact_graph.hpp"
+#include "methods/make_method.hpp"
 #include "neighbors/neighbor_search.hpp"
 #include "plugin/registry.hpp"
 
@@ -965,13 +966,6 @@ RigidBody rigid_body(const std::vector<Vec3>& x, const std::vector<double>& mass
   return b;
 }
 
-std::unique_ptr<Method> make_dem(Scene& scene) {
-  try {
-    if (scene.domain.dim == 2) return std::make_unique<Dem<2>>(scene);
-    return std::make_unique<Dem<3>>(scene);
-  } catch (const std::invalid_argument& e) {  // the neighbour search refuses the domain
-    throw InputError(SourceLocation{scene.file, 0, 0, "domain"}, e.what());
-  }
-}
+std::unique_ptr<Method> make_dem(Scene& scene) { return make_for_dimension<Dem>(scene); }
 
 }  // namespace cf

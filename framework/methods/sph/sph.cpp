@@ -12,6 +12,7 @@
 #include "core/errors.hpp"
 #include "core/pair_slabs.hpp"
 #include "geometry/fill.hpp"
+#include "methods/make_method.hpp"
 #include "neighbors/neighbor_search.hpp"
 #include "plugin/registry.hpp"
 
@@ -86,7 +87,7 @@ class Sph final : public Method {
   void assemble_viscous_matrix(double dt);
   void apply_viscous_matrix(const double* x, double* y) const;
   int conjugate_gradients(const double* b, double* x, bool& converged);
-  void component_dots(const double* a, const double* b, double* out) const;
+  void component_dots(const double* a, const double* b, double* out);
   void normal_stresses();
   std::size_t column_of(const double* x) const;
   void boundary_forces(bool corrector);
@@ -144,6 +145,7 @@ class Sph final : public Method {
   bool implicit_wall_laws_ = false;
   std::vector<std::uint32_t> row_start_, cols_, row_fill_;
   std::vector<double> vstar_, rhs_, cg_r_, cg_z_, cg_p_, cg_ap_, picard_prev_;
+  std::vector<double> dot_partials_;  // per thread and component, reused by every dot product
 };
 
 template <int D>
@@ -741,7 +743,7 @@ double Sph<D>::pair_pass() {
 template <int D>
 std::size_t Sph<D>::auxiliary_bytes() const {
   std::size_t b = search_.allocated_bytes() + slabs_.bytes() + law_state_backup_.capacity() * sizeof(double);
-  for (const auto* v : {&pair_w_, &diag_, &wall_rhs_, &wall_drag_, &wall_drag_vel_, &vals_, &vstar_, &rhs_, &cg_r_, &cg_z_, &cg_p_, &cg_ap_, &picard_prev_})
+  for (const auto* v : {&pair_w_, &diag_, &wall_rhs_, &wall_drag_, &wall_drag_vel_, &vals_, &vstar_, &rhs_, &cg_r_, &cg_z_, &cg_p_, &cg_ap_, &picard_prev_, &dot_partials_})
     b += v->capacity() * sizeof(double);
   for (const auto* v : {&row_start_, &cols_, &row_fill_}) b += v->capacity() * sizeof(std::uint32_t);
   return b;
@@ -778,8 +780,9 @@ void Sph<D>::assemble_viscous_matrix(double dt) {
       else if (groups_[group_[j] - nm].spec->no_slip) wall = no_slip_factor(j, d);
       else continue;  // free slip: no tangential coupling
       if (!(muj > 0)) continue;
+      const double r = std::sqrt(r2);
       const double w = -dt * m_[i] * m_[j] * wall * 4 * mui * muj / (mui + muj) / (rho_[i] * rho_[j]) *
-                       (r2 * kernel_.dw_dr(std::sqrt(r2)) / std::sqrt(r2)) / (r2 + eta2);
+                       (r * kernel_.dw_dr(r)) / (r2 + eta2);
       if (j_fluid) {
         pair_w_[it - list0] = w;
       } else {
@@ -830,9 +833,10 @@ void Sph<D>::apply_viscous_matrix(const double* x, double* y) const {
 // Per-component dot products over the fluid particles, summed in thread order so that a run with a
 // fixed thread count is bit-reproducible.
 template <int D>
-void Sph<D>::component_dots(const double* a, const double* b, double* out) const {
+void Sph<D>::component_dots(const double* a, const double* b, double* out) {
   const int threads = omp_get_max_threads();
-  std::vector<double> partial(static_cast<std::size_t>(threads) * D, 0.0);
+  std::vector<double>& partial = dot_partials_;
+  partial.assign(static_cast<std::size_t>(threads) * D, 0.0);
 #pragma omp parallel
   {
     double* mine = partial.data() + static_cast<std::size_t>(omp_get_thread_num()) * D;
@@ -1235,13 +1239,6 @@ void Sph<D>::explain(std::ostream& out) const {
 
 }  // namespace
 
-std::unique_ptr<Method> make_sph(Scene& scene) {
-  try {
-    if (scene.domain.dim == 2) return std::make_unique<Sph<2>>(scene);
-    return std::make_unique<Sph<3>>(scene);
-  } catch (const std::invalid_argument& e) {  // the neighbour search refuses the domain
-    throw InputError(SourceLocation{scene.file, 0, 0, "domain"}, e.what());
-  }
-}
+std::unique_ptr<Method> make_sph(Scene& scene) { return make_for_dimension<Sph>(scene); }
 
 }  // namespace cf
