@@ -780,9 +780,6 @@ void resolve_plugins(Scene& scene, PluginLoader& loader) {
   YamlContext ctx;
   ctx.file = scene.file;
   ctx.overridden.insert(scene.overridden.begin(), scene.overridden.end());
-  // Every library first: loading one moves the loader's registrations, so the references kept
-  // below are taken once nothing more is loaded.
-  for (PluginUse* use : scene.plugin_uses()) loader.require(use->kind, use->name, use->where);
   for (PluginUse* use : scene.plugin_uses()) {
     const RegisteredPlugin& rp = loader.require(use->kind, use->name, use->where);
     const PluginInfo& info = rp.info;
