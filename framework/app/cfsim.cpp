@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
   run->add_option("-o,--output", opts.out_dir, "output folder")->capture_default_str();
   run->add_option("--threads", opts.threads, "OpenMP threads (default: all cores; 1 in deterministic mode)");
   run->add_option("--set", opts.overrides, "override a scene value, KEY.PATH=VALUE (repeatable)");
+  run->add_option("--variant", opts.variant, "apply one of the scene's variants (e.g. quick) before --set");
   run->add_option("--resume", resume_dir, "continue the run whose checkpoint is in this folder");
   run->add_flag("--explain", explain, "print the plugins, fields, bytes per particle and resolved values, then stop");
   run->add_flag("-q,--quiet", opts.quiet, "no progress line");
@@ -84,6 +85,7 @@ int main(int argc, char** argv) {
   auto* validate = app.add_subcommand("validate", "check a scene without running it");
   validate->add_option("scene", scene, "scene YAML file")->required();
   validate->add_option("--set", opts.overrides, "override a scene value, KEY.PATH=VALUE");
+  validate->add_option("--variant", opts.variant, "apply one of the scene's variants before --set");
 
   auto* plugins = app.add_subcommand("plugins", "list the available plugins, or show one");
   plugins->add_option("name", plugin_name, "plugin name");
@@ -92,7 +94,7 @@ int main(int argc, char** argv) {
   try {
     if (*plugins) return plugins_command(plugin_name);
     if (*validate) {
-      cf::validate_scene(scene, opts.overrides);
+      cf::validate_scene(scene, opts.overrides, opts.variant);
       std::cout << scene << ": valid\n";
       return 0;
     }
@@ -102,7 +104,7 @@ int main(int argc, char** argv) {
     }
     if (scene.empty()) throw cf::InputError("run: name a scene file (or --resume DIR)");
     if (explain) {
-      cf::explain_scene(scene, opts.overrides, std::cout);
+      cf::explain_scene(scene, opts.overrides, std::cout, opts.variant);
       return 0;
     }
     return cf::run_scene(scene, opts);

@@ -78,9 +78,10 @@ std::optional<std::string> compressibility_warning(const Scene& s, const Particl
                      where, c0, g * depth, depth, std::sqrt(v2), std::sqrt(std::max(g * depth, v2) / kDelta), 100 * expected);
 }
 
-std::unique_ptr<Prepared> prepare(const std::string& file, const std::string& text, const Overrides& overrides) {
+std::unique_ptr<Prepared> prepare(const std::string& file, const std::string& text, const Overrides& overrides,
+                                  const std::string& variant = "") {
   auto p = std::make_unique<Prepared>();
-  p->scene = text.empty() ? parse_scene_file(file, overrides) : parse_scene_text(text, file, overrides);
+  p->scene = text.empty() ? parse_scene_file(file, overrides, variant) : parse_scene_text(text, file, overrides);
   p->loader = std::make_unique<PluginLoader>(PluginLoader::search_path(p->scene.plugin_paths));
   resolve_plugins(p->scene, *p->loader);
   p->probes = make_probes(p->scene);
@@ -102,7 +103,7 @@ std::string human_bytes(double b) {
 
 void explain(const Prepared& p, std::ostream& out) {
   const Scene& s = p.scene;
-  out << fmt::format("scene: {} ({})\n", s.name, s.file);
+  out << fmt::format("scene: {} ({}){}\n", s.name, s.file, s.variant.empty() ? "" : ", variant " + s.variant);
   out << "plugins loaded:\n";
   for (const auto& rp : p.loader->loaded())
     out << fmt::format("  {} {} {} from {}\n", to_string(rp.info.kind), rp.info.name, rp.info.version, rp.library);
@@ -236,6 +237,7 @@ class Runner {
     nlohmann::json j;
     j["scene"] = s.name;
     j["scene_file"] = s.file;
+    if (!s.variant.empty()) j["variant"] = s.variant;
     j["method"] = s.method;
     j["dimension"] = s.domain.dim;
     j["status"] = status;
@@ -304,12 +306,14 @@ void set_threads(const Scene& scene, int requested) {
 }  // namespace
 
 int run_scene(const std::string& scene_file, const RunOptions& opts) {
-  auto p = prepare(scene_file, "", opts.overrides);
+  auto p = prepare(scene_file, "", opts.overrides, opts.variant);
   set_threads(p->scene, opts.threads);
   fs::create_directories(opts.out_dir);
   // What a resumed run needs: the scene as resolved (overrides applied) and where it came from.
   // The thread count is recorded as used: the per-thread sums of a resumed run must be the same.
-  nlohmann::json origin = {{"scene_file", fs::absolute(scene_file).string()}, {"threads", omp_get_max_threads()}};
+  nlohmann::json origin = {{"scene_file", fs::absolute(scene_file).string()},
+                           {"variant", opts.variant},
+                           {"threads", omp_get_max_threads()}};
   write_file_atomic(opts.out_dir + "/scene.yaml", p->scene.text + "\n");
   write_file_atomic(opts.out_dir + "/run.json", origin.dump(2) + "\n");
   Runner runner(*p, opts);
@@ -326,6 +330,7 @@ int resume_run(const std::string& dir, const RunOptions& opts_in) {
   text << scene_in.rdbuf();
   // Relative plugin paths and file names resolve as in the original scene file.
   auto p = prepare(origin["scene_file"].get<std::string>(), text.str(), {});
+  p->scene.variant = origin.value("variant", "");  // scene.yaml holds the variant already applied
   RunOptions opts = opts_in;
   opts.out_dir = dir;
   if (opts.threads == 0) opts.threads = origin["threads"].get<int>();
@@ -347,11 +352,13 @@ int resume_run(const std::string& dir, const RunOptions& opts_in) {
   return runner.run(true);
 }
 
-void explain_scene(const std::string& scene_file, const Overrides& overrides, std::ostream& out) {
-  auto p = prepare(scene_file, "", overrides);
+void explain_scene(const std::string& scene_file, const Overrides& overrides, std::ostream& out, const std::string& variant) {
+  auto p = prepare(scene_file, "", overrides, variant);
   explain(*p, out);
 }
 
-void validate_scene(const std::string& scene_file, const Overrides& overrides) { prepare(scene_file, "", overrides); }
+void validate_scene(const std::string& scene_file, const Overrides& overrides, const std::string& variant) {
+  prepare(scene_file, "", overrides, variant);
+}
 
 }  // namespace cf

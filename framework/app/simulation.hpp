@@ -15,6 +15,7 @@ struct RunOptions {
   int threads = 0;  // 0: all cores
   bool quiet = false;
   Overrides overrides;
+  std::string variant;  // one of the scene's `variants:`, applied before the overrides
 };
 
 // Runs the scene into opts.out_dir. Returns the exit code: 0 done, 3 unstable. Input errors throw
@@ -23,7 +24,7 @@ int run_scene(const std::string& scene_file, const RunOptions& opts);
 // Continues the run whose checkpoint is in `dir`.
 int resume_run(const std::string& dir, const RunOptions& opts);
 // Validates the scene and its plugins' parameters; prints what would be loaded and allocated.
-void explain_scene(const std::string& scene_file, const Overrides& overrides, std::ostream& out);
-void validate_scene(const std::string& scene_file, const Overrides& overrides);
+void explain_scene(const std::string& scene_file, const Overrides& overrides, std::ostream& out, const std::string& variant = "");
+void validate_scene(const std::string& scene_file, const Overrides& overrides, const std::string& variant = "");
 
 }  // namespace cf

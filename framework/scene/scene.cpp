@@ -16,8 +16,46 @@ namespace {
 
 const std::vector<std::string> kTopKeys = {"name",      "description", "method", "dimension", "domain", "gravity",
                                            "plugin_paths", "sph",      "dem",       "materials", "boundaries", "regions", "time",
-                                           "output",    "probes",      "run"};
+                                           "output",    "probes",      "run",       "variants"};
 const std::vector<std::string> kShapeKeys = {"box", "cylinder", "cone", "polygon", "plane", "walls"};
+
+// Sets `value` at the dotted key path in the YAML tree (list elements by index, missing map keys
+// created); `where` locates the assignment in errors.
+void assign_at_path(YAML::Node root, const std::string& path, const YAML::Node& value, const SourceLocation& where) {
+  auto fail = [&](const std::string& message) {
+    SourceLocation l = where;
+    l.key_path = path;
+    throw InputError(l, message);
+  };
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+  if (path.empty() || path.back() == '.' || std::find(parts.begin(), parts.end(), "") != parts.end())
+    fail("expected KEY.PATH=VALUE with no empty key between the dots");
+  auto index = [&](const YAML::Node& list, const std::string& part) {
+    char* end = nullptr;
+    unsigned long idx = std::strtoul(part.c_str(), &end, 10);
+    if (*end != '\0' || idx >= list.size()) fail(fmt::format("'{}' is not an index of the list", part));
+    return idx;
+  };
+  YAML::Node cur = root;
+  for (size_t k = 0; k + 1 < parts.size(); ++k) {
+    YAML::Node next;
+    if (cur.IsScalar())
+      fail(fmt::format("'{}' is a single value, it has no key '{}'", fmt::join(parts.begin(), parts.begin() + k, "."), parts[k]));
+    if (cur.IsSequence()) {
+      next.reset(cur[index(cur, parts[k])]);
+    } else {
+      if (!cur[parts[k]].IsDefined()) cur[parts[k]] = YAML::Node(YAML::NodeType::Map);
+      next.reset(cur[parts[k]]);
+    }
+    cur.reset(next);
+  }
+  if (cur.IsScalar())
+    fail(fmt::format("'{}' is a single value, it has no key '{}'", fmt::join(parts.begin(), parts.end() - 1, "."), parts.back()));
+  if (cur.IsSequence()) cur[index(cur, parts.back())] = value;
+  else cur[parts.back()] = value;
+}
 
 // Applies "a.b.c=value" to the YAML tree; "material." is accepted for "materials.".
 std::string apply_override(YAML::Node root, const std::string& assignment) {
@@ -32,42 +70,56 @@ std::string apply_override(YAML::Node root, const std::string& assignment) {
   } catch (const YAML::Exception& e) {
     throw InputError(SourceLocation{"--set", 0, 0, path}, std::string("value is not valid YAML: ") + e.msg);
   }
-  std::vector<std::string> parts;
-  std::stringstream ss(path);
-  for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
-  if (path.back() == '.' || std::find(parts.begin(), parts.end(), "") != parts.end())
-    throw InputError(SourceLocation{"--set", 0, 0, path}, "expected KEY.PATH=VALUE with no empty key between the dots");
-  YAML::Node cur = root;
-  for (size_t k = 0; k + 1 < parts.size(); ++k) {
-    YAML::Node next;
-    if (cur.IsScalar())
-      throw InputError(SourceLocation{"--set", 0, 0, path},
-                       fmt::format("'{}' is a single value, it has no key '{}'", fmt::join(parts.begin(), parts.begin() + k, "."), parts[k]));
-    if (cur.IsSequence()) {
-      char* end = nullptr;
-      unsigned long idx = std::strtoul(parts[k].c_str(), &end, 10);
-      if (*end != '\0' || idx >= cur.size())
-        throw InputError(SourceLocation{"--set", 0, 0, path}, fmt::format("'{}' is not an index of the list", parts[k]));
-      next.reset(cur[idx]);
-    } else {
-      if (!cur[parts[k]].IsDefined()) cur[parts[k]] = YAML::Node(YAML::NodeType::Map);
-      next.reset(cur[parts[k]]);
-    }
-    cur.reset(next);
-  }
-  if (cur.IsScalar())
-    throw InputError(SourceLocation{"--set", 0, 0, path},
-                     fmt::format("'{}' is a single value, it has no key '{}'", fmt::join(parts.begin(), parts.end() - 1, "."), parts.back()));
-  if (cur.IsSequence()) {
-    char* end = nullptr;
-    unsigned long idx = std::strtoul(parts.back().c_str(), &end, 10);
-    if (*end != '\0' || idx >= cur.size())
-      throw InputError(SourceLocation{"--set", 0, 0, path}, fmt::format("'{}' is not an index of the list", parts.back()));
-    cur[idx] = value;
-  } else {
-    cur[parts.back()] = value;
-  }
+  assign_at_path(root, path, value, SourceLocation{"--set", 0, 0, path});
   return path;
+}
+
+SourceLocation mark_location(const std::string& file, const YAML::Mark& m, const std::string& key_path) {
+  SourceLocation l{file, 0, 0, key_path};
+  if (m.line >= 0) l.line = m.line + 1, l.column = m.column + 1;
+  return l;
+}
+
+// `variants:` names sets of KEY.PATH: value that a run selects with --variant NAME; they apply like
+// --set (before it), so a coarse quick case lives in the file of the full one. The block is removed
+// from the tree: the resolved scene (checkpoints, scene.yaml) is the variant itself. Returns the
+// key paths the variant set, with where each was given.
+std::map<std::string, SourceLocation> apply_variant(YAML::Node root, const std::string& file, const std::string& variant) {
+  std::map<std::string, SourceLocation> set;
+  if (!root.IsMap()) return set;
+  const YAML::Node variants = root["variants"];
+  if (!variants.IsDefined() || variants.IsNull()) {
+    if (!variant.empty())
+      throw InputError(SourceLocation{"--variant", 0, 0, variant}, fmt::format("{} defines no variants", file));
+    return set;
+  }
+  if (!variants.IsMap())
+    throw InputError(mark_location(file, variants.Mark(), "variants"),
+                     "expected a mapping of variant names, each a mapping of KEY.PATH: value");
+  std::vector<std::string> names;
+  for (auto it = variants.begin(); it != variants.end(); ++it) {
+    const std::string name = it->first.Scalar();
+    if (!it->second.IsMap())
+      throw InputError(mark_location(file, it->second.Mark(), "variants." + name),
+                       "a variant is a mapping of KEY.PATH: value (e.g. sph.spacing: 0.01)");
+    names.push_back(name);
+  }
+  if (!variant.empty()) {
+    if (std::find(names.begin(), names.end(), variant) == names.end())
+      throw InputError(SourceLocation{"--variant", 0, 0, variant},
+                       fmt::format("{} has no variant '{}'; its variants: {}", file, variant, fmt::join(names, ", ")));
+    for (auto it = variants[variant].begin(); it != variants[variant].end(); ++it) {
+      std::string path = it->first.Scalar();
+      if (path.rfind("material.", 0) == 0) path = "materials." + path.substr(9);
+      if (path == "variants" || path.rfind("variants.", 0) == 0)
+        throw InputError(mark_location(file, it->first.Mark(), "variants." + variant + "." + path), "a variant cannot change the variants");
+      SourceLocation where = mark_location(file, it->first.Mark(), "variants." + variant + "." + path);
+      assign_at_path(root, path, it->second, where);
+      set[path] = where;
+    }
+  }
+  root.remove("variants");
+  return set;
 }
 
 std::shared_ptr<Shape> parse_shape(const YamlCursor& region, const std::string& key, int dim) {
@@ -385,12 +437,14 @@ void parse_dem(const YamlCursor& d, Scene& s, int dim) {
   if (d.has("standing_time")) parse_standing_time(d.child("standing_time"), s);
 }
 
-Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides) {
+Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides, const std::string& variant) {
   Scene s;
   s.file = file;
+  s.variant = variant;
   YamlContext ctx;
   ctx.file = file;
   ctx.values = &s.values;
+  ctx.from_variant = apply_variant(root, file, variant);
   for (const auto& o : overrides) ctx.overridden.insert(apply_override(root, o));
   s.overridden.assign(ctx.overridden.begin(), ctx.overridden.end());
   YamlCursor top(root, "", &ctx);
@@ -754,7 +808,8 @@ std::vector<PluginUse*> Scene::plugin_uses() {
   return uses;
 }
 
-Scene parse_scene_text(const std::string& text, const std::string& file_name, const Overrides& overrides) {
+Scene parse_scene_text(const std::string& text, const std::string& file_name, const Overrides& overrides,
+                       const std::string& variant) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -765,15 +820,15 @@ Scene parse_scene_text(const std::string& text, const std::string& file_name, co
     if (e.msg == "end of sequence flow not found") hint = " (a '[' before this point is never closed with ']')";
     throw InputError(SourceLocation{file_name, e.mark.line + 1, e.mark.column + 1, ""}, "YAML syntax error: " + e.msg + hint);
   }
-  return parse(root, file_name, overrides);
+  return parse(root, file_name, overrides, variant);
 }
 
-Scene parse_scene_file(const std::string& path, const Overrides& overrides) {
+Scene parse_scene_file(const std::string& path, const Overrides& overrides, const std::string& variant) {
   std::ifstream in(path);
   if (!in) throw InputError(SourceLocation{path, 0, 0, ""}, "cannot read the scene file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_scene_text(ss.str(), path, overrides);
+  return parse_scene_text(ss.str(), path, overrides, variant);
 }
 
 void resolve_plugins(Scene& scene, PluginLoader& loader) {

@@ -217,7 +217,8 @@ struct Scene {
   std::vector<std::string> plugin_paths;
   std::vector<std::string> overridden;  // key paths set with --set: their errors say "--set"
   std::vector<ResolvedValue> values;
-  std::string text;  // the YAML after --set overrides, for checkpoints and summaries
+  std::string variant;                  // the `variants:` entry applied, empty if none
+  std::string text;  // the YAML after the variant and --set overrides, for checkpoints and summaries
 
   std::vector<PluginUse*> plugin_uses();
 };
@@ -225,8 +226,10 @@ struct Scene {
 // Overrides from the command line: "key.path=value" (value parsed as YAML).
 using Overrides = std::vector<std::string>;
 
-Scene parse_scene_file(const std::string& path, const Overrides& overrides = {});
-Scene parse_scene_text(const std::string& text, const std::string& file_name, const Overrides& overrides = {});
+// `variant` selects one of the scene's `variants:` (applied before the overrides); empty: none.
+Scene parse_scene_file(const std::string& path, const Overrides& overrides = {}, const std::string& variant = "");
+Scene parse_scene_text(const std::string& text, const std::string& file_name, const Overrides& overrides = {},
+                       const std::string& variant = "");
 
 // Loads the plugins the scene names (only those) and checks their parameters.
 void resolve_plugins(Scene& scene, PluginLoader& loader);

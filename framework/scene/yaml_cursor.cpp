@@ -76,6 +76,15 @@ SourceLocation YamlCursor::loc() const {
   return l;
 }
 
+// A key a variant created has no place in the file's own tree: errors point at the variant entry.
+std::optional<SourceLocation> YamlCursor::variant_loc(const std::string& key_path) const {
+  auto it = ctx_->from_variant.find(key_path);
+  if (it == ctx_->from_variant.end()) return std::nullopt;
+  SourceLocation l = it->second;
+  l.key_path = key_path;
+  return l;
+}
+
 SourceLocation YamlCursor::key_loc(const std::string& key) const {
   SourceLocation l = loc();
   l.key_path = join_path(path_, key);
@@ -84,6 +93,7 @@ SourceLocation YamlCursor::key_loc(const std::string& key) const {
     l.file = "--set", l.line = l.column = 0;
     return l;
   }
+  if (auto v = variant_loc(l.key_path)) return *v;
   for (auto it = node_.begin(); it != node_.end(); ++it)
     if (it->first.Scalar() == key) {
       YAML::Mark m = it->first.Mark();

@@ -3,6 +3,7 @@
 // recorded with their source.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -20,6 +21,7 @@ struct ResolvedValue;
 struct YamlContext {
   std::string file;
   std::set<std::string> overridden;  // key paths set from the command line
+  std::map<std::string, SourceLocation> from_variant;  // key paths a scene variant set, and where
   std::vector<ResolvedValue>* values = nullptr;
 };
 
@@ -42,6 +44,7 @@ class YamlCursor {
   const std::string& path() const { return path_; }
   SourceLocation loc() const;
   SourceLocation key_loc(const std::string& key) const;  // the key itself, or this map if absent
+  std::optional<SourceLocation> variant_loc(const std::string& key_path) const;
   [[noreturn]] void fail(const std::string& message) const;
 
   bool has(const std::string& key) const;
