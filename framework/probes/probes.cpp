@@ -87,10 +87,24 @@ class ProbeArgs {
 class FrontProbe final : public Probe {
  public:
   FrontProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), dx_(s.sph.spacing) {
-    ProbeArgs a(spec, {"origin", "column_width", "viscosity", "density", "fit_after"}, {"axis", "reference"}, {});
+    ProbeArgs a(spec, {"origin", "column_width", "viscosity", "density", "fit_after", "stop_speed", "stop_window", "stop_after", "print_interval"},
+                {"axis", "reference"}, {});
     name_ = spec.name;
-    axis_ = a.axis("axis", 0, dim_);
+    // "-x" measures against the axis: the front of a spread on the far side of its centre.
+    std::vector<std::string> axes = {"x", "y", "-x", "-y"};
+    if (dim_ == 3) axes.insert(axes.end(), {"z", "-z"});
+    const std::string axis = a.word("axis", axes, "x");
+    sign_ = axis[0] == '-' ? -1 : 1;
+    axis_ = axis.back() - 'x';
     origin_ = a.number("origin", 0.0);
+    stop_speed_ = a.number("stop_speed", 0.0);
+    stop_window_ = a.number("stop_window", 0.5);
+    stop_after_ = a.number("stop_after", 0.0);
+    print_interval_ = a.number("print_interval", 0.0);
+    if (stop_speed_ < 0) throw InputError(a.where("stop_speed"), fmt::format("stop_speed must be >= 0 m/s (0: never stop), got {:g}", stop_speed_));
+    if (stop_window_ <= 0) throw InputError(a.where("stop_window"), fmt::format("stop_window must be > 0 s, got {:g}", stop_window_));
+    if (stop_after_ < 0) throw InputError(a.where("stop_after"), fmt::format("stop_after must be >= 0 s, got {:g}", stop_after_));
+    if (print_interval_ < 0) throw InputError(a.where("print_interval"), fmt::format("print_interval must be >= 0 s (0: no lines), got {:g}", print_interval_));
     const std::string ref = a.word("reference", {"none", "martin_moyce", "huppert"}, "none");
     reference_ = ref == "martin_moyce" ? Reference::martin_moyce : ref == "huppert" ? Reference::huppert : Reference::none;
     if (reference_ == Reference::martin_moyce) width_ = a.number("column_width");
@@ -110,8 +124,8 @@ class FrontProbe final : public Probe {
   void sample(const ParticleStore& store, std::size_t n_fluid, double t) override {
     const double* x = store.f64("position");
     double front = -1e300;
-    for (std::size_t i = 0; i < n_fluid; ++i) front = std::max(front, x[i * dim_ + axis_]);
-    front -= origin_;
+    for (std::size_t i = 0; i < n_fluid; ++i) front = std::max(front, sign_ * x[i * dim_ + axis_]);
+    front -= sign_ * origin_;
     if (reference_ == Reference::martin_moyce) {
       rows_.push_back({t, front, t * std::sqrt(2 * g_ / width_), front / width_});
     } else if (reference_ == Reference::huppert) {
@@ -128,9 +142,39 @@ class FrontProbe final : public Probe {
   std::string status() const override {
     return rows_.empty() ? std::string() : fmt::format("{} {:.1f} mm", name_, rows_.back()[1] * 1e3);
   }
+  std::string stop_reason() const override {
+    if (stop_speed_ <= 0 || !stopped_at(rows_.size())) return {};
+    return fmt::format("front speed below {:g} m/s over {:g} s at t = {:.4g} s", stop_speed_, stop_window_, rows_.back()[0]);
+  }
+  std::string log_line() const override {
+    const std::size_t n = rows_.size();
+    if (print_interval_ <= 0 || n == 0) return {};
+    // Due at the first sample and at the first sample past each multiple of the interval.
+    if (n > 1 && std::floor(rows_[n - 1][0] / print_interval_ + 1e-9) == std::floor(rows_[n - 2][0] / print_interval_ + 1e-9)) return {};
+    const double v = window_speed(n);
+    return fmt::format("t = {:.2f} s  {} = {:.1f} mm  speed = {}", rows_[n - 1][0], name_, rows_[n - 1][1] * 1e3,
+                       std::isnan(v) ? std::string("-") : fmt::format("{:.3f} m/s", v));
+  }
+  std::string final_line() const override {
+    if (rows_.empty()) return {};
+    const auto& r = rows_.back();
+    if (stop_speed_ <= 0) return fmt::format("{}: {:.1f} mm at t = {:.4g} s", name_, r[1] * 1e3, r[0]);
+    if (stopped_at(rows_.size()))
+      return fmt::format("{} stopped at {:.1f} mm, t = {:.4g} s (speed below {:g} m/s over {:g} s)", name_, r[1] * 1e3, r[0], stop_speed_, stop_window_);
+    const double v = window_speed(rows_.size());
+    return fmt::format("{} did not stop by t = {:.4g} s: {:.1f} mm, speed {} (criterion: below {:g} m/s over {:g} s, after {:g} s)", name_,
+                       r[0], r[1] * 1e3, std::isnan(v) ? std::string("-") : fmt::format("{:.3f} m/s", v), stop_speed_, stop_window_, stop_after_);
+  }
   void finish(nlohmann::json& metrics, nlohmann::json& errors) const override {
     if (rows_.empty()) return;
     metrics[name_ + "_distance_mm"] = rows_.back()[1] * 1e3;
+    if (stop_speed_ > 0) {
+      // The run ends at the sample where the criterion fires, so it can only have fired there.
+      const bool stopped = stopped_at(rows_.size());
+      metrics[name_ + "_stopped"] = stopped;
+      if (stopped) metrics[name_ + "_stop_time_s"] = rows_.back()[0];
+      metrics[name_ + "_final_speed_m_per_s"] = window_speed(rows_.size());
+    }
     if (reference_ == Reference::martin_moyce) finish_martin_moyce(metrics, errors);
     if (reference_ == Reference::huppert) finish_huppert(metrics, errors);
   }
@@ -192,9 +236,30 @@ class FrontProbe final : public Probe {
                       {"reference", ref}});
   }
 
+  // Mean front speed over the window ending at sample n-1: (x(t) - x(t - window)) / window, with
+  // x(t - window) interpolated between samples; NaN until a whole window has been sampled.
+  double window_speed(std::size_t n) const {
+    if (n == 0) return std::nan("");
+    const double t = rows_[n - 1][0], t0 = t - stop_window_;
+    if (t0 < rows_[0][0] - 1e-12) return std::nan("");
+    std::size_t k = n - 1;
+    while (k > 0 && rows_[k - 1][0] > t0) --k;
+    if (k == 0) return (rows_[n - 1][1] - rows_[0][1]) / (t - rows_[0][0]);
+    const auto &a = rows_[k - 1], &b = rows_[k];
+    const double x0 = a[1] + (t0 - a[0]) / (b[0] - a[0]) * (b[1] - a[1]);
+    return (rows_[n - 1][1] - x0) / stop_window_;
+  }
+  // The stop criterion at sample n-1: a whole window sampled after stop_after, its speed below stop_speed.
+  bool stopped_at(std::size_t n) const {
+    if (stop_speed_ <= 0 || n == 0 || rows_[n - 1][0] < stop_after_ + stop_window_ - 1e-12) return false;
+    const double v = window_speed(n);
+    return !std::isnan(v) && std::abs(v) < stop_speed_;
+  }
+
   enum class Reference { none, martin_moyce, huppert };
-  int dim_, axis_ = 0;
+  int dim_, axis_ = 0, sign_ = 1;
   double dx_, origin_ = 0, width_ = 1, g_ = 9.81;
+  double stop_speed_ = 0, stop_window_ = 0.5, stop_after_ = 0, print_interval_ = 0;
   double viscosity_ = 0, density_ = 0, fit_after_ = 0;
   Reference reference_ = Reference::none;
 };
@@ -558,11 +623,22 @@ class MotionProbe final : public Probe {
 class FieldMeansProbe final : public Probe {
  public:
   FieldMeansProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim) {
-    ProbeArgs a(spec, {"min_speed"}, {}, {}, {"fields"});
+    ProbeArgs a(spec, {"min_speed"}, {}, {"min", "max"}, {"fields"});
     name_ = spec.name;
     // The speed below which the source calls a flow stopped (SPEC §5.5).
     min_speed_ = a.number("min_speed", 0.015);
     if (!(min_speed_ >= 0)) throw InputError(a.where("min_speed"), fmt::format("min_speed must be >= 0 m/s, got {:g}", min_speed_));
+    // An optional box (min, max; either may be given): only the particles inside it at a sample count,
+    // e.g. the lower and the upper half of a column.
+    for (int c = 0; c < 3; ++c) lo_[c] = -std::numeric_limits<double>::infinity(), hi_[c] = -lo_[c];
+    for (const char* k : {"min", "max"}) {
+      const auto v = a.list(k);
+      if (v.empty()) continue;
+      if (static_cast<int>(v.size()) != dim_) throw InputError(a.where(k), fmt::format("'{}' needs {} coordinates, got {}", k, dim_, v.size()));
+      for (int c = 0; c < dim_; ++c) (k[1] == 'i' ? lo_ : hi_)[c] = v[c];
+    }
+    for (int c = 0; c < dim_; ++c)
+      if (!(lo_[c] < hi_[c])) throw InputError(a.where("max"), fmt::format("the box is empty along axis {}: min {:g} >= max {:g}", c, lo_[c], hi_[c]));
     const auto& asked = a.words("fields");
     if (asked.empty()) throw InputError(a.where("fields"), "name at least one field to average");
     // What may be named: each law's one-component fields (bare or as <law>.<field>), and the engine's.
@@ -611,6 +687,7 @@ class FieldMeansProbe final : public Probe {
   }
   void sample(const ParticleStore& store, std::size_t n_fluid, double t) override {
     const double* v = store.f64("velocity");
+    const double* x = store.f64("position");
     const std::int32_t* group = store.i32("group");
     std::vector<const double*> f;
     for (const auto& c : columns_) f.push_back(store.f64(c.field));
@@ -621,6 +698,9 @@ class FieldMeansProbe final : public Probe {
       double v2 = 0;
       for (int a = 0; a < dim_; ++a) v2 += v[i * dim_ + a] * v[i * dim_ + a];
       if (v2 < min2) continue;
+      bool inside = true;
+      for (int a = 0; a < dim_; ++a) inside = inside && x[i * dim_ + a] >= lo_[a] && x[i * dim_ + a] < hi_[a];
+      if (!inside) continue;
       ++moving;
       for (std::size_t k = 0; k < columns_.size(); ++k)
         if (columns_[k].materials[group[i]]) sum[k] += f[k][i], ++count[k];
@@ -649,6 +729,7 @@ class FieldMeansProbe final : public Probe {
   };
   int dim_;
   double min_speed_ = 0.015;
+  double lo_[3], hi_[3];  // the box the particles must be in (infinite by default)
   std::vector<Column> columns_;
   SourceLocation where_;
 };

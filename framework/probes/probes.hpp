@@ -27,6 +27,13 @@ class Probe {
   virtual void check_fields(const ParticleStore& /*store*/) const {}
   // A line for the progress display, empty if the probe has nothing to say.
   virtual std::string status() const { return {}; }
+  // Non-empty when the probe's criterion ends the run (the spreading stopped, the front stopped):
+  // why, for the summary. Decided from the rows alone, so a resumed run ends where the run would.
+  virtual std::string stop_reason() const { return {}; }
+  // A line for stdout after the latest sample (e.g. the front every 0.25 s), empty if none is due.
+  virtual std::string log_line() const { return {}; }
+  // What the probe found, one line printed on stdout when the run ends; empty for none.
+  virtual std::string final_line() const { return {}; }
 
   std::vector<std::vector<double>>& rows() { return rows_; }
   const std::vector<std::vector<double>>& rows() const { return rows_; }

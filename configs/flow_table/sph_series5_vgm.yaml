@@ -1,0 +1,49 @@
+# Flow-table test (JIS R 5201 mortar flow, no jolting; dissertation 3.3; SPEC §5.6, §5.7) in 3D SPH:
+# mortar No.5 (W/C 0.40, Table 3.1 spread 168 mm) with the vgm law (Table 5.1 preset) on a table with
+# Murata's slip resistance (Table 5.1, No.5); the cone (moving boundary particles, free slip) is lifted
+# vertically and clears the mortar within 3 s.
+# GEOMETRY RECONSTRUCTED (SPEC §5.7; the source's Fig. 3.3 is missing): truncated cone, inner diameter
+# 100 mm at the table (z = 0), 70 mm at the top, 60 mm high (0.344 L), centred at x = y = 0. The cone
+# wall is three spacings thick, from z = 0 to z = 60 mm (regions.1: the cone of 50 mm + 3 dx at the base
+# less the mortar's cone). It rises at 30 mm/s for 3 s (90 mm): its rim clears the mortar's top (60 mm)
+# after 2 s. Every dimension is a value below: cone base_radius 0.05, top_radius 0.035, height 0.06
+# (regions.0 and regions.1.minus), the shell's outer radii (regions.1), the lift (boundaries.cone.motion).
+# The table (the source's is 500 mm across) is only as large as the spread needs: a square of
+# 2 x 0.15 m (boundary particles cost); a mortar particle that left it would stop the run (domain).
+# Spread: four front probes along +x, -x, +y, -y from the centre (the spread probe of the DEM flow table
+# was not in main when this scene was written). Spread diameter = the mean of the two diameters,
+# (front_px + front_mx + front_py + front_my) / 2 plus one spacing (each front is a particle centre,
+# half a spacing inside the edge). The run ends when the +x front moves slower than 5 mm/s over 0.5 s,
+# looked at after the cone has cleared (t >= 3 s); a quarter-symmetric flow stops together.
+# c0 = 16 m/s as in the L-flow scenes (g L / c0^2 = 0.2 %).
+name: flow_table_sph_series5_vgm
+description: flow table, mortar No.5, vgm, SPH 3D, cone lifted in 3 s
+method: sph
+dimension: 3
+domain: {min: [-0.17, -0.17, -0.03], max: [0.17, 0.17, 0.2]}
+gravity: [0, 0, -9.81]
+sph:
+  spacing: 0.005
+  sound_speed: 16
+  artificial_viscosity: 0.05
+  viscosity: implicit
+materials:
+  mortar: {law: vgm, density: 2198, preset: mortar_no5}
+boundaries:
+  table: {law: murata_slip, preset: mortar_no5}
+  cone: {viscous: free_slip, motion: [{until: 3, velocity: [0, 0, 0.03]}]}
+regions:
+  - {name: mortar, material: mortar, cone: {base: [0, 0, 0], axis: [0, 0, 1], height: 0.06, base_radius: 0.05, top_radius: 0.035},
+     offset: [0.5, 0.5, 0.5], pressure: hydrostatic}
+  - {name: cone, boundary: cone, cone: {base: [0, 0, 0], axis: [0, 0, 1], height: 0.06, base_radius: 0.065, top_radius: 0.05},
+     minus: [{cone: {base: [0, 0, 0], axis: [0, 0, 1], height: 0.06, base_radius: 0.05, top_radius: 0.035}}], offset: [0.5, 0.5, 0.5]}
+  - {name: table, boundary: table, walls: {min: [-0.15, -0.15, 0], max: [0.15, 0.15, 0.1], sides: [z-]}, offset: [0.5, 0.5, 0.5]}
+time: {end: 10}
+output: {vtk_interval: 0.25, probe_interval: 0.05, checkpoint_interval: "10 min"}
+probes:
+  - {type: front, name: front_px, axis: x, origin: 0, stop_speed: 0.005, stop_window: 0.5, stop_after: 3, print_interval: 0.25}
+  - {type: front, name: front_mx, axis: -x, origin: 0}
+  - {type: front, name: front_py, axis: y, origin: 0}
+  - {type: front, name: front_my, axis: -y, origin: 0}
+  - {type: field_means, name: vgm_means, fields: [tau_f_star, eta_t], min_speed: 0.005}
+  - {type: motion, name: motion}

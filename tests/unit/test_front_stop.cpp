@@ -1,0 +1,96 @@
+// A probe ends a run: the front probe's stop criterion (the L-flow's "flow regarded as stopped when
+// the front speed < 0.015 m/s", SPEC §5.5), its lines on stdout, and the field_means box, through
+// the cfsim program.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "support/support.hpp"
+
+namespace cf::test {
+namespace {
+
+// A rigid block translating at 0.01 m/s with nothing acting on it (no gravity, no walls): its front,
+// the farthest particle at x0 = 0.095 m at t = 0, is x0 + 0.01 t exactly, so the front speed over
+// any window is 0.01 m/s.
+const char* kBlock = R"(name: front_stop_block
+method: sph
+dimension: 2
+domain: {min: [-0.1, -0.1], max: [0.4, 0.2]}
+sph: {spacing: 0.01, sound_speed: 10}
+materials:
+  water: {law: newtonian, density: 1000, viscosity: 1}
+regions:
+  - {name: block, material: water, box: {min: [0, 0], max: [0.1, 0.05]}, offset: [0.5, 0.5], velocity: [0.01, 0]}
+time: {end: 0.2}
+output: {vtk: false, probe_interval: 0.005}
+probes:
+  - {type: front, name: front, axis: x, origin: 0.05, stop_speed: STOP, stop_window: 0.02, stop_after: 0.05, print_interval: 0.05}
+  - {type: field_means, name: left, fields: [density], min_speed: 0, max: [0.05, 1]}
+  - {type: field_means, name: right, fields: [density], min_speed: 0, min: [0.05, -1]}
+)";
+
+std::string with_stop(const std::string& stop) {
+  std::string s = kBlock;
+  return s.replace(s.find("STOP"), 4, stop);
+}
+
+}  // namespace
+
+TEST(FrontStop, EndsTheRunAtTheFirstSampleAWholeWindowAfterStopAfterWithTheSpeedBelowTheThreshold) {
+  const std::string dir = scratch_dir("front_stop_block");
+  write_text(dir + "/stops.yaml", with_stop("0.015"));
+  Result r = run_cfsim("run " + dir + "/stops.yaml -o " + dir + "/stops --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto s = read_json(dir + "/stops/summary.json");
+  EXPECT_EQ(s["status"], "completed");
+  EXPECT_EQ(s["ended_by"].get<std::string>().rfind("front: ", 0), 0u) << s["ended_by"];
+  const auto& m = s["metrics"];
+  ASSERT_TRUE(m["front_stopped"].get<bool>());
+  // The criterion is looked at from stop_after + stop_window = 0.07 s on; samples every 0.005 s.
+  const double t_stop = m["front_stop_time_s"].get<double>();
+  EXPECT_GE(t_stop, 0.07 - 1e-12);
+  EXPECT_LT(t_stop, 0.075 + 1e-3);
+  EXPECT_NEAR(s["simulated_time_s"].get<double>(), t_stop, 1e-12) << "the run ends at that sample";
+  // Front = 0.095 + 0.01 t - origin (0.05), in mm; its speed over the window 0.01 m/s.
+  EXPECT_NEAR(m["front_distance_mm"].get<double>(), 45 + 10 * t_stop, 1e-6);
+  EXPECT_NEAR(m["front_final_speed_m_per_s"].get<double>(), 0.01, 1e-9);
+  // stdout: a line per print_interval, then where the front stopped.
+  EXPECT_NE(r.output.find("t = 0.00 s  front = 45.0 mm  speed = -"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("t = 0.05 s  front = 45.5 mm  speed = 0.010 m/s"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("front stopped at 45.7 mm"), std::string::npos) << r.output;
+
+  // Slower threshold than the block: it never stops; the run goes to time.end, no stop time.
+  write_text(dir + "/runs.yaml", with_stop("0.005"));
+  r = run_cfsim("run " + dir + "/runs.yaml -o " + dir + "/runs --threads 1 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto s2 = read_json(dir + "/runs/summary.json");
+  EXPECT_EQ(s2["ended_by"], "time.end");
+  EXPECT_FALSE(s2["metrics"]["front_stopped"].get<bool>());
+  EXPECT_FALSE(s2["metrics"].contains("front_stop_time_s"));
+  EXPECT_NEAR(s2["metrics"]["front_distance_mm"].get<double>(), 45 + 10 * 0.2, 1e-6);
+  EXPECT_EQ(r.output.find("t = 0.05 s"), std::string::npos) << "-q prints no probe lines";
+
+  // The field_means box: 5 of the block's 10 columns lie left of x = 0.05 for the whole run.
+  const std::string left = read_text(dir + "/runs/left.csv"), right = read_text(dir + "/runs/right.csv");
+  EXPECT_EQ(left.substr(0, left.find('\n')), "t,moving,density");
+  EXPECT_NE(left.find("\n0.2,25,"), std::string::npos) << left.substr(left.size() > 200 ? left.size() - 200 : 0);
+  EXPECT_NE(right.find("\n0.2,25,"), std::string::npos) << right.substr(right.size() > 200 ? right.size() - 200 : 0);
+}
+
+TEST(FrontStop, BadCriterionValuesAreInputErrors) {
+  const std::string dir = scratch_dir("front_stop_errors");
+  write_text(dir + "/neg.yaml", with_stop("-1"));
+  Result r = run_cfsim("validate " + dir + "/neg.yaml");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("stop_speed must be >= 0 m/s"), std::string::npos) << r.output;
+  std::string box = kBlock;
+  box.replace(box.find("max: [0.05, 1]"), 14, "max: [0.05]");
+  write_text(dir + "/box.yaml", box);
+  r = run_cfsim("validate " + dir + "/box.yaml");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("'max' needs 2 coordinates, got 1"), std::string::npos) << r.output;
+}
+
+}  // namespace cf::test

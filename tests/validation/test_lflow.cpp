@@ -1,0 +1,80 @@
+// L-flow test (issue 6; SPEC §5.5): the quick variants of configs/lflow/ (dx = 1 cm, 10 x 25 mortar
+// particles in 2D) against what the dissertation reports that a run this coarse can honestly be held
+// to: the orderings, not its (missing) curves. Each case runs until the front probe's stop criterion
+// (front speed < 0.015 m/s over 0.5 s, looked at once the gate is up at 2.5 s) ends it.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <string>
+
+#include "support/support.hpp"
+
+namespace cf::test {
+namespace {
+
+struct Case {
+  double distance_mm = 0, stop_time_s = 0;
+  bool stopped = false;
+  nlohmann::json metrics;
+};
+
+Case run_quick(const std::string& config) {
+  const std::string name = config.substr(0, config.find('.'));
+  const std::string dir = scratch_dir("lflow_" + name);
+  Result r = run_cfsim("run " + source_path("configs/lflow/" + config) + " --variant quick -o " + dir + " -q --threads 1");
+  EXPECT_EQ(r.exit_code, 0) << config << "\n" << r.output;
+  const auto s = read_json(dir + "/summary.json");
+  EXPECT_EQ(s["status"], "completed") << config;
+  Case c;
+  c.metrics = s["metrics"];
+  c.distance_mm = c.metrics["front_distance_mm"].get<double>();
+  c.stopped = c.metrics["front_stopped"].get<bool>();
+  if (c.stopped) c.stop_time_s = c.metrics["front_stop_time_s"].get<double>();
+  // The gate is up at 2.5 s and the criterion needs a whole 0.5 s window after it.
+  if (c.stopped) EXPECT_GE(c.stop_time_s, 3.0 - 1e-9) << config;
+  return c;
+}
+
+}  // namespace
+
+// SPEC §5.5 (with its erratum): the final distance grows with W/C, No.5 < No.6 < No.7; every flow
+// stops within the quick variant's end time.
+TEST(LFlowQuick, VgmSlipFrontDistanceGrowsFromNo5ToNo7AndEveryFlowStops) {
+  std::map<int, Case> c;
+  for (int series : {5, 6, 7}) {
+    c[series] = run_quick("series" + std::to_string(series) + "_vgm_slip.yaml");
+    EXPECT_TRUE(c[series].stopped) << "series " << series << ": " << c[series].distance_mm << " mm";
+  }
+  EXPECT_LT(c[5].distance_mm, c[6].distance_mm);
+  EXPECT_LT(c[6].distance_mm, c[7].distance_mm);
+  // The mortar leaves the chamber in every case: the front passes the gate.
+  EXPECT_GT(c[5].distance_mm, 20);
+}
+
+TEST(LFlowQuick, BinghamSlipFrontDistanceGrowsFromNo5ToNo7AndEveryFlowStops) {
+  std::map<int, Case> c;
+  for (int series : {5, 6, 7}) {
+    c[series] = run_quick("series" + std::to_string(series) + "_bingham_slip.yaml");
+    EXPECT_TRUE(c[series].stopped) << "series " << series << ": " << c[series].distance_mm << " mm";
+  }
+  EXPECT_LT(c[5].distance_mm, c[6].distance_mm);
+  EXPECT_LT(c[6].distance_mm, c[7].distance_mm);
+}
+
+// The wall law orders the distance: no-slip walls hold the mortar back more than Murata's slip
+// resistance, which holds it back more than free-slip walls (series 6, the middle mortar).
+TEST(LFlowQuick, Series6WallLawOrdersTheDistanceNoSlipBelowSlipBelowFreeSlip) {
+  const Case no_slip = run_quick("series6_vgm_no_slip.yaml");
+  const Case slip = run_quick("series6_vgm_slip.yaml");
+  const Case free_slip = run_quick("series6_vgm_free_slip.yaml");
+  EXPECT_TRUE(no_slip.stopped);
+  EXPECT_TRUE(free_slip.stopped);
+  EXPECT_LT(no_slip.distance_mm, slip.distance_mm);
+  EXPECT_LE(slip.distance_mm, free_slip.distance_mm);
+  // SPEC §5.5: tau_f* falls with flow time and is larger low in the column than high in it.
+  const auto& m = slip.metrics;
+  EXPECT_LT(m["vgm_means_tau_f_star_last"].get<double>(), m["vgm_means_tau_f_star_first"].get<double>());
+  EXPECT_GT(m["vgm_low_tau_f_star_first"].get<double>(), m["vgm_high_tau_f_star_first"].get<double>());
+}
+
+}  // namespace cf::test
