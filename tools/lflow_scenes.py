@@ -46,7 +46,7 @@ def scene(series, model, a, dim=2):
     split = math.ceil(Hc / dx - 1e-9) * dx
     gate_top_end = split + a.gate_speed * a.gate_time
     x_end = Lc + Lch
-    top = max(Hch, gate_top_end) + 0.03
+    top = max(Hch, gate_top_end)
     three = dim == 3
     z = (lambda *v: list(v) + [0.0]) if three else (lambda *v: list(v))
     zw = (lambda *v: list(v) + [W]) if three else (lambda *v: list(v))
@@ -95,8 +95,9 @@ def scene(series, model, a, dim=2):
     w(f"description: L-flow, mortar No.{series}, {model.replace('_', ' ')}" + (", 3D" if three else ", 2D"))
     w("method: sph")
     w(f"dimension: {dim}")
-    lo = [-0.03] * dim
-    hi = [x_end + 0.03, top] + ([W + 0.03] if three else [])
+    margin = max(0.03, 4 * dx)  # beyond the three wall layers
+    lo = [-margin] * dim
+    hi = [x_end + margin, top + margin] + ([W + margin] if three else [])
     w(f"domain: {{min: {vec(*lo)}, max: {vec(*hi)}}}")
     w(f"gravity: {vec(*z(0, -9.81))}")
     w("sph:")
@@ -153,8 +154,8 @@ def main():
     p.add_argument("--spacing-3d", type=float, default=0.0125)
     p.add_argument("--sound-speed", type=float, default=16)
     p.add_argument("--beta", type=float, default=100)
-    p.add_argument("--end-time", type=float, default=20)
-    p.add_argument("--quick-end-time", type=float, default=10)
+    p.add_argument("--end-time", type=float, default=30)
+    p.add_argument("--quick-end-time", type=float, default=25)
     p.add_argument("--stop-window", type=float, default=0.5)
     p.add_argument("--probe-interval", type=float, default=0.05)
     p.add_argument("--vtk-interval", type=float, default=0.25)

@@ -36,7 +36,7 @@ regions:
   - {name: end_wall, boundary: box, walls: {min: [0, 0], max: [0.8, 0.15], sides: [x+]}, offset: [0.5, 0.5]}
   - {name: front_wall, boundary: box, walls: {min: [0, 0.151613], max: [0.1, 0.3], sides: [x+]}, offset: [0.5, 0.5]}
   - {name: gate, boundary: gate, walls: {min: [0, 0], max: [0.1, 0.151613], sides: [x+]}, offset: [0.5, 0.5]}
-time: {end: 20}
+time: {end: 30}
 output: {vtk_interval: 0.25, probe_interval: 0.05, checkpoint_interval: "10 min"}
 probes:
   - {type: front, name: front, axis: x, origin: 0.1, stop_speed: 0.015, stop_window: 0.5, stop_after: 2.5, print_interval: 0.25}

@@ -18,7 +18,7 @@ name: lflow_series6_vgm_slip_3d
 description: L-flow, mortar No.6, vgm slip, 3D
 method: sph
 dimension: 3
-domain: {min: [-0.03, -0.03, -0.03], max: [0.83, 0.43, 0.13]}
+domain: {min: [-0.05, -0.05, -0.05], max: [0.85, 0.45, 0.15]}
 gravity: [0, -9.81, 0]
 sph:
   spacing: 0.0125

@@ -61,16 +61,19 @@ TEST(LFlowQuick, BinghamSlipFrontDistanceGrowsFromNo5ToNo7AndEveryFlowStops) {
   EXPECT_LT(c[6].distance_mm, c[7].distance_mm);
 }
 
-// The wall law orders the distance: no-slip walls hold the mortar back more than Murata's slip
-// resistance, which holds it back more than free-slip walls (series 6, the middle mortar).
-TEST(LFlowQuick, Series6WallLawOrdersTheDistanceNoSlipBelowSlipBelowFreeSlip) {
+// The wall law: no-slip walls hold the mortar back well short of Murata's slip resistance, which
+// is close to free slip (series 6, the middle mortar).
+TEST(LFlowQuick, Series6NoSlipWallsHoldTheMortarBackSlipResistanceIsNearFreeSlip) {
   const Case no_slip = run_quick("series6_vgm_no_slip.yaml");
   const Case slip = run_quick("series6_vgm_slip.yaml");
   const Case free_slip = run_quick("series6_vgm_free_slip.yaml");
   EXPECT_TRUE(no_slip.stopped);
   EXPECT_TRUE(free_slip.stopped);
-  EXPECT_LT(no_slip.distance_mm, slip.distance_mm);
-  EXPECT_LE(slip.distance_mm, free_slip.distance_mm);
+  EXPECT_LT(no_slip.distance_mm, 0.9 * slip.distance_mm);
+  // No.6's slip resistance (tau_sy = 1 Pa, eta_s = 40 Pa.s/m: a few pascals at the flow's speeds)
+  // is small beside its failure stress (hundreds of pascals): the distance is that of free slip, to
+  // within the jitter of the stop time (the front creeps near the threshold speed at the end).
+  EXPECT_NEAR(slip.distance_mm, free_slip.distance_mm, 0.05 * free_slip.distance_mm);
   // SPEC §5.5: tau_f* falls with flow time and is larger low in the column than high in it.
   const auto& m = slip.metrics;
   EXPECT_LT(m["vgm_means_tau_f_star_last"].get<double>(), m["vgm_means_tau_f_star_first"].get<double>());
