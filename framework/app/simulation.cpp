@@ -155,12 +155,14 @@ class Runner {
           c["linear_iterations_max"] = std::max<std::int64_t>(c["linear_iterations_max"], st.linear_iterations_max);
           c["unconverged_steps"] += !st.converged;
         }
-        if (s.output.probe_interval <= 0 || clock.time >= probe_samples_ * s.output.probe_interval - 1e-12) sample_probes();
+        bool sampled = false;
+        if (s.output.probe_interval <= 0 || clock.time >= probe_samples_ * s.output.probe_interval - 1e-12) sample_probes(), sampled = true;
         if (s.output.vtk_interval > 0 && clock.time >= vtk_written_ * s.output.vtk_interval - 1e-12) write_vtk();
         if (progress && std::chrono::duration<double>(Clock::now() - last_progress).count() > 0.5) {
           last_progress = Clock::now();
           show_progress(wall(start));
         }
+        if (sampled && !(ended_by_ = probe_stop()).empty()) break;
       }
     } catch (const UnstableError& e) {
       status = "unstable";
@@ -177,6 +179,7 @@ class Runner {
       if (vtk_.entries().empty() || vtk_.entries().back().first < clock.time) write_vtk();
     }
     write_csvs();
+    if (code == 0 && s.output.points) write_points();
     write_summary(status, diagnostic, wall(start));
     return code;
   }
@@ -199,9 +202,27 @@ class Runner {
     for (auto& pr : p_.probes) pr->sample(p_.store, p_.method->fluid_count(), t);
     ++probe_samples_;
   }
+  // The first probe whose criterion ends the run: "<probe>: <why>".
+  std::string probe_stop() const {
+    for (const auto& pr : p_.probes)
+      if (auto why = pr->stop_reason(); !why.empty()) return pr->name() + ": " + why;
+    return {};
+  }
   void write_vtk() {
     if (p_.scene.output.vtk) vtk_.write(p_.store, p_.method->clock().time);
     ++vtk_written_;
+  }
+  // The end state as "x y [z] r" lines, for the points region of a following run.
+  void write_points() {
+    const ParticleStore& st = p_.store;
+    const int dim = p_.scene.domain.dim;
+    const double *x = st.f64("position"), *r = st.f64("radius");
+    std::string text;
+    for (std::size_t i = 0; i < p_.method->fluid_count(); ++i) {
+      for (int a = 0; a < dim; ++a) text += fmt::format("{:.10g} ", x[i * dim + a]);
+      text += fmt::format("{:.10g}\n", r[i]);
+    }
+    write_file_atomic(opts_.out_dir + "/points.txt", text);
   }
   void write_csvs() {
     for (const auto& pr : p_.probes) write_file_atomic(opts_.out_dir + "/" + pr->name() + ".csv", pr->csv());
@@ -240,6 +261,8 @@ class Runner {
     j["dimension"] = s.domain.dim;
     j["status"] = status;
     if (!diagnostic.empty()) j["diagnostic"] = diagnostic;
+    // What ended the run: a probe's criterion, or the end time (time.end) or step limit.
+    j["ended_by"] = status != "completed" ? status : !ended_by_.empty() ? ended_by_ : c.time >= s.time.end ? "time.end" : "time.max_steps";
     j["git_revision"] = kGitRevision;
     j["cfsim_version"] = kVersion;
     nlohmann::json plugins = nlohmann::json::array();
@@ -292,6 +315,7 @@ class Runner {
   VtkSeries vtk_;
   std::int64_t vtk_written_ = 0, probe_samples_ = 0;
   double wall_before_ = 0;
+  std::string ended_by_;
   RunState stats_;  // only its time-step and solver statistics are used here
 };
 

@@ -28,8 +28,11 @@ std::unique_ptr<Shape> make_box(int dim, Vec3 lo, Vec3 hi);
 // Half-space {x : (x − point)·normal ≤ 0}; bounds are clipped to ±extent.
 std::unique_ptr<Shape> make_plane(int dim, Vec3 point, Vec3 normal, double extent);
 // Axis from `base` along `axis` (normalised), length `height`; radius r_base at the base and
-// r_top at the top (equal for a cylinder).
-std::unique_ptr<Shape> make_frustum(int dim, Vec3 base, Vec3 axis, double height, double r_base, double r_top);
+// r_top at the top (equal for a cylinder). `open`: the lateral surface alone, without the end
+// caps (an open tube, a funnel): its distance is unsigned (≥ 0, a shell with no inside), so a wall
+// of it holds particles on either side and a region can not be filled with it.
+std::unique_ptr<Shape> make_frustum(int dim, Vec3 base, Vec3 axis, double height, double r_base, double r_top,
+                                    bool open = false);
 // Simple polygon in the x–y plane (either orientation).
 std::unique_ptr<Shape> make_polygon(std::vector<std::array<double, 2>> vertices);
 

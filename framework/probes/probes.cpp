@@ -653,6 +653,121 @@ class FieldMeansProbe final : public Probe {
   SourceLocation where_;
 };
 
+// A balance under an outlet: the mass of the particles below a level (along `axis`, the last by
+// default) against time, as the balance of the funnel test weighs what has flowed out. The flow
+// starts at `start` (the plug pulled); what is above the level then is the initial mass. It ends
+// when the container holds at most `empty_fraction` of that (emptied), or when the outflow over
+// the last `stall_time` is below `stall_rate` while more is left (no flow); with stop: yes (the
+// default) either ends the run. flow_time_s: from the start until the outflow first reaches
+// `flow_fraction` of its final value (interpolated between samples), so that a last straggler does
+// not set it; mean_outflow_rate_kg_s = outflow_mass_kg / flow_time_s (the source's "total outflow
+// mass over the total flowing time").
+class BalanceProbe final : public Probe {
+ public:
+  BalanceProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim) {
+    ProbeArgs a(spec, {"level", "start", "flow_fraction", "stall_time", "stall_rate", "empty_fraction"}, {"axis", "stop"}, {});
+    name_ = spec.name;
+    axis_ = a.axis("axis", dim_ - 1, dim_);
+    level_ = a.number("level");
+    start_ = a.number("start", 0.0);
+    flow_fraction_ = a.number("flow_fraction", 0.95);
+    stall_time_ = a.number("stall_time", 1.0);
+    stall_rate_ = a.number("stall_rate", -1.0);
+    empty_fraction_ = a.number("empty_fraction", 0.01);
+    stop_ = a.word("stop", {"yes", "no"}, "yes") == "yes";
+    auto check = [&](const char* k, double v, bool ok, const char* range) {
+      if (!ok) throw InputError(a.where(k), fmt::format("{} must be {}, got {:g}", k, range, v));
+    };
+    check("flow_fraction", flow_fraction_, flow_fraction_ > 0 && flow_fraction_ <= 1, "in (0, 1]");
+    check("stall_time", stall_time_, stall_time_ > 0, "> 0 s");
+    if (spec.numbers.count("stall_rate")) check("stall_rate", stall_rate_, stall_rate_ > 0, "> 0 kg/s");
+    check("empty_fraction", empty_fraction_, empty_fraction_ >= 0 && empty_fraction_ < 1, "in [0, 1)");
+    where_ = spec.where;
+  }
+  void check_fields(const ParticleStore& store) const override {
+    if (!store.has("mass")) throw InputError(where_, "a balance probe weighs particles: this method's particles have no 'mass' field");
+  }
+  std::vector<std::string> columns() const override { return {"t", "outflow_kg", "held_kg"}; }
+  void sample(const ParticleStore& store, std::size_t n, double t) override {
+    const double* x = store.f64("position");
+    const double* m = store.f64("mass");
+    double below = 0, above = 0;
+    for (std::size_t i = 0; i < n; ++i) (x[i * dim_ + axis_] < level_ ? below : above) += m[i];
+    rows_.push_back({t, below, above});
+  }
+  std::string status() const override {
+    return rows_.empty() ? std::string() : fmt::format("{}: out {:.4g} kg, held {:.4g} kg", name_, rows_.back()[1], rows_.back()[2]);
+  }
+  std::string stop_reason() const override {
+    if (!stop_) return {};
+    const State st = state();
+    if (st.emptied) return fmt::format("emptied (at most {:g} of the initial mass above the level)", empty_fraction_);
+    if (st.no_flow) return fmt::format("no flow (outflow below {:.3g} kg/s for {:g} s with {:.3g} kg left)", st.stall_rate, stall_time_, st.held);
+    return {};
+  }
+  void finish(nlohmann::json& metrics, nlohmann::json&) const override {
+    const State st = state();
+    if (st.first < 0) return;
+    const auto& r0 = rows_[st.first];
+    const double initial = r0[1] + r0[2], out = rows_.back()[1] - r0[1];
+    // The first time the outflow reaches flow_fraction of its final value, between samples.
+    double t_flow = rows_.back()[0] - r0[0], t_last = 0;
+    bool found = false;
+    for (std::size_t k = st.first; k < rows_.size(); ++k) {
+      const double o = rows_[k][1] - r0[1];
+      if (k > static_cast<std::size_t>(st.first) && o != rows_[k - 1][1] - r0[1]) t_last = rows_[k][0] - r0[0];
+      if (found || out <= 0 || o < flow_fraction_ * out) continue;
+      found = true;
+      const double o0 = rows_[k - (k > static_cast<std::size_t>(st.first))][1] - r0[1];
+      const double t0 = rows_[k - (k > static_cast<std::size_t>(st.first))][0], t1 = rows_[k][0];
+      const double f = o > o0 ? (flow_fraction_ * out - o0) / (o - o0) : 1.0;
+      t_flow = t0 + f * (t1 - t0) - r0[0];
+    }
+    metrics["initial_mass_kg"] = initial;
+    metrics["outflow_mass_kg"] = out;
+    metrics["outflow_fraction"] = initial > 0 ? out / initial : 0.0;
+    metrics["flow_time_s"] = t_flow;
+    metrics["flow_time_fraction"] = flow_fraction_;
+    metrics["last_outflow_time_s"] = t_last;
+    metrics["mean_outflow_rate_kg_s"] = t_flow > 0 ? out / t_flow : 0.0;
+    metrics["no_flow"] = st.no_flow;
+    metrics["emptied"] = st.emptied;
+    metrics["stall_rate_kg_s"] = st.stall_rate;
+    metrics["stall_time_s"] = stall_time_;
+  }
+
+ private:
+  struct State {
+    long first = -1;  // the first row at or after the start
+    bool emptied = false, no_flow = false;
+    double held = 0, stall_rate = 0;
+  };
+  State state() const {
+    State st;
+    for (std::size_t k = 0; k < rows_.size() && st.first < 0; ++k)
+      if (rows_[k][0] >= start_ - 1e-12) st.first = static_cast<long>(k);
+    if (st.first < 0) return st;
+    const auto& r0 = rows_[st.first];
+    const auto& last = rows_.back();
+    const double initial = r0[1] + r0[2];
+    st.held = last[2];
+    st.stall_rate = stall_rate_ > 0 ? stall_rate_ : 0.01 * initial;  // default: 1 % of the initial mass per second
+    st.emptied = last[2] <= empty_fraction_ * initial;
+    if (st.emptied) return st;
+    // The latest sample at least stall_time before the last, after the start.
+    for (std::size_t k = rows_.size(); k-- > static_cast<std::size_t>(st.first);)
+      if (rows_[k][0] <= last[0] - stall_time_ + 1e-12) {
+        st.no_flow = (last[1] - rows_[k][1]) / (last[0] - rows_[k][0]) < st.stall_rate;
+        break;
+      }
+    return st;
+  }
+  int dim_, axis_ = 2;
+  double level_ = 0, start_ = 0, flow_fraction_ = 0.95, stall_time_ = 1, stall_rate_ = -1, empty_fraction_ = 0.01;
+  bool stop_ = true;
+  SourceLocation where_;
+};
+
 }  // namespace
 
 std::string Probe::csv() const {
@@ -670,6 +785,12 @@ std::vector<std::unique_ptr<Probe>> make_probes(const Scene& scene) {
     else if (spec.type == "hydrostatic") probes.push_back(std::make_unique<HydrostaticProbe>(scene, spec));
     else if (spec.type == "motion") probes.push_back(std::make_unique<MotionProbe>(scene, spec));
     else if (spec.type == "field_means") probes.push_back(std::make_unique<FieldMeansProbe>(scene, spec));
+    else if (spec.type == "balance") {
+      // Its metrics have fixed names (outflow_mass_kg, ...): one balance per scene.
+      for (const auto& p : probes)
+        if (dynamic_cast<const BalanceProbe*>(p.get())) throw InputError(spec.where, "a scene has at most one balance probe");
+      probes.push_back(std::make_unique<BalanceProbe>(scene, spec));
+    }
     else probes.push_back(std::make_unique<ProfileProbe>(scene, spec));
   }
   return probes;

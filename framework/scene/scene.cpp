@@ -70,7 +70,7 @@ std::string apply_override(YAML::Node root, const std::string& assignment) {
   return path;
 }
 
-std::shared_ptr<Shape> parse_shape(const YamlCursor& region, const std::string& key, int dim) {
+std::shared_ptr<Shape> parse_shape(const YamlCursor& region, const std::string& key, int dim, bool wall = false) {
   YamlCursor c = region.child(key);
   if (key == "box") {
     c.allow_keys({"min", "max"});
@@ -81,15 +81,18 @@ std::shared_ptr<Shape> parse_shape(const YamlCursor& region, const std::string& 
   }
   if (key == "cylinder" || key == "cone") {
     const bool cone = key == "cone";
-    if (cone) c.allow_keys({"base", "axis", "height", "base_radius", "top_radius"});
-    else c.allow_keys({"base", "axis", "height", "radius"});
+    std::vector<std::string> keys = {"base", "axis", "height"};
+    for (const char* k : cone ? std::vector<const char*>{"base_radius", "top_radius"} : std::vector<const char*>{"radius"}) keys.push_back(k);
+    if (wall) keys.push_back("open");
+    else if (c.has("open")) c.child("open").fail("an open surface has no inside to fill: 'open' is for walls (dem.walls)");
+    c.allow_keys(keys);
     Vec3 base = c.vector("base", "m", dim), axis = c.vector("axis", "", dim);
     double h = c.quantity("height", "m", Range::positive());
     double rb = c.quantity(cone ? "base_radius" : "radius", "m", cone ? Range::non_negative() : Range::positive());
     double rt = cone ? c.quantity("top_radius", "m", Range::non_negative()) : rb;
     if (rb == 0 && rt == 0) c.fail("the two radii cannot both be 0");
     if (axis[0] == 0 && axis[1] == 0 && axis[2] == 0) c.child("axis").fail("the axis must not be zero");
-    return make_frustum(dim, base, axis, h, rb, rt);
+    return make_frustum(dim, base, axis, h, rb, rt, wall && c.boolean("open", false));
   }
   if (key == "plane") {
     c.allow_keys({"point", "normal", "extent"});
@@ -152,7 +155,7 @@ PluginUse plugin_use(const YamlCursor& c, PluginKind kind, const std::vector<std
 ProbeSpec parse_probe(const YamlCursor& c) {
   ProbeSpec p;
   p.where = c.loc();
-  p.type = c.word("type", {"front", "hydrostatic", "velocity_profile", "field_means", "motion"});
+  p.type = c.word("type", {"front", "hydrostatic", "velocity_profile", "field_means", "motion", "balance"});
   p.name = c.text("name", p.type);
   for (const auto& k : c.keys()) {
     if (k == "type" || k == "name") continue;
@@ -188,10 +191,16 @@ ProbeSpec parse_probe(const YamlCursor& c) {
   return p;
 }
 
+void parse_dem_points(const YamlCursor& r, RegionSpec& spec, int dim, const std::string& file);
+
 // The particles of a DEM region: radius, and a lattice or given centres.
 void parse_dem_region(const YamlCursor& r, RegionSpec& spec, int dim, const std::string& file) {
-  YamlCursor rad = r.child("radius");
-  if (rad.is_map()) {
+  parse_dem_points(r, spec, dim, file);
+  if (spec.point_radii_given) {
+    if (r.has("radius")) r.child("radius").fail("the points file gives each particle's radius: drop radius");
+    spec.radius_min = *std::min_element(spec.point_radii.begin(), spec.point_radii.end());
+    spec.radius_max = *std::max_element(spec.point_radii.begin(), spec.point_radii.end());
+  } else if (YamlCursor rad = r.child("radius"); rad.is_map()) {
     rad.allow_keys({"min", "max"});
     spec.radius_min = rad.quantity("min", "m", Range::positive());
     spec.radius_max = rad.quantity("max", "m", Range::positive());
@@ -205,6 +214,10 @@ void parse_dem_region(const YamlCursor& r, RegionSpec& spec, int dim, const std:
                                         2 * spec.radius_max));
   spec.jitter = r.quantity("jitter", "m", Range::non_negative(), 0.0);
   if (r.has("angular_velocity")) spec.angular_velocity = r.vector("angular_velocity", "1/s", dim == 3 ? 3 : 1);
+}
+
+// Given centres: a list, or a file of "x y [z] [r]" lines.
+void parse_dem_points(const YamlCursor& r, RegionSpec& spec, int dim, const std::string& file) {
   if (!r.has("points")) return;
   spec.has_points = true;
   YamlCursor pts = r.child("points");
@@ -229,6 +242,15 @@ void parse_dem_region(const YamlCursor& r, RegionSpec& spec, int dim, const std:
       while (got < dim && ls >> x[got]) ++got;
       if (got == 0 && line.find_first_not_of(" \t\r") == std::string::npos) continue;
       if (got != dim) throw InputError(SourceLocation{name, ln, 1, pts.path()}, fmt::format("expected {} coordinates (m)", dim));
+      // An optional radius after the coordinates (a bed written by output.points): on every line or none.
+      double radius = 0;
+      const bool has_radius = static_cast<bool>(ls >> radius);
+      if (spec.points.empty()) spec.point_radii_given = has_radius;
+      if (has_radius != spec.point_radii_given)
+        throw InputError(SourceLocation{name, ln, 1, pts.path()},
+                         fmt::format("expected {} coordinates{} (m), as on the first line", dim, spec.point_radii_given ? " and a radius" : ""));
+      if (has_radius && !(radius > 0)) throw InputError(SourceLocation{name, ln, 1, pts.path()}, fmt::format("radius must be > 0 m, got {:g}", radius));
+      if (has_radius) spec.point_radii.push_back(radius);
       spec.points.push_back(x);
     }
   }
@@ -330,10 +352,14 @@ void parse_dem(const YamlCursor& d, Scene& s, int dim) {
       for (const auto& k : kShapeKeys)
         if (k != "walls" && w.has(k)) shapes.push_back(k);
       if (shapes.size() != 1) w.fail("a wall has exactly one shape: box, cylinder, cone, polygon or plane");
-      spec.shape = parse_shape(w, shapes[0], dim);
+      spec.shape = parse_shape(w, shapes[0], dim, true);
       spec.inside = w.word("side", {"outside", "inside"}, "outside") == "inside";
+      if (spec.inside && w.child(shapes[0]).has("open") && w.child(shapes[0]).boolean("open"))
+        w.child("side").fail("an open surface holds particles on both sides: drop 'side' (or close the shape for side: inside)");
       if (w.has("motion")) spec.motion = parse_motion(w.child("motion"), dim);
-      std::vector<std::string> reserved = {"law", "preset", "side", "motion", shapes[0]};
+      // A wall that is removed at a given time (a plug pulled out of an outlet, a gate that vanishes).
+      if (w.has("active_until")) spec.active_until = w.quantity("active_until", "s", Range{});
+      std::vector<std::string> reserved = {"law", "preset", "side", "motion", "active_until", shapes[0]};
       if (w.has("law")) spec.law = plugin_use(w, PluginKind::contact, reserved);
       else w.allow_keys(reserved);
       s.dem.walls.push_back(std::move(spec));
@@ -611,8 +637,10 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
 
   if (top.has("output")) {
     YamlCursor o = top.child("output");
-    o.allow_keys({"vtk", "vtk_interval", "probe_interval", "checkpoint_interval"});
+    o.allow_keys({"vtk", "vtk_interval", "probe_interval", "checkpoint_interval", "points"});
     s.output.vtk = o.boolean("vtk", true);
+    s.output.points = o.boolean("points", false);
+    if (s.output.points && !dem) o.child("points").fail("output.points writes DEM particles (centres and radii); this scene is method: sph");
     s.output.vtk_interval = o.quantity("vtk_interval", "s", Range::non_negative(), 0.0);
     s.output.probe_interval = o.quantity("probe_interval", "s", Range::non_negative(), 0.0);
     s.output.checkpoint_interval = o.quantity("checkpoint_interval", "s", Range::non_negative(), 0.0);
@@ -648,13 +676,18 @@ void combine_pairs(Scene& s) {
       if (entity_name(k) == n) return k;
     return std::size_t(-1);
   };
-  std::map<std::pair<std::size_t, std::size_t>, const ContactPairSpec*> given;
+  // A pair given several times with different laws gets them all, acting in parallel (forces
+  // summed): the td-DEM's linear contact and parallel bond between two paste particles.
+  std::map<std::pair<std::size_t, std::size_t>, std::vector<const ContactPairSpec*>> given;
   for (const auto& c : s.dem.contacts) {
     std::size_t a = index_of(c.a), b = index_of(c.b);
     if (a >= nm && b >= nm) throw InputError(c.where, "a contact pair needs at least one material: walls do not touch walls");
     if (a > b) std::swap(a, b);
-    if (!given.emplace(std::make_pair(a, b), &c).second)
-      throw InputError(c.where, fmt::format("the pair [{}, {}] is given twice under dem.contacts", c.a, c.b));
+    auto& laws = given[{a, b}];
+    for (const ContactPairSpec* o : laws)
+      if (o->law.name == c.law.name)
+        throw InputError(c.where, fmt::format("the pair [{}, {}] is given twice with the law {} under dem.contacts", c.a, c.b, c.law.name));
+    laws.push_back(&c);
   }
   s.dem.pairs.clear();
   bool bonded_by_standing_time = false;
@@ -666,10 +699,13 @@ void combine_pairs(Scene& s) {
       pair.other = static_cast<int>(pair.wall ? b - nm : b);
       pair.label = entity_name(a) + "-" + entity_name(b);
       const std::string path = "contacts." + pair.label;
+      std::vector<DemPair> laws;
       if (auto it = given.find({a, b}); it != given.end()) {
-        const PluginUse& use = it->second->law;
-        pair.plugin = use.plugin;
-        pair.values = use.values;
+        for (const ContactPairSpec* c : it->second) {
+          pair.plugin = c->law.plugin;
+          pair.values = c->law.values;
+          laws.push_back(pair);
+        }
       } else {
         const PluginUse &ua = entity(a), &ub = entity(b);
         const SourceLocation where{s.file, 0, 0, "dem.contacts"};
@@ -708,31 +744,34 @@ void combine_pairs(Scene& s) {
                               a == b ? entity_path(a) : fmt::format("{} of {}, {}", rule, entity_path(a), entity_path(b))});
         }
         pair.values = ParamValues(v);
+        laws.push_back(pair);
       }
-      const StandingTimeSpec& st = s.dem.standing_time;
-      if (st.given && pair.plugin->info.name == "parallel_bond") {
-        // (4-27, 4-28): the law's stiffnesses are k_n0, k_s0; the bonds get k(t) = (N_f/N) Δk + k_0.
-        dem::StandingTimeInputs in = st.inputs;
-        in.kn0 = pair.values["normal_stiffness"], in.ks0 = pair.values["shear_stiffness"];
-        const dem::StandingTimeState state = dem::evaluate(in, st.time);
-        std::map<std::string, double> v = pair.values.all();
-        v["normal_stiffness"] = state.kn, v["shear_stiffness"] = state.ks;
-        pair.values = ParamValues(v);
-        for (const auto& [key, value] : {std::pair{"normal_stiffness", state.kn}, std::pair{"shear_stiffness", state.ks}}) {
-          const std::string kp = path + "." + key;
-          // A combined pair has its k_0 under this path already: k(t) replaces it there.
-          auto it = std::find_if(s.values.begin(), s.values.end(), [&](const ResolvedValue& r) { return r.path == kp; });
-          if (it != s.values.end()) it->value = value, it->source = "standing_time";
-          else s.values.push_back({kp, value, "N/m^3", "standing_time"});
+      for (DemPair& pair : laws) {
+        const StandingTimeSpec& st = s.dem.standing_time;
+        if (st.given && pair.plugin->info.name == "parallel_bond") {
+          // (4-27, 4-28): the law's stiffnesses are k_n0, k_s0; the bonds get k(t) = (N_f/N) Δk + k_0.
+          dem::StandingTimeInputs in = st.inputs;
+          in.kn0 = pair.values["normal_stiffness"], in.ks0 = pair.values["shear_stiffness"];
+          const dem::StandingTimeState state = dem::evaluate(in, st.time);
+          std::map<std::string, double> v = pair.values.all();
+          v["normal_stiffness"] = state.kn, v["shear_stiffness"] = state.ks;
+          pair.values = ParamValues(v);
+          for (const auto& [key, value] : {std::pair{"normal_stiffness", state.kn}, std::pair{"shear_stiffness", state.ks}}) {
+            const std::string kp = path + "." + key;
+            // A combined pair has its k_0 under this path already: k(t) replaces it there.
+            auto it = std::find_if(s.values.begin(), s.values.end(), [&](const ResolvedValue& r) { return r.path == kp; });
+            if (it != s.values.end()) it->value = value, it->source = "standing_time";
+            else s.values.push_back({kp, value, "N/m^3", "standing_time"});
+          }
+          bonded_by_standing_time = true;
         }
-        bonded_by_standing_time = true;
+        try {
+          pair.law = pair.plugin->info.make_contact(pair.values);
+        } catch (const std::invalid_argument& e) {
+          throw InputError(SourceLocation{s.file, 0, 0, path}, fmt::format("contact '{}' of {}: {}", pair.plugin->info.name, pair.label, e.what()));
+        }
+        s.dem.pairs.push_back(std::move(pair));
       }
-      try {
-        pair.law = pair.plugin->info.make_contact(pair.values);
-      } catch (const std::invalid_argument& e) {
-        throw InputError(SourceLocation{s.file, 0, 0, path}, fmt::format("contact '{}' of {}: {}", pair.plugin->info.name, pair.label, e.what()));
-      }
-      s.dem.pairs.push_back(std::move(pair));
     }
   if (s.dem.standing_time.given && !bonded_by_standing_time)
     throw InputError(s.dem.standing_time.where, "the standing-time model sets the stiffnesses of parallel bonds, but no contact "

@@ -3,6 +3,7 @@
 // ranges, and resolve_plugins() checks each plugin's own parameters once the plugin is loaded.
 #pragma once
 
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -87,6 +88,9 @@ struct RegionSpec {
   double spacing = 0, jitter = 0;
   std::vector<Vec3> points;
   bool has_points = false;
+  // Radii given with the points (a file of "x y z r" lines): they replace `radius`.
+  std::vector<double> point_radii;
+  bool point_radii_given = false;
   Vec3 angular_velocity{0, 0, 0};
 };
 
@@ -98,6 +102,7 @@ struct WallSpec {
   bool inside = false;  // particles inside the solid (a container) rather than outside it
   VelocityProgram motion;
   PluginUse law;  // contact properties of the wall; name empty when it gives none
+  double active_until = std::numeric_limits<double>::infinity();  // the wall exists while t < active_until
 };
 
 // DEM: contact parameters given for one pair of entities (two materials, or a material and a wall).
@@ -195,6 +200,9 @@ struct OutputSpec {
   double probe_interval = 0;   // simulated seconds; 0: every step
   double checkpoint_interval = 0;  // wall seconds; 0: none
   bool vtk = true;
+  // DEM: the end state as points.txt ("x y z r" per particle), the input of a following run's
+  // points region (a settled bed).
+  bool points = false;
 };
 
 struct Scene {

@@ -192,7 +192,11 @@ Dem<D>::Dem(Scene& scene)
   pair_of_.assign(nm_ * (nm_ + nw_), -1);
   double gap = 0;
   for (const DemPair& dp : scene.dem.pairs) {
-    PairType pt;
+    const int a = dp.material, b = dp.wall ? nm_ + dp.other : dp.other;
+    // Several laws of one pair (the scene lists them one after another) act in parallel.
+    const bool more = pair_of_[a * (nm_ + nw_) + b] >= 0;
+    PairType fresh;
+    PairType& pt = more ? pairs_[pair_of_[a * (nm_ + nw_) + b]] : fresh;
     pt.kind = dp.wall ? ContactPair::particle_wall : ContactPair::particle_particle;
     pt.label = dp.label;
     LawUse use;
@@ -211,14 +215,15 @@ Dem<D>::Dem(Scene& scene)
       pt.fields.push_back(idx);
     }
     pt.laws.push_back(use);
-    pt.bond_gap = dp.law->bond_gap();
+    pt.bond_gap = std::max(more ? pt.bond_gap : -1.0, dp.law->bond_gap());
     pt.bonds = pt.bond_gap >= 0;
-    pt.k = dp.law->stiffness();
+    const ContactStiffness k = dp.law->stiffness();  // springs in parallel add
+    pt.k.normal += k.normal, pt.k.shear += k.shear;
     bonds_ |= pt.bonds;
     gap = std::max(gap, pt.bond_gap);
+    if (more) continue;
     const int idx = static_cast<int>(pairs_.size());
     pairs_.push_back(std::move(pt));
-    const int a = dp.material, b = dp.wall ? nm_ + dp.other : dp.other;
     pair_of_[a * (nm_ + nw_) + b] = idx;
     if (!dp.wall) pair_of_[b * (nm_ + nw_) + a] = idx;
   }
@@ -443,11 +448,17 @@ void Dem<D>::setup(ParticleStore& store) {
       if (pts.empty())
         throw InputError(reg.where, fmt::format("region '{}' holds no particle at spacing {:g} m", reg.name, lattice.spacing));
     }
-    for (const Vec3& p : pts) {
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      const Vec3& p = pts[k];
+      // `minus` takes given points out too: a settled bed struck off at the container's rim.
+      if (reg.has_points &&
+          std::any_of(reg.minus.begin(), reg.minus.end(), [&](const auto& m) { return m->signed_distance(p) < 0; }))
+        continue;
       Seed sd{p, reg.velocity, reg.angular_velocity, reg.radius_min, reg.material, static_cast<int>(ri)};
       if (reg.jitter > 0)
         for (int a = 0; a < D; ++a) sd.x[a] += (2 * uniform01(rng) - 1) * reg.jitter;
-      if (reg.radius_max > reg.radius_min) sd.r = reg.radius_min + (reg.radius_max - reg.radius_min) * uniform01(rng);
+      if (reg.point_radii_given) sd.r = reg.point_radii[k];
+      else if (reg.radius_max > reg.radius_min) sd.r = reg.radius_min + (reg.radius_max - reg.radius_min) * uniform01(rng);
       if (!scene_.domain.inside(sd.x.data()))
         throw InputError(reg.where, fmt::format("region '{}' has a particle outside the domain (at [{:g}, {:g}, {:g}])", reg.name,
                                                 sd.x[0], sd.x[1], sd.x[2]));
@@ -472,6 +483,7 @@ void Dem<D>::setup(ParticleStore& store) {
   setup_clumps();
   // A particle that starts touching or behind a wall would be shot out or trapped: refuse it.
   for (int w = 0; w < nw_; ++w) {
+    if (!(0 < scene_.dem.walls[w].active_until)) continue;
     Vec3 shift, vel;
     wall_state(w, 0, shift, vel);
     for (std::size_t i = 0; i < n_; ++i) {
@@ -599,6 +611,9 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
   slabs_.prepare(n_, W);
   std::vector<Vec3> wshift(nw_), wvel(nw_);
   for (int w = 0; w < nw_; ++w) wall_state(w, t, wshift[w], wvel[w]);
+  // A wall past its active_until touches nothing; its contacts end (their slots are freed below).
+  std::vector<char> wactive(nw_);
+  for (int w = 0; w < nw_; ++w) wactive[w] = t < scene_.dem.walls[w].active_until;
   const std::size_t blocks = (n_ + kBlock - 1) / kBlock;
   // Batch buffers kept from step to step: their capacity is reused.
   tbuf_.resize(omp_get_max_threads());
@@ -707,6 +722,7 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
         }
         if (!bond_pass)
           for (int w = 0; w < nw_; ++w) {
+            if (!wactive[w]) continue;
             double n[D];
             const double dist = wall_distance(w, wshift[w], xi, n);
             const std::int32_t code = wall_partner(w);
@@ -929,8 +945,10 @@ void Dem<D>::explain(std::ostream& out) const {
                      dt_, limiter_, dt_crit_, scene_.dem.safety_factor, search_.radius() - 2 * r_max_, K_);
   for (const auto& pt : pairs_) {
     out << fmt::format("  contact {} ({}): ", pt.label, pt.kind == ContactPair::particle_wall ? "particle-wall" : "particle-particle");
+    std::string laws;
     for (const DemPair& dp : scene_.dem.pairs)
-      if (dp.label == pt.label) out << dp.plugin->info.name;
+      if (dp.label == pt.label) laws += (laws.empty() ? "" : " + ") + dp.plugin->info.name;
+    out << laws;
     out << fmt::format(", k_n = {:g} N/m, k_s = {:g} N/m{}\n", pt.k.normal, pt.k.shear, pt.bonds ? ", bonds" : "");
   }
   if (scene_.dem.standing_time.given)

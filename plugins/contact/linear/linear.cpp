@@ -41,6 +41,12 @@ class Linear final : public cf::ContactLaw {
       const double* n = b.normal + k * D;
       const double* v = b.rel_velocity + k * D;
       double* xi = xi_all + k * D;
+      // Apart: no contact. A bonded pair that has opened reaches every law of its pair (the
+      // parallel bond still pulls); the linear spring must not pull with it.
+      if (b.overlap[k] <= 0) {
+        for (int a = 0; a < D; ++a) xi[a] = 0;
+        continue;
+      }
       const double m = b.eff_mass[k];
       const double dn = 2 * cn_ * std::sqrt(m * kn_), ds = 2 * cs_ * std::sqrt(m * ks_);
       double un = 0;
