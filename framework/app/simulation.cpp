@@ -180,6 +180,7 @@ class Runner {
       if (vtk_.entries().empty() || vtk_.entries().back().first < clock.time) write_vtk();
     }
     write_csvs();
+    if (code == 0 && s.output.points) write_points();
     write_summary(status, diagnostic, wall(start));
     if (!opts_.quiet) print_lines(&Probe::final_line);
     return code;
@@ -220,6 +221,18 @@ class Runner {
   void write_vtk() {
     if (p_.scene.output.vtk) vtk_.write(p_.store, p_.method->clock().time);
     ++vtk_written_;
+  }
+  // The end state as "x y [z] r" lines, for the points region of a following run.
+  void write_points() {
+    const ParticleStore& st = p_.store;
+    const int dim = p_.scene.domain.dim;
+    const double *x = st.f64("position"), *r = st.f64("radius");
+    std::string text;
+    for (std::size_t i = 0; i < p_.method->fluid_count(); ++i) {
+      for (int a = 0; a < dim; ++a) text += fmt::format("{:.10g} ", x[i * dim + a]);
+      text += fmt::format("{:.10g}\n", r[i]);
+    }
+    write_file_atomic(opts_.out_dir + "/points.txt", text);
   }
   void write_csvs() {
     for (const auto& pr : p_.probes) write_file_atomic(opts_.out_dir + "/" + pr->name() + ".csv", pr->csv());
