@@ -47,3 +47,7 @@ probes:
   - {type: front, name: front_my, axis: -y, origin: 0}
   - {type: field_means, name: vgm_means, fields: [tau_f_star, eta_t], min_speed: 0.005}
   - {type: motion, name: motion}
+variants:
+  # dx = 10 mm (344 mortar particles); the cone wall kept three spacings thick (30 mm).
+  quick: {"sph.spacing": 0.01, "regions.1.cone.base_radius": 0.08, "regions.1.cone.top_radius": 0.065,
+          "domain.min": [-0.2, -0.2, -0.05], "domain.max": [0.2, 0.2, 0.2], "output.vtk_interval": 0.5}

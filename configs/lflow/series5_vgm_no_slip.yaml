@@ -46,3 +46,6 @@ probes:
   - {type: field_means, name: vgm_low, fields: [tau_f_star, eta_t], min_speed: 0.015, max: [0.1, 0.125]}
   - {type: field_means, name: vgm_high, fields: [tau_f_star, eta_t], min_speed: 0.015, min: [-1, 0.125], max: [0.1, 1]}
   - {type: motion, name: motion}
+variants:
+  # CI size: dx = 0.01 m (10 x 25 mortar particles), the same stop criterion.
+  quick: {"sph.spacing": 0.01, "time.end": 25, "output.vtk_interval": 0.5}

@@ -45,3 +45,6 @@ output: {vtk_interval: 0.25, probe_interval: 0.05, checkpoint_interval: "10 min"
 probes:
   - {type: front, name: front, axis: x, origin: 0.1, stop_speed: 0.015, stop_window: 0.5, stop_after: 2.5, print_interval: 0.25}
   - {type: motion, name: motion}
+variants:
+  # CI size: dx = 0.01 m (10 x 25 mortar particles), the same stop criterion.
+  quick: {"sph.spacing": 0.01, "time.end": 25, "output.vtk_interval": 0.5}

@@ -85,7 +85,7 @@ TEST(FrontStop, BadCriterionValuesAreInputErrors) {
   Result r = run_cfsim("validate " + dir + "/neg.yaml");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("stop_speed must be >= 0 m/s"), std::string::npos) << r.output;
-  std::string box = kBlock;
+  std::string box = with_stop("0.015");
   box.replace(box.find("max: [0.05, 1]"), 14, "max: [0.05]");
   write_text(dir + "/box.yaml", box);
   r = run_cfsim("validate " + dir + "/box.yaml");
