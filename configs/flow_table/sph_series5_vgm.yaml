@@ -16,6 +16,9 @@
 # half a spacing inside the edge). The run ends when the +x front moves slower than 5 mm/s over 0.5 s,
 # looked at after the cone has cleared (t >= 3 s); a quarter-symmetric flow stops together.
 # c0 = 16 m/s as in the L-flow scenes (g L / c0^2 = 0.2 %).
+# KNOWN PROBLEM (docs/lflow_results.md): the lifted cone carries mortar up with it (negative SPH
+# pressure where the mortar would separate from the wall); the spread this scene gives is not yet a
+# measurement. Not run to its end: the full variant is about 5e4 steps of 15848 particles.
 name: flow_table_sph_series5_vgm
 description: flow table, mortar No.5, vgm, SPH 3D, cone lifted in 3 s
 method: sph
