@@ -16,6 +16,9 @@
 # half a spacing inside the edge). The run ends when the +x front moves slower than 5 mm/s over 0.5 s,
 # looked at after the cone has cleared (t >= 3 s); a quarter-symmetric flow stops together.
 # c0 = 16 m/s as in the L-flow scenes (g L / c0^2 = 0.2 %).
+# KNOWN PROBLEM (docs/lflow_results.md): the lifted cone carries mortar up with it (negative SPH
+# pressure where the mortar would separate from the wall); the spread this scene gives is not yet a
+# measurement. Not run to its end: the full variant is about 5e4 steps of 15848 particles.
 name: flow_table_sph_series5_vgm
 description: flow table, mortar No.5, vgm, SPH 3D, cone lifted in 3 s
 method: sph
@@ -47,3 +50,7 @@ probes:
   - {type: front, name: front_my, axis: -y, origin: 0}
   - {type: field_means, name: vgm_means, fields: [tau_f_star, eta_t], min_speed: 0.005}
   - {type: motion, name: motion}
+variants:
+  # dx = 10 mm (344 mortar particles); the cone wall kept three spacings thick (30 mm).
+  quick: {"sph.spacing": 0.01, "regions.1.cone.base_radius": 0.08, "regions.1.cone.top_radius": 0.065,
+          "domain.min": [-0.2, -0.2, -0.05], "domain.max": [0.2, 0.2, 0.2], "output.vtk_interval": 0.5}
