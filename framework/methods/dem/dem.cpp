@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -58,17 +59,30 @@ struct PairType {
   ContactStiffness k;
 };
 
-// The contacts of one pair type gathered from a block of particles.
+// The contacts of one pair type gathered from a block of particles, handed to its laws when full.
 struct Buffer {
+  static constexpr std::size_t kCap = 4 * kBlock;
+  std::size_t n = 0;
   std::vector<double> normal, overlap, rv, rw, ai, aj, meff, reff, rmin, force, ti, tj;
   std::vector<std::uint8_t> fresh, bonded;
   std::vector<std::uint32_t> i, j;
   std::vector<std::size_t> slot;
-  std::vector<std::vector<double>> state;
-  void clear() {
-    for (auto* v : {&normal, &overlap, &rv, &rw, &ai, &aj, &meff, &reff, &rmin}) v->clear();
-    fresh.clear(), bonded.clear(), i.clear(), j.clear(), slot.clear();
-    for (auto& s : state) s.clear();
+  std::vector<std::vector<double>> state;  // per field of the pair type, comps[f] per contact
+  std::vector<double*> state_ptr;
+  void size(int dim, int spin, const std::vector<int>& comps) {
+    if (!normal.empty()) return;
+    for (auto* v : {&normal, &rv, &ai, &aj, &force}) v->resize(kCap * dim);
+    for (auto* v : {&rw, &ti, &tj}) v->resize(kCap * spin);
+    for (auto* v : {&overlap, &meff, &reff, &rmin}) v->resize(kCap);
+    fresh.resize(kCap), bonded.resize(kCap), i.resize(kCap), j.resize(kCap), slot.resize(kCap);
+    state.resize(comps.size());
+    for (std::size_t f = 0; f < comps.size(); ++f) state[f].resize(kCap * comps[f]), state_ptr.push_back(state[f].data());
+  }
+  std::size_t bytes() const {
+    std::size_t b = 0;
+    for (const auto* v : {&normal, &overlap, &rv, &rw, &ai, &aj, &meff, &reff, &rmin, &force, &ti, &tj}) b += 8 * v->size();
+    for (const auto& v : state) b += 8 * v.size();
+    return b + 2 * kCap + 8 * kCap + 8 * kCap;  // fresh, bonded; i, j; slot
   }
 };
 
@@ -113,9 +127,9 @@ class Dem final : public Method {
   MethodClock& clock() override { return clock_; }
   void explain(std::ostream& out) const override;
   std::size_t auxiliary_bytes() const override {
-    std::size_t b = search_.allocated_bytes() + slabs_.bytes();
+    std::size_t b = search_.allocated_bytes() + slabs_.bytes() + 8 * near_.capacity();
     for (const auto& tb : tbuf_)
-      for (const auto& buf : tb) b += 8 * buf.slot.capacity() * (6 * D + 3 * S + 6);  // about: doubles per contact
+      for (const auto& buf : tb) b += buf.bytes();
     return b;
   }
   std::size_t fluid_count() const override { return n_; }
@@ -129,6 +143,7 @@ class Dem final : public Method {
   void contact_forces(double t, double dt, bool bond_pass);
   void flush(Buffer& b, const PairType& pt, double* slab, double dt) const;
   void wall_state(int w, double t, Vec3& shift, Vec3& vel) const;
+  void near_walls(const std::vector<Vec3>& shift);
   double wall_distance(int w, const Vec3& shift, const double* x, double* normal) const;
   int pair_index(int mi, int other, bool wall) const { return pair_of_[mi * (nm_ + nw_) + (wall ? nm_ + other : other)]; }
   double inertia_factor() const { return D == 3 ? 0.4 : 0.5; }  // I = c m r²: solid sphere, disc
@@ -149,7 +164,7 @@ class Dem final : public Method {
   MethodClock clock_;
   int nm_ = 0, nw_ = 0, K_ = 0;
   std::size_t n_ = 0;
-  double r_max_ = 0, dt_ = 0, dt_crit_ = 0;
+  double r_max_ = 0, skin_ = 0, dt_ = 0, dt_crit_ = 0;
   std::string limiter_;
   bool bonds_ = false;
   std::vector<PairType> pairs_;
@@ -157,6 +172,15 @@ class Dem final : public Method {
   std::vector<StateField> fields_;
   bool overflow_ = false;
   std::vector<std::vector<Buffer>> tbuf_;  // per thread, per pair type
+  // The walls each particle may touch until the next rebuild: bit w of word w / 64 of its row when
+  // wall w is within r + skin of the particle's build position, the wall where it stood at
+  // wall_shift_built_. A particle moves at most skin/2 (plus one step's drift) before the list is
+  // rebuilt, and a wall at most skin/4 before these rows are (the distances are 1-Lipschitz), so no
+  // contact is missed. Found again after each rebuild; they change no result, only the work.
+  int wall_words_ = 0;
+  std::vector<std::uint64_t> near_;
+  std::vector<Vec3> wall_shift_built_;
+  bool near_valid_ = false;
   std::vector<Body> bodies_;
   std::vector<std::uint32_t> index_of_;  // particle id → index, refreshed after every reorder
   std::int32_t* clump_ = nullptr;        // clump of each particle, −1: none
@@ -188,7 +212,9 @@ Dem<D>::Dem(Scene& scene)
       nm_(static_cast<int>(scene.materials.size())),
       nw_(static_cast<int>(scene.dem.walls.size())),
       K_(scene.dem.max_contacts > 0 ? scene.dem.max_contacts : (D == 3 ? 12 : 6)),
-      r_max_(max_radius<D>(scene)) {
+      r_max_(max_radius<D>(scene)),
+      skin_(search_.radius() - 2 * r_max_),
+      wall_words_((nw_ + 63) / 64) {
   pair_of_.assign(nm_ * (nm_ + nw_), -1);
   double gap = 0;
   for (const DemPair& dp : scene.dem.pairs) {
@@ -419,6 +445,18 @@ double Dem<D>::wall_distance(int w, const Vec3& shift, const double* x, double* 
 }
 
 template <int D>
+void Dem<D>::near_walls(const std::vector<Vec3>& shift) {
+  near_.assign(n_ * wall_words_, 0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n_; ++i)
+    for (int w = 0; w < nw_; ++w)
+      if (wall_distance(w, shift[w], x_build_ + i * D, nullptr) < r_[i] + skin_)
+        near_[i * wall_words_ + w / 64] |= std::uint64_t{1} << (w % 64);
+  wall_shift_built_ = shift;
+  near_valid_ = true;
+}
+
+template <int D>
 void Dem<D>::setup(ParticleStore& store) {
   declare(store);
   struct Seed {
@@ -506,6 +544,7 @@ void Dem<D>::setup(ParticleStore& store) {
   bind(store);
   std::copy(x_, x_ + n_ * D, x_build_);
   search_.build(x_build_, n_);
+  near_valid_ = false;
   refresh_index();
   if (bonds_) contact_forces(0, 0, true);
   contact_forces(0, 0, false);
@@ -558,6 +597,7 @@ bool Dem<D>::prepare(ParticleStore& store) {
   migrate_slots();
   std::copy(x_, x_ + n_ * D, x_build_);
   search_.build(x_build_, n_);
+  near_valid_ = false;
   return true;
 }
 
@@ -568,6 +608,7 @@ void Dem<D>::resume(ParticleStore& store) {
   refresh_index();
   migrate_slots();  // a no-op for a store in the order it was saved in
   search_.build(x_build_, n_);
+  near_valid_ = false;
   // The clumps' state from their members: centre and momentum, the spin and orientation they carry.
   const auto& specs = scene_.dem.clumps;
   bodies_.clear();
@@ -599,13 +640,24 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
   slabs_.prepare(n_, W);
   std::vector<Vec3> wshift(nw_), wvel(nw_);
   for (int w = 0; w < nw_; ++w) wall_state(w, t, wshift[w], wvel[w]);
+  for (int w = 0; w < nw_ && near_valid_; ++w) {
+    double moved2 = 0;
+    for (int a = 0; a < D; ++a) moved2 += (wshift[w][a] - wall_shift_built_[w][a]) * (wshift[w][a] - wall_shift_built_[w][a]);
+    near_valid_ = moved2 <= 0.0625 * skin_ * skin_;
+  }
+  if (!near_valid_) near_walls(wshift);
   const std::size_t blocks = (n_ + kBlock - 1) / kBlock;
-  // Batch buffers kept from step to step: their capacity is reused.
+  // Batch buffers kept from step to step, sized once.
   tbuf_.resize(omp_get_max_threads());
   for (auto& buf : tbuf_) {
     buf.resize(pairs_.size());
-    for (std::size_t p = 0; p < pairs_.size(); ++p) buf[p].state.resize(pairs_[p].fields.size());
+    for (std::size_t p = 0; p < pairs_.size(); ++p) {
+      std::vector<int> comps;
+      for (int f : pairs_[p].fields) comps.push_back(fields_[f].comps);
+      buf[p].size(D, S, comps);
+    }
   }
+  const bool periodic = scene_.domain.any_periodic();
   bool overflow = false;
 #pragma omp parallel reduction(|| : overflow)
   {
@@ -620,44 +672,46 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
         std::uint32_t seen = 0;
         const double ri = r_[i];
         const double* xi = x_ + i * D;
-        // Finds or makes the slot of partner `code`; -1 when the particle has no free slot.
+        // The slot of partner `code`, made in the first free slot when it has none (and `create`);
+        // -1 when it has none and none is free.
         auto slot_of = [&](std::int32_t code, bool create, bool& fresh) {
           fresh = false;
-          for (int s = 0; s < K_; ++s)
+          int free_slot = -1;
+          for (int s = 0; s < K_; ++s) {
             if (part[s] == code) return s;
+            if (free_slot < 0 && part[s] == kEmpty) free_slot = s;
+          }
           if (!create) return -1;
-          for (int s = 0; s < K_; ++s)
-            if (part[s] == kEmpty) {
-              part[s] = code;
-              const std::size_t g = i * K_ + s;
-              if (bonded_) bonded_[g] = bond_pass;
-              for (auto& sf : fields_) std::fill_n(sf.data + g * sf.comps, sf.comps, 0.0);
-              fresh = true;
-              return s;
-            }
-          overflow = true;
-          return -1;
+          if (free_slot < 0) {
+            overflow = true;
+            return -1;
+          }
+          part[free_slot] = code;
+          const std::size_t g = i * K_ + free_slot;
+          if (bonded_) bonded_[g] = bond_pass;
+          for (auto& sf : fields_) std::fill_n(sf.data + g * sf.comps, sf.comps, 0.0);
+          fresh = true;
+          return free_slot;
         };
         auto push = [&](int pi, int s, std::uint32_t j, bool fresh, const double* nrm, double delta, const double* ai,
                         const double* aj, const double* vrel, const double* wrel, double meff, double reff, double rmin) {
           Buffer& b = buf[pi];
-          const std::size_t g = i * K_ + s;
-          b.normal.insert(b.normal.end(), nrm, nrm + D);
-          b.overlap.push_back(delta);
-          b.rv.insert(b.rv.end(), vrel, vrel + D);
-          b.rw.insert(b.rw.end(), wrel, wrel + S);
-          b.ai.insert(b.ai.end(), ai, ai + D);
-          b.aj.insert(b.aj.end(), aj, aj + D);
-          b.meff.push_back(meff), b.reff.push_back(reff), b.rmin.push_back(rmin);
-          b.fresh.push_back(fresh), b.bonded.push_back(bonded_ ? bonded_[g] : 0);
-          b.i.push_back(static_cast<std::uint32_t>(i)), b.j.push_back(j), b.slot.push_back(g);
+          const std::size_t g = i * K_ + s, k = b.n++;
+          for (int a = 0; a < D; ++a)
+            b.normal[k * D + a] = nrm[a], b.rv[k * D + a] = vrel[a], b.ai[k * D + a] = ai[a], b.aj[k * D + a] = aj[a];
+          for (int a = 0; a < S; ++a) b.rw[k * S + a] = wrel[a];
+          b.overlap[k] = delta, b.meff[k] = meff, b.reff[k] = reff, b.rmin[k] = rmin;
+          b.fresh[k] = fresh, b.bonded[k] = bonded_ ? bonded_[g] : 0;
+          b.i[k] = static_cast<std::uint32_t>(i), b.j[k] = j, b.slot[k] = g;
           const PairType& pt = pairs_[pi];
           for (std::size_t f = 0; f < pt.fields.size(); ++f) {
             const StateField& sf = fields_[pt.fields[f]];
-            b.state[f].insert(b.state[f].end(), sf.data + g * sf.comps, sf.data + (g + 1) * sf.comps);
+            const double* from = sf.data + g * sf.comps;
+            double* to = b.state[f].data() + k * sf.comps;
+            for (int c = 0; c < sf.comps; ++c) to[c] = from[c];
           }
           seen |= 1u << s;
-          if (b.i.size() >= 4 * kBlock) flush(b, pt, slab, dt);
+          if (b.n == Buffer::kCap) flush(b, pt, slab, dt);
         };
         // ω × a (3D), or ω a⊥ (2D).
         auto spin_velocity = [](const double* w, const double* a, double* out) {
@@ -669,26 +723,29 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
         };
         for (const std::uint32_t* it = search_.begin(i); it != search_.end(i); ++it) {
           const std::uint32_t j = *it;
-          if (clump_ && clump_[i] >= 0 && clump_[i] == clump_[j]) continue;  // rigid: no internal contact
-          const int pi = pair_index(mat_[i], mat_[j], false);
           double d[3] = {0, 0, 0};
           for (int a = 0; a < D; ++a) d[a] = x_[j * D + a] - xi[a];
-          scene_.domain.min_image(d);
+          if (periodic) scene_.domain.min_image(d);
           double d2 = 0;
           for (int a = 0; a < D; ++a) d2 += d[a] * d[a];
           const double rsum = ri + r_[j];
+          // Most listed pairs do not touch; without bonds nothing else can make them a contact.
+          if (!bonds_ && d2 >= rsum * rsum) continue;
+          if (clump_ && clump_[i] >= 0 && clump_[i] == clump_[j]) continue;  // rigid: no internal contact
+          const int pi = pair_index(mat_[i], mat_[j], false);
           const PairType& pt = pairs_[pi];
-          const double reach = bond_pass ? rsum + pt.bond_gap : rsum;
           if (bond_pass && !pt.bonds) continue;
           // A clumped particle meets the others through the linear contact only (SPEC §4, Fig. 4.2 a).
           if (bond_pass && clump_ && (clump_[i] >= 0 || clump_[j] >= 0)) continue;
-          if (d2 >= reach * reach && !bonds_) continue;
+          const double reach = bond_pass ? rsum + pt.bond_gap : rsum;
           const std::int32_t code = static_cast<std::int32_t>(id_[j]);
           bool fresh = false;
-          int s = slot_of(code, false, fresh);
-          const bool bonded = s >= 0 && bonded_ && bonded_[i * K_ + s];
-          if (d2 >= reach * reach && !bonded) continue;
-          if (s < 0 && (s = slot_of(code, true, fresh)) < 0) continue;
+          int s;
+          if (d2 < reach * reach) {
+            if ((s = slot_of(code, true, fresh)) < 0) continue;
+          } else if ((s = slot_of(code, false, fresh)) < 0 || !bonded_ || !bonded_[i * K_ + s]) {
+            continue;  // apart and not bonded
+          }
           if (bond_pass) {
             seen |= 1u << s;
             continue;
@@ -702,24 +759,24 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
           for (int a = 0; a < D; ++a) vrel[a] = v_[i * D + a] + vi[a] - v_[j * D + a] - vj[a];
           for (int a = 0; a < S; ++a) wrel[a] = w_[i * S + a] - w_[j * S + a];
           const double mi = body_mass(i), mj = body_mass(j);
-          push(pi, s, j, fresh, n, delta, ai, aj, vrel, wrel, mi * mj / (mi + mj), ri * r_[j] / rsum,
-               std::min(ri, r_[j]));
+          push(pi, s, j, fresh, n, delta, ai, aj, vrel, wrel, mi * mj / (mi + mj), ri * r_[j] / rsum, std::min(ri, r_[j]));
         }
         if (!bond_pass)
-          for (int w = 0; w < nw_; ++w) {
-            double n[D];
-            const double dist = wall_distance(w, wshift[w], xi, n);
-            const std::int32_t code = wall_partner(w);
-            if (dist >= ri) continue;
-            bool fresh = false;
-            int s = slot_of(code, true, fresh);
-            if (s < 0) continue;
-            double ai[D], aj[D], vrel[D], vi[D];
-            for (int a = 0; a < D; ++a) ai[a] = dist * n[a], aj[a] = 0;
-            spin_velocity(w_ + i * S, ai, vi);
-            for (int a = 0; a < D; ++a) vrel[a] = v_[i * D + a] + vi[a] - wvel[w][a];
-            push(pair_index(mat_[i], w, true), s, kWall, fresh, n, ri - dist, ai, aj, vrel, w_ + i * S, body_mass(i), ri, ri);
-          }
+          for (int word = 0; word < wall_words_; ++word)
+            for (std::uint64_t bits = near_[i * wall_words_ + word]; bits; bits &= bits - 1) {
+              const int w = 64 * word + std::countr_zero(bits);
+              double n[D] = {};
+              const double dist = wall_distance(w, wshift[w], xi, n);
+              if (dist >= ri) continue;
+              bool fresh = false;
+              const int s = slot_of(wall_partner(w), true, fresh);
+              if (s < 0) continue;
+              double ai[D], aj[D], vrel[D], vi[D];
+              for (int a = 0; a < D; ++a) ai[a] = dist * n[a], aj[a] = 0;
+              spin_velocity(w_ + i * S, ai, vi);
+              for (int a = 0; a < D; ++a) vrel[a] = v_[i * D + a] + vi[a] - wvel[w][a];
+              push(pair_index(mat_[i], w, true), s, kWall, fresh, n, ri - dist, ai, aj, vrel, w_ + i * S, body_mass(i), ri, ri);
+            }
         // A slot whose contact ended this step is freed: its history goes with it.
         for (int s = 0; s < K_; ++s)
           if (part[s] != kEmpty && !(seen >> s & 1u)) part[s] = kEmpty;
@@ -732,9 +789,9 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
 
 template <int D>
 void Dem<D>::flush(Buffer& b, const PairType& pt, double* slab, double dt) const {
-  const std::size_t n = b.i.size();
+  const std::size_t n = b.n;
   if (n == 0) return;
-  b.force.assign(n * D, 0.0), b.ti.assign(n * S, 0.0), b.tj.assign(n * S, 0.0);
+  std::fill_n(b.force.data(), n * D, 0.0), std::fill_n(b.ti.data(), n * S, 0.0), std::fill_n(b.tj.data(), n * S, 0.0);
   ContactBatch cb;
   cb.dim = D, cb.spin = S, cb.n = n, cb.pair = pt.kind, cb.dt = dt;
   cb.normal = b.normal.data(), cb.overlap = b.overlap.data(), cb.rel_velocity = b.rv.data(), cb.rel_omega = b.rw.data();
@@ -742,11 +799,8 @@ void Dem<D>::flush(Buffer& b, const PairType& pt, double* slab, double dt) const
   cb.min_radius = b.rmin.data(), cb.fresh = b.fresh.data(), cb.bonded = b.bonded.data();
   cb.force = b.force.data(), cb.torque_i = b.ti.data(), cb.torque_j = b.tj.data();
   std::size_t f0 = 0;
-  std::vector<double*> st;
   for (const LawUse& lu : pt.laws) {
-    st.clear();
-    for (std::size_t f = 0; f < lu.fields.size(); ++f) st.push_back(b.state[f0 + f].data());
-    cb.state = st.data();
+    cb.state = b.state_ptr.data() + f0;
     lu.law->evaluate(cb);
     f0 += lu.fields.size();
   }
@@ -754,7 +808,9 @@ void Dem<D>::flush(Buffer& b, const PairType& pt, double* slab, double dt) const
     const std::size_t g = b.slot[k];
     for (std::size_t f = 0; f < pt.fields.size(); ++f) {
       const StateField& sf = fields_[pt.fields[f]];
-      std::copy_n(b.state[f].data() + k * sf.comps, sf.comps, sf.data + g * sf.comps);
+      const double* from = b.state[f].data() + k * sf.comps;
+      double* to = sf.data + g * sf.comps;
+      for (int c = 0; c < sf.comps; ++c) to[c] = from[c];
     }
     if (bonded_) bonded_[g] = b.bonded[k];
     double* si = slab + static_cast<std::size_t>(b.i[k]) * W;
@@ -766,7 +822,7 @@ void Dem<D>::flush(Buffer& b, const PairType& pt, double* slab, double dt) const
       for (int a = 0; a < S; ++a) sj[D + a] += b.tj[k * S + a];
     }
   }
-  b.clear();
+  b.n = 0;
 }
 
 template <int D>
