@@ -59,13 +59,16 @@ tv = open(d + '.time').read()
 h, mi, se = (['0'] + re.search(r'Elapsed \(wall clock\) time.*: (\S+)', tv).group(1).split(':'))[-3:]
 wall = 3600 * float(h) + 60 * float(mi) + float(se)
 rss = float(re.search(r'Maximum resident set size \(kbytes\): (\d+)', tv).group(1)) / 1024
-print('cfsim cores=%s N=%d steps=%d wall_s=%.2f loop_s=%.2f psteps_per_s=%.4g bytes_per_particle=%d peak_rss_mb=%.1f '
-      'ke=%.4g zmax=%.4g zave=%.4g contacts_per_particle=%.3f'
-      % (t, s['particles']['total'], s['steps'], wall, s['wall_s'], s['particles']['total'] * s['steps'] / wall,
+cpu = sum(float(re.search(k + r': (\S+)', tv).group(1)) for k in ('User time \\(seconds\\)', 'System time \\(seconds\\)'))
+ps = s['particles']['total'] * s['steps']
+print('cfsim cores=%s N=%d steps=%d wall_s=%.2f loop_s=%.2f psteps_per_s=%.4g cpu_s=%.2f psteps_per_cpu_s=%.4g '
+      'bytes_per_particle=%d peak_rss_mb=%.1f ke=%.4g zmax=%.4g zave=%.4g contacts_per_particle=%.3f'
+      % (t, s['particles']['total'], s['steps'], wall, s['wall_s'], ps / wall, cpu, ps / cpu,
          s['bytes_per_particle'], rss, m['kinetic_energy_J'], m['max_height_m'], m['mean_height_m'], m['contacts_per_particle']))
 PYEOF
 }
 
+echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
 {
   for c in $CORES; do
     for r in $(seq 1 "$REPEATS"); do run_cfsim "$c" "$r"; done
@@ -73,11 +76,23 @@ PYEOF
       grep -v '^MEDIAN' | sed 's/^/peer /'
   done
 } | tee "$OUT/runs.txt"
+echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)"
 
 # Medians per core count and the ratio cfsim / LAMMPS of particle-steps per second per core.
-$PY - "$OUT/runs.txt" <<'PYEOF'
-import re, statistics as st, sys
+# On a loaded machine wall time measures the load as much as the code: the same ratio per CPU
+# second (user + system, /usr/bin/time; LAMMPS's from peers.csv) is printed beside it.
+$PY - "$OUT/runs.txt" "$OUT/peers.csv" "$STEPS" <<'PYEOF'
+import csv, os, re, statistics as st, sys
 rows = [l.split() for l in open(sys.argv[1]) if 'psteps_per_s=' in l and 'FAILED' not in l]
+cpu = {}
+for r in [l.split() for l in open(sys.argv[1]) if l.startswith('cfsim') and 'cpu_s=' in l]:
+    d = dict(x.split('=', 1) for x in r if '=' in x)
+    cpu.setdefault(d['cores'], []).append(float(d['psteps_per_cpu_s']))
+peer_cpu = {}
+if os.path.exists(sys.argv[2]):
+    for r in csv.DictReader(open(sys.argv[2])):
+        if r['code'] == 'lammps' and r['steps'] == sys.argv[3]:
+            peer_cpu.setdefault(r['np'], []).append(int(r['N']) * int(r['steps']) / (float(r['user_s']) + float(r['sys_s'])))
 def kv(r): return dict(x.split('=', 1) for x in r if '=' in x)
 med = {}
 for r in rows:
@@ -90,4 +105,7 @@ for (code, cores), v in sorted(med.items()):
 for cores in sorted({c for _, c in med}):
     if ('cfsim', cores) in med and ('lammps', cores) in med:
         print('RATIO cfsim/lammps cores=%s psteps_per_s=%.3f' % (cores, st.median(med[('cfsim', cores)]) / st.median(med[('lammps', cores)])))
+    if cores in cpu and cores in peer_cpu:
+        print('RATIO_CPU cfsim/lammps cores=%s psteps_per_cpu_s=%.3f (cfsim %.4g, lammps %.4g)'
+              % (cores, st.median(cpu[cores]) / st.median(peer_cpu[cores]), st.median(cpu[cores]), st.median(peer_cpu[cores])))
 PYEOF

@@ -24,7 +24,7 @@ enum Tension { kAllow = 0, kClamp = 1 };
 class Linear final : public cf::ContactLaw {
  public:
   Linear(double kn, double ks, double friction, double cn, double cs, bool clamp)
-      : kn_(kn), ks_(ks), mu_(friction), cn_(cn), cs_(cs), clamp_(clamp) {}
+      : kn_(kn), ks_(ks), mu_(friction), cn_(2 * cn * std::sqrt(kn)), cs_(2 * cs * std::sqrt(ks)), clamp_(clamp) {}
 
   cf::ContactStiffness stiffness() const override { return {kn_, ks_}; }
 
@@ -41,8 +41,8 @@ class Linear final : public cf::ContactLaw {
       const double* n = b.normal + k * D;
       const double* v = b.rel_velocity + k * D;
       double* xi = xi_all + k * D;
-      const double m = b.eff_mass[k];
-      const double dn = 2 * cn_ * std::sqrt(m * kn_), ds = 2 * cs_ * std::sqrt(m * ks_);
+      const double sm = std::sqrt(b.eff_mass[k]);
+      const double dn = cn_ * sm, ds = cs_ * sm;
       double un = 0;
       for (int a = 0; a < D; ++a) un += v[a] * n[a];
       double fn = kn_ * b.overlap[k] + dn * un;
@@ -86,7 +86,8 @@ class Linear final : public cf::ContactLaw {
     }
   }
 
-  double kn_, ks_, mu_, cn_, cs_;
+  double kn_, ks_, mu_;
+  double cn_, cs_;  // 2 C sqrt(k) of each dashpot: c = cn_ sqrt(m_eff)
   bool clamp_;
 };
 
