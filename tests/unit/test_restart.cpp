@@ -27,7 +27,7 @@ TEST(Restart, DeterministicRunsAreBitIdentical) {
 }
 
 // Runs `scene` once through, once killed with SIGKILL after its first checkpoint and resumed; the
-// two must end bit-identical, with the same probe rows and VTK index.
+// two must end bit-identical, with the same probe rows (csv, if not empty) and VTK index.
 // `tag` keeps the scratch folders of tests that ctest runs at the same time apart.
 void kill_and_resume(const std::string& tag, const std::string& scene, const std::string& args, const std::string& csv) {
   const std::string ref = scratch_dir("restart_ref_" + tag);
@@ -60,7 +60,9 @@ void kill_and_resume(const std::string& tag, const std::string& scene, const std
   EXPECT_EQ(a["metrics"], b["metrics"]);
   EXPECT_EQ(a["dt_min_s"], b["dt_min_s"]);
   EXPECT_EQ(a["dt_limiter_steps"], b["dt_limiter_steps"]);
-  EXPECT_EQ(read_text(ref + "/" + csv), read_text(run + "/" + csv));
+  if (!csv.empty()) {
+    EXPECT_EQ(read_text(ref + "/" + csv), read_text(run + "/" + csv));
+  }
   EXPECT_EQ(read_text(ref + "/particles.pvd"), read_text(run + "/particles.pvd"));
 }
 
@@ -78,6 +80,44 @@ TEST(Restart, KilledAndResumedAtRestEndsBitIdentical) {
 TEST(Restart, KilledAndResumedImplicitViscosityEndsBitIdentical) {
   kill_and_resume("implicit", source_path("configs/verification/gravity_current.yaml"),
                   " --set time.end=2 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q", "front.csv");
+}
+
+// DEM with rigid clumps and parallel bonds: the standing-time set-up of
+// configs/verification/dem_standing_time.yaml (1331 spheres, clumps of 5, bonds between the free
+// touching pairs) falling onto a floor under gravity. The clumps' bodies are rebuilt from their
+// members' fields at resume, the bonds and contact springs come back from the slots.
+TEST(Restart, KilledAndResumedDemWithClumpsAndBondsEndsBitIdentical) {
+  const std::string dir = scratch_dir("restart_dem_scene");
+  const std::string scene = dir + "/dem_clumps_bonds.yaml";
+  write_text(scene, R"(name: dem-clumps-bonds-falling
+method: dem
+dimension: 3
+domain: {min: [-0.001, -0.001, -0.003], max: [0.025, 0.025, 0.025]}
+gravity: [0, 0, -9.81]
+dem:
+  standing_time: {preset: series_1, time: 26 min, clump_size: 5, clump_gap: 0.05 mm}
+  walls:
+    floor: {plane: {point: [0, 0, 0.0002], normal: [0, 0, 1]}}
+  contacts:
+    - {between: [paste, paste], law: parallel_bond, preset: cao2018, stiffness_radius: 1 mm, bond_gap: 0.05 mm}
+    - {between: [paste, floor], law: linear, normal_stiffness: 5000, shear_stiffness: 1500, friction: 0.4, damping: restitution, restitution: 0.3}
+materials:
+  paste: {density: 2000}
+regions:
+  - {name: bed, material: paste, radius: 1 mm, spacing: 2 mm, box: {min: [0.0005, 0.0005, 0.0005], max: [0.0235, 0.0235, 0.0235]}}
+time: {end: 0.03}
+output: {vtk: true, vtk_interval: 0.01}
+run: {seed: 1}
+)");
+  const auto before = read_json([&] {
+    const std::string d = scratch_dir("restart_dem_probe");
+    EXPECT_EQ(run_cfsim("run " + scene + " -o " + d + " -q --threads 1 --set time.end=1e-4").exit_code, 0);
+    return d + "/summary.json";
+  }());
+  ASSERT_GT(before["metrics"]["standing_time.clumps_made"].get<double>(), 10) << "the scene must have clumps";
+  ASSERT_GT(before["metrics"]["standing_time.bonds_placed"].get<double>(), 1000) << "the scene must have bonds";
+  kill_and_resume("dem_clumps_bonds", scene,
+                  " --threads 1 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q", "");
 }
 
 TEST(Restart, ResumeWithoutCheckpointIsAnInputError) {

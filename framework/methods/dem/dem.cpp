@@ -184,7 +184,7 @@ class Dem final : public Method {
   std::vector<Body> bodies_;
   std::vector<std::uint32_t> index_of_;  // particle id → index, refreshed after every reorder
   std::int32_t* clump_ = nullptr;        // clump of each particle, −1: none
-  double *offset_ = nullptr, *orient_ = nullptr;
+  double *offset_ = nullptr, *orient_ = nullptr, *body_ = nullptr;
   // The standing-time set-up's figures (dem.standing_time), for metrics and --explain.
   dem::StandingTimeState standing_{};
   double clumped_target_ = 0;  // N_h
@@ -273,6 +273,9 @@ void Dem<D>::declare(ParticleStore& s) {
     f("clump", 1, true, true, FieldType::i32);
     f("clump.offset", D, false, true);     // the member's offset in the clump's principal frame
     f("clump.orientation", 4, true, true);  // the clump's quaternion (w, x, y, z), on each member
+    // The clump's centre and velocity, principal moments and mass, on each member: a resumed run
+    // takes them as they were instead of summing them again from the members (other rounding).
+    f("clump.body", 10, false, true);
   }
 }
 
@@ -283,7 +286,8 @@ void Dem<D>::bind(ParticleStore& s) {
   mat_ = s.i32("material"), partner_ = s.i32("contact.partner"), id_ = s.ids();
   if (bonds_) bonded_ = s.u8("contact.bonded");
   for (auto& sf : fields_) sf.data = s.f64(sf.name);
-  if (has_clumps()) clump_ = s.i32("clump"), offset_ = s.f64("clump.offset"), orient_ = s.f64("clump.orientation");
+  if (has_clumps()) clump_ = s.i32("clump"), offset_ = s.f64("clump.offset"), orient_ = s.f64("clump.orientation"),
+                      body_ = s.f64("clump.body");
 }
 
 template <int D>
@@ -303,8 +307,10 @@ void Dem<D>::place_members(const Body& b) {
       for (int a = 0; a < 3; ++a) {
         x_[i * 3 + a] = b.X[a] + d[a], v_[i * 3 + a] = b.V[a] + wd[a], w_[i * 3 + a] = b.W[a];
         orient_[i * 4 + a] = b.q[a];
+        body_[i * 10 + a] = b.X[a], body_[i * 10 + 3 + a] = b.V[a], body_[i * 10 + 6 + a] = b.inertia[a];
       }
       orient_[i * 4 + 3] = b.q[3];
+      body_[i * 10 + 9] = b.mass;
     }
   }
 }
@@ -609,24 +615,16 @@ void Dem<D>::resume(ParticleStore& store) {
   migrate_slots();  // a no-op for a store in the order it was saved in
   search_.build(x_build_, n_);
   near_valid_ = false;
-  // The clumps' state from their members: centre and momentum, the spin and orientation they carry.
+  // The clumps' state as their members carry it.
   const auto& specs = scene_.dem.clumps;
   bodies_.clear();
   for (std::size_t c = 0; c < specs.size() && D == 3; ++c) {
     Body b;
     b.ids = specs[c].members;
-    std::vector<Vec3> xs;
-    std::vector<double> ms, rs;
-    for (std::int64_t id : b.ids) {
-      const std::size_t i = index_of_[id];
-      const Vec3 o{offset_[i * 3], offset_[i * 3 + 1], offset_[i * 3 + 2]};
-      xs.push_back(o), ms.push_back(m_[i]), rs.push_back(r_[i]);
-      for (int a = 0; a < 3; ++a) b.X[a] += m_[i] * x_[i * 3 + a], b.V[a] += m_[i] * v_[i * 3 + a];
-    }
-    const RigidBody rb = rigid_body(xs, ms, rs);  // in the principal frame already: diagonal
-    b.mass = rb.mass;
-    for (int a = 0; a < 3; ++a) b.inertia[a] = rb.tensor[a][a], b.X[a] /= b.mass, b.V[a] /= b.mass;
     const std::size_t i0 = index_of_[b.ids[0]];
+    const double* body = body_ + i0 * 10;
+    for (int a = 0; a < 3; ++a) b.X[a] = body[a], b.V[a] = body[3 + a], b.inertia[a] = body[6 + a];
+    b.mass = body[9];
     b.W = {w_[i0 * 3], w_[i0 * 3 + 1], w_[i0 * 3 + 2]};
     b.q = {orient_[i0 * 4], orient_[i0 * 4 + 1], orient_[i0 * 4 + 2], orient_[i0 * 4 + 3]};
     bodies_.push_back(std::move(b));
