@@ -80,6 +80,13 @@ TEST(DemScene, NegativeFrictionIsRejectedWithItsRange) {
             "dem.yaml:10:97: materials.grains.friction: friction must be >= 0, got -0.1 (f, Coulomb friction coefficient)");
 }
 
+TEST(DemScene, NonPositiveBondRadiusMultiplierIsRejectedWithItsRange) {
+  EXPECT_EQ(error_of(edit("  walls:\n", "  contacts:\n    - {between: [grains, grains], law: parallel_bond, preset: cao2018, "
+                                        "radius_multiplier: 0}\n  walls:\n")),
+            "dem.yaml:8:91: dem.contacts.0.radius_multiplier: radius_multiplier must be > 0, got 0 (lambda: bond radius r = "
+            "lambda min(r_i, r_j))");
+}
+
 TEST(DemScene, ClumpOfOneParticleIsRejected) {
   EXPECT_EQ(error_of(edit("  walls:\n", "  clumps: {law: clump, members: [[3]]}\n  walls:\n")),
             "dem.yaml:7:34: dem.clumps.members.0: a clump links at least two particles; a clump of one particle is a plain "
@@ -134,6 +141,8 @@ TEST(DemScene, ExplainShowsNoSphFieldsAndOnlyTheNamedContactPlugin) {
   EXPECT_NE(r.output.find("method: dem"), std::string::npos);
   EXPECT_EQ(r.output.find("constitutive"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("boundary "), std::string::npos) << r.output;
+  // Only the contact plugin the scene names is loaded and listed: no other contact law.
+  for (const char* other : {"parallel_bond", "clump"}) EXPECT_EQ(r.output.find(other), std::string::npos) << other << r.output;
   // The allocated fields: the DEM's and the linear law's contact state, none of the SPH's.
   const auto from = r.output.find("fields ("), to = r.output.find("bytes per particle");
   ASSERT_NE(from, std::string::npos);
