@@ -34,13 +34,13 @@ dem:
            law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
     floor: {plane: {point: [0, 0, 0.010], normal: [0, 0, 1], extent: 0.1},
             law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
-    x_lo: {plane: {point: [-0.095, 0, 0], normal: [-1, 0, 0], extent: 0.1},
+    x_lo: {plane: {point: [-0.095, 0, 0], normal: [1, 0, 0], extent: 0.1},
            law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
-    x_hi: {plane: {point: [0.095, 0, 0], normal: [1, 0, 0], extent: 0.1},
+    x_hi: {plane: {point: [0.095, 0, 0], normal: [-1, 0, 0], extent: 0.1},
            law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
-    y_lo: {plane: {point: [0, -0.095, 0], normal: [0, -1, 0], extent: 0.1},
+    y_lo: {plane: {point: [0, -0.095, 0], normal: [0, 1, 0], extent: 0.1},
            law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
-    y_hi: {plane: {point: [0, 0.095, 0], normal: [0, 1, 0], extent: 0.1},
+    y_hi: {plane: {point: [0, 0.095, 0], normal: [0, -1, 0], extent: 0.1},
            law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
   contacts:
     - {between: [paste, paste], law: linear, normal_stiffness: 250, shear_stiffness: 100, friction: 0.2,

@@ -1,7 +1,8 @@
 // The pieces of the funnel scene (issue 6): open frustum walls (a shell with no end caps), walls
 // holding particles on the inside of a closed frustum and cylinder, a wall removed at a given time
 // (the plug, active_until), the balance probe against free fall, points files with radii and the
-// strike-off of given points by `minus`, output.points, and several contact laws on one pair.
+// strike-off of given points by `minus` (a bed resting on a wall is accepted), output.points, and
+// several contact laws on one pair.
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -195,7 +196,9 @@ TEST(FunnelPoints, PointsFileWithRadiiAndStrikeOff) {
   const std::string dir = scratch_dir("funnel_points");
   write_text(dir + "/bed.txt", "0 0 0.002 0.001\n0 0 0.006 0.0015\n0 0 0.012 0.002\n");
   const std::string text = std::string("name: bed\nmethod: dem\ndimension: 3\n") +
-                           "domain: {min: [-0.01, -0.01, 0], max: [0.01, 0.01, 0.02]}\ndem: {}\n" + kPaste +
+                           "domain: {min: [-0.01, -0.01, 0], max: [0.01, 0.01, 0.02]}\n"
+                           // The lowest sphere rests 0.1 mm into the floor: a resting contact, accepted.
+                           "dem:\n  walls:\n    floor: {plane: {point: [0, 0, 0.0011], normal: [0, 0, 1]}, " + kWall + "}\n" + kPaste +
                            "regions:\n  - {material: paste, points: bed.txt, minus: [{box: {min: [-1, -1, 0.01], max: [1, 1, 1]}}]}\n"
                            "time: {end: 1e-4}\noutput: {vtk: false, points: true}\n";
   write_text(dir + "/scene.yaml", text);
@@ -206,6 +209,13 @@ TEST(FunnelPoints, PointsFileWithRadiiAndStrikeOff) {
   std::sort(pts.begin(), pts.end(), [](const Sphere& a, const Sphere& b) { return a.z < b.z; });
   EXPECT_EQ(pts[0].r, 0.001);
   EXPECT_EQ(pts[1].r, 0.0015);
+  // 0.6 of its radius into the floor is not a resting contact: refused.
+  std::string deep = text;
+  deep.replace(deep.find("0.0011]"), 7, "0.0016]");
+  write_text(dir + "/deep.yaml", deep);
+  r = run_cfsim("run " + dir + "/deep.yaml -o " + dir + "/deep -q");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("distance 0.0004 m < half its radius, 0.0005 m"), std::string::npos) << r.output;
   // A radius on some lines only, and a radius beside the file's, are refused.
   write_text(dir + "/bad.txt", "0 0 0.002 0.001\n0 0 0.006\n");
   write_text(dir + "/bad.yaml", text.substr(0, text.find("regions:")) + "regions:\n  - {material: paste, points: bad.txt}\ntime: {end: 1e-4}\n");

@@ -481,19 +481,21 @@ void Dem<D>::setup(ParticleStore& store) {
   }
   seed_standing_time_clumps();
   setup_clumps();
-  // A particle that starts touching or behind a wall would be shot out or trapped: refuse it.
+  // A particle that starts deep in a wall or behind it would be shot out or trapped: refuse it.
+  // An overlap of less than half its radius is a resting contact (a settled bed given as points).
+
   for (int w = 0; w < nw_; ++w) {
     if (!(0 < scene_.dem.walls[w].active_until)) continue;
     Vec3 shift, vel;
     wall_state(w, 0, shift, vel);
     for (std::size_t i = 0; i < n_; ++i) {
       const double d = wall_distance(w, shift, x_ + i * D, nullptr);
-      if (d < r_[i]) {
+      if (d < 0.5 * r_[i]) {
         const WallSpec& ws = scene_.dem.walls[w];
         throw InputError(ws.where, fmt::format("wall '{}' overlaps particle {} of region '{}' at the start (centre [{:g}, {:g}, "
-                                               "{:g}], distance {:g} m < radius {:g} m{}): move the wall or the region",
+                                               "{:g}], distance {:g} m < half its radius, {:g} m{}): move the wall or the region",
                                                ws.name, i, scene_.regions[seeds[i].region].name, x_[i * D], x_[i * D + 1],
-                                               D == 3 ? x_[i * D + 2] : 0.0, d, r_[i],
+                                               D == 3 ? x_[i * D + 2] : 0.0, d, 0.5 * r_[i],
                                                d < 0 ? ", the centre is on the wall's far side" : ""));
       }
     }

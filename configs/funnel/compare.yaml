@@ -1,0 +1,46 @@
+# The funnel family for tools/compare.py (issue 6; the same cases as cases.yaml, which
+# tools/funnel_family.py reads). prepare: the fill settles one bed per seed; every case of that
+# seed runs on it. Geometry reconstructed (SPEC §5.7); Table 4.1 parameters, not calibrated.
+family: funnel
+title: Funnel flow, standing-time DEM (series 1-4)
+variant: quick
+metrics:
+  - {key: mean_outflow_rate_kg_s, label: mean outflow rate, unit: g/s, scale: 1000}
+  - {key: flow_time_s, label: flow time (95 % of the outflow), unit: s, scale: 1}
+  - {key: outflow_mass_kg, label: outflow mass, unit: g, scale: 1000}
+  - {key: initial_mass_kg, label: initial mass, unit: g, scale: 1000}
+  - {key: no_flow, label: no flow, unit: '', scale: 1}
+  - {key: standing_time.clumps_made, label: clumps, unit: '', scale: 1}
+plots:
+  - {csv: balance.csv, x: t, y: outflow_kg, label: outflow mass (kg), group_by: group}
+prepare:
+  scene: fill.yaml
+  pass: {regions.0.points: points.txt}
+cases:
+  - {name: s1_06, scene: funnel.yaml, set: {dem.standing_time.preset: series_1, dem.standing_time.time: 6 min}, seeds: [1, 2, 3], group: series 1, x: 6}
+  - {name: s1_26, scene: funnel.yaml, set: {dem.standing_time.preset: series_1, dem.standing_time.time: 26 min}, seeds: [1, 2, 3], group: series 1, x: 26}
+  - {name: s1_46, scene: funnel.yaml, set: {dem.standing_time.preset: series_1, dem.standing_time.time: 46 min}, seeds: [1, 2, 3], group: series 1, x: 46}
+  - {name: s2_06, scene: funnel.yaml, set: {dem.standing_time.preset: series_2, dem.standing_time.time: 6 min}, seeds: [1, 2, 3], group: series 2, x: 6}
+  - {name: s2_11, scene: funnel.yaml, set: {dem.standing_time.preset: series_2, dem.standing_time.time: 11 min}, seeds: [1, 2, 3], group: series 2, x: 11}
+  - {name: s2_16, scene: funnel.yaml, set: {dem.standing_time.preset: series_2, dem.standing_time.time: 16 min}, seeds: [1, 2, 3], group: series 2, x: 16}
+  - {name: s3_06, scene: funnel.yaml, set: {dem.standing_time.preset: series_3, dem.standing_time.time: 6 min}, seeds: [1, 2, 3], group: series 3, x: 6}
+  - {name: s3_11, scene: funnel.yaml, set: {dem.standing_time.preset: series_3, dem.standing_time.time: 11 min}, seeds: [1, 2, 3], group: series 3, x: 11}
+  - {name: s3_16, scene: funnel.yaml, set: {dem.standing_time.preset: series_3, dem.standing_time.time: 16 min}, seeds: [1, 2, 3], group: series 3, x: 16}
+  - {name: s3_21, scene: funnel.yaml, set: {dem.standing_time.preset: series_3, dem.standing_time.time: 21 min}, seeds: [1, 2, 3], group: series 3, x: 21}
+  - {name: s4_06, scene: funnel.yaml, set: {dem.standing_time.preset: series_4, dem.standing_time.time: 6 min}, seeds: [1, 2, 3], group: series 4, x: 6}
+  - {name: s4_16, scene: funnel.yaml, set: {dem.standing_time.preset: series_4, dem.standing_time.time: 16 min}, seeds: [1, 2, 3], group: series 4, x: 16}
+  - {name: s4_26, scene: funnel.yaml, set: {dem.standing_time.preset: series_4, dem.standing_time.time: 26 min}, seeds: [1, 2, 3], group: series 4, x: 26}
+  - {name: s4_36, scene: funnel.yaml, set: {dem.standing_time.preset: series_4, dem.standing_time.time: 36 min}, seeds: [1, 2, 3], group: series 4, x: 36}
+  - {name: s4_46, scene: funnel.yaml, set: {dem.standing_time.preset: series_4, dem.standing_time.time: 46 min}, seeds: [1, 2, 3], group: series 4, x: 46}
+experiments:
+  - {case: s2_06, metric: flow_time_s, value: 9, source: "ch. 4.5 (total flow time about 9 s; full variant only)"}
+  - {case: s2_16, metric: no_flow, value: true, source: ch. 4.5}
+  - {case: s3_21, metric: no_flow, value: false, source: ch. 4.5}
+  - {case: s4_46, metric: no_flow, value: false, source: ch. 4.5}
+  - {case: s1_46, metric: no_flow, value: false, source: "ch. 3.4, 4.5"}
+trends:
+  - {name: outflow rate falls with standing time (series 1), metric: mean_outflow_rate_kg_s, order: decreasing, cases: [s1_06, s1_26, s1_46], source: "ch. 3.4, 4.5"}
+  - {name: outflow rate falls with standing time (series 2), metric: mean_outflow_rate_kg_s, order: decreasing, cases: [s2_06, s2_11, s2_16], source: "ch. 3.4, 4.5"}
+  - {name: outflow rate falls with standing time (series 3), metric: mean_outflow_rate_kg_s, order: decreasing, cases: [s3_06, s3_11, s3_16, s3_21], source: "ch. 3.4, 4.5"}
+  - {name: outflow rate falls with standing time (series 4), metric: mean_outflow_rate_kg_s, order: decreasing, cases: [s4_06, s4_16, s4_26, s4_36, s4_46], source: "ch. 3.4, 4.5"}
+  - {name: series 4 fastest at 6 min, metric: mean_outflow_rate_kg_s, order: decreasing, cases: [s4_06, s2_06], source: ch. 3.4}
