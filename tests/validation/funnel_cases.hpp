@@ -1,10 +1,9 @@
-// The funnel family's cases run through cfsim (configs/funnel/cases.yaml): a fill per seed, then
-// the funnel at each standing time on that bed. Shared by the quick (validation) and the full
-// (slow) tests.
+// The funnel family's cases run through cfsim (configs/funnel/cases.yaml): one fill, then the
+// funnel at each standing time on that bed with three clump seeds. Shared by the quick
+// (validation) and the full (slow) tests. (tools/funnel_family.py fills one bed per seed as well.)
 #pragma once
 
 #include <algorithm>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -25,37 +24,42 @@ struct Case {
   bool no_flow;
 };
 
-// Runs the fill of `seed` once, then the funnel at each standing time on that bed.
-inline std::map<int, Case> run_seed(const std::string& variant, int seed, const std::string& preset, const std::vector<int>& minutes) {
+// The bed of fill seed 1, settled once per variant (and reused by every case of that variant).
+inline std::string bed(const std::string& variant) {
   const YAML::Node cases = YAML::LoadFile(source_path("configs/funnel/cases.yaml"));
   const std::string sel = variant == "full" ? "" : " --variant " + variant;
-  const std::string dir = scratch_dir("funnel_" + variant + "_" + preset + "_seed" + std::to_string(seed));
-  auto r = run_cfsim("run " + source_path(cases["fill"].as<std::string>()) + " -o " + dir + "/fill -q --threads 2" + sel +
-                     " --set run.seed=" + std::to_string(seed));
+  const std::string dir = scratch_dir("funnel_fill_" + variant);
+  auto r = run_cfsim("run " + source_path(cases["fill"].as<std::string>()) + " -o " + dir + " -q --threads 2" + sel + " --set run.seed=1");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  std::map<int, Case> out;
-  for (int t : minutes) {
-    const std::string o = dir + "/t" + std::to_string(t);
-    r = run_cfsim("run " + source_path(cases["scene"].as<std::string>()) + " -o " + o + " -q --threads 2" + sel +
-                  " --set regions.0.points=" + dir + "/fill/points.txt --set dem.standing_time.preset=" + preset +
-                  " --set 'dem.standing_time.time=" + std::to_string(t) + " min' --set run.seed=" + std::to_string(seed));
-    EXPECT_EQ(r.exit_code, 0) << r.output;
-    const auto m = read_json(o + "/summary.json")["metrics"];
-    out[t] = {m["mean_outflow_rate_kg_s"], m["flow_time_s"], m["outflow_mass_kg"], m["initial_mass_kg"], m["no_flow"]};
-  }
-  return out;
+  return dir + "/points.txt";
+}
+
+// One case on `points`: the standing-time model with clump seed `seed` (the source's random
+// realisations: the clumps are drawn at random, the bed is the same).
+inline Case run_case(const std::string& variant, const std::string& points, const std::string& preset, int minutes, int seed) {
+  const YAML::Node cases = YAML::LoadFile(source_path("configs/funnel/cases.yaml"));
+  const std::string sel = variant == "full" ? "" : " --variant " + variant;
+  const std::string o = scratch_dir("funnel_" + variant + "_" + preset + "_" + std::to_string(minutes) + "min_seed" + std::to_string(seed));
+  auto r = run_cfsim("run " + source_path(cases["scene"].as<std::string>()) + " -o " + o + " -q --threads 2" + sel +
+                     " --set regions.0.points=" + points + " --set dem.standing_time.preset=" + preset + " --set 'dem.standing_time.time=" +
+                     std::to_string(minutes) + " min' --set run.seed=" + std::to_string(seed));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const auto m = read_json(o + "/summary.json")["metrics"];
+  return {m["mean_outflow_rate_kg_s"], m["flow_time_s"], m["outflow_mass_kg"], m["initial_mass_kg"], m["no_flow"]};
 }
 
 // Rates of every seed at the earlier time all above those at the later time: the fall is larger
-// than the seed spread (the ranges do not overlap).
+// than the spread of the three realisations (the ranges do not overlap).
 inline void expect_rate_falls(const std::string& variant, const std::string& preset, int early, int late) {
+  const std::string points = bed(variant);
   std::vector<double> a, b;
   for (int seed = 1; seed <= 3; ++seed) {
-    const auto c = run_seed(variant, seed, preset, {early, late});
-    a.push_back(c.at(early).rate_kg_s), b.push_back(c.at(late).rate_kg_s);
-    // The bed is weighed whole: what flowed out and what is left add up to what was there.
-    EXPECT_GT(c.at(early).initial_kg, 0);
-    EXPECT_LE(c.at(early).outflow_kg, c.at(early).initial_kg * (1 + 1e-12));
+    const Case e = run_case(variant, points, preset, early, seed), l = run_case(variant, points, preset, late, seed);
+    a.push_back(e.rate_kg_s), b.push_back(l.rate_kg_s);
+    // Both flows ran: a bed was weighed, and no more came out than was there.
+    EXPECT_GT(e.initial_kg, 0);
+    EXPECT_LE(e.outflow_kg, e.initial_kg * (1 + 1e-12));
+    EXPECT_LE(l.outflow_kg, l.initial_kg * (1 + 1e-12));
   }
   const double lo = *std::min_element(a.begin(), a.end()), hi = *std::max_element(b.begin(), b.end());
   EXPECT_GT(lo, hi) << preset << ": mean outflow rate at " << early << " min (min over seeds " << lo << " kg/s) not above "
