@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Runs the funnel family of configs/funnel/cases.yaml (issue 6) and tabulates it.
 
 For each seed: the fill (configs/funnel/fill.yaml) settles a bed; for each case (series, standing
@@ -9,7 +9,7 @@ time) the funnel scene runs on that bed with the same seed. Writes, under --out:
   funnel_outflow.png                            outflow mass against time, every run
 Runs one simulation at a time (the machine is shared); `nice -n 10` it for long families.
 
-  python3 tools/funnel_family.py --variant quick --out out/funnel_quick [--series 1] [--threads 2]
+  /usr/bin/python3 tools/funnel_family.py --variant quick --out out/funnel_quick [--series 1] [--threads 2]
 """
 import argparse
 import csv
