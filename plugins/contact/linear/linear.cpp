@@ -43,7 +43,7 @@ class Linear final : public cf::ContactLaw {
       double* xi = xi_all + k * D;
       // Apart: no contact. A bonded pair that has opened reaches every law of its pair (the
       // parallel bond still pulls); the linear spring must not pull with it.
-      if (b.overlap[k] <= 0) {
+      if (b.overlap[k] < 0) {
         for (int a = 0; a < D; ++a) xi[a] = 0;
         continue;
       }
