@@ -155,12 +155,14 @@ class Runner {
           c["linear_iterations_max"] = std::max<std::int64_t>(c["linear_iterations_max"], st.linear_iterations_max);
           c["unconverged_steps"] += !st.converged;
         }
-        if (s.output.probe_interval <= 0 || clock.time >= probe_samples_ * s.output.probe_interval - 1e-12) sample_probes();
+        bool sampled = false;
+        if (s.output.probe_interval <= 0 || clock.time >= probe_samples_ * s.output.probe_interval - 1e-12) sample_probes(), sampled = true;
         if (s.output.vtk_interval > 0 && clock.time >= vtk_written_ * s.output.vtk_interval - 1e-12) write_vtk();
         if (progress && std::chrono::duration<double>(Clock::now() - last_progress).count() > 0.5) {
           last_progress = Clock::now();
           show_progress(wall(start));
         }
+        if (sampled && !(ended_by_ = probe_stop()).empty()) break;
       }
     } catch (const UnstableError& e) {
       status = "unstable";
@@ -198,6 +200,12 @@ class Runner {
     const double t = p_.method->clock().time;
     for (auto& pr : p_.probes) pr->sample(p_.store, p_.method->fluid_count(), t);
     ++probe_samples_;
+  }
+  // The first probe whose criterion ends the run: "<probe>: <why>".
+  std::string probe_stop() const {
+    for (const auto& pr : p_.probes)
+      if (auto why = pr->stop_reason(); !why.empty()) return pr->name() + ": " + why;
+    return {};
   }
   void write_vtk() {
     if (p_.scene.output.vtk) vtk_.write(p_.store, p_.method->clock().time);
@@ -240,6 +248,8 @@ class Runner {
     j["dimension"] = s.domain.dim;
     j["status"] = status;
     if (!diagnostic.empty()) j["diagnostic"] = diagnostic;
+    // What ended the run: a probe's criterion, or the end time (time.end) or step limit.
+    j["ended_by"] = status != "completed" ? status : !ended_by_.empty() ? ended_by_ : c.time >= s.time.end ? "time.end" : "time.max_steps";
     j["git_revision"] = kGitRevision;
     j["cfsim_version"] = kVersion;
     nlohmann::json plugins = nlohmann::json::array();
@@ -292,6 +302,7 @@ class Runner {
   VtkSeries vtk_;
   std::int64_t vtk_written_ = 0, probe_samples_ = 0;
   double wall_before_ = 0;
+  std::string ended_by_;
   RunState stats_;  // only its time-step and solver statistics are used here
 };
 

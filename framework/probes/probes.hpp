@@ -27,6 +27,9 @@ class Probe {
   virtual void check_fields(const ParticleStore& /*store*/) const {}
   // A line for the progress display, empty if the probe has nothing to say.
   virtual std::string status() const { return {}; }
+  // Non-empty when the probe's criterion ends the run (the spreading stopped, the front stopped):
+  // why, for the summary. Decided from the rows alone, so a resumed run ends where the run would.
+  virtual std::string stop_reason() const { return {}; }
 
   std::vector<std::vector<double>>& rows() { return rows_; }
   const std::vector<std::vector<double>>& rows() const { return rows_; }
