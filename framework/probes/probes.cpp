@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
 
 #include <fmt/format.h>
@@ -653,6 +654,138 @@ class FieldMeansProbe final : public Probe {
   SourceLocation where_;
 };
 
+
+// The spread of a flow-table test (SPEC §5.7): the mean of `directions` diameters through the
+// centre, each the extent of the particles on the table (centre within `layer` of its surface)
+// lying within `band` of that diameter's line, from the outer edge on one side to the outer edge
+// on the other (a particle's radius, or half a spacing, beyond its centre). The run may end when
+// the spreading has stopped: the spread radius changed by less than `stop_speed` x `hold` over the
+// last `hold` seconds, once the flow has started (the radius grew by that much) and t >= `after`.
+// Reads positions (and radii where the method has them) only: the same probe serves SPH and DEM.
+class SpreadProbe final : public Probe {
+ public:
+  SpreadProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), half_spacing_(0.5 * s.sph.spacing) {
+    ProbeArgs a(spec, {"table", "layer", "band", "directions", "stop_speed", "hold", "after"}, {"up", "end_run"}, {"centre"});
+    name_ = spec.name;
+    up_ = a.axis("up", dim_ - 1, dim_);
+    table_ = a.number("table", 0.0);
+    // 10 mm: the bottom of a spread mortar; a grain thrown up or carried on the lifted cone is not
+    // part of the spread.
+    layer_ = a.number("layer", 0.01);
+    // 5 mm either side of the line: a few grains of 1-2 mm (or SPH spacings) wide.
+    band_ = a.number("band", 0.005);
+    const double dirs = a.number("directions", dim_ == 3 ? 4 : 1);
+    // A settled spread creeps by a grain now and then: 5 mm/s of the radius held for 0.5 s lets it
+    // grow by at most 2.5 mm (5 mm, 2.4 % of the 210 mm spread of series 1) in the last half second.
+    stop_speed_ = a.number("stop_speed", 0.005);
+    hold_ = a.number("hold", 0.5);
+    after_ = a.number("after", 0.0);
+    end_run_ = a.word("end_run", {"true", "false"}, "true") == "true";
+    auto positive = [&](const char* k, double v) {
+      if (!(v > 0)) throw InputError(a.where(k), fmt::format("{} must be > 0, got {:g}", k, v));
+    };
+    positive("layer", layer_), positive("band", band_), positive("stop_speed", stop_speed_), positive("hold", hold_);
+    if (!(after_ >= 0)) throw InputError(a.where("after"), fmt::format("after must be >= 0 s, got {:g}", after_));
+    if (dim_ == 2 && dirs != 1) throw InputError(a.where("directions"), "a 2D spread has one diameter (directions: 1)");
+    if (dirs != std::floor(dirs) || dirs < 1 || dirs > 36)
+      throw InputError(a.where("directions"), fmt::format("directions is a whole number of diameters in 1..36, got {:g}", dirs));
+    directions_ = static_cast<int>(dirs);
+    const std::vector<double> c = a.list("centre");
+    if (!c.empty() && static_cast<int>(c.size()) != dim_ - 1)
+      throw InputError(a.where("centre"), fmt::format("centre is the {} in-plane coordinate{} of the spread's centre", dim_ - 1,
+                                                      dim_ == 3 ? "s" : ""));
+    has_centre_ = !c.empty();
+    for (std::size_t k = 0; k < c.size(); ++k) centre_[k] = c[k];
+  }
+  std::vector<std::string> columns() const override {
+    std::vector<std::string> c = {"t", "spread", "speed"};
+    for (int k = 0; k < directions_; ++k) c.push_back(fmt::format("d{}", k));
+    return c;
+  }
+  void sample(const ParticleStore& store, std::size_t n_fluid, double t) override {
+    const double* x = store.f64("position");
+    const double* r = store.has("radius") ? store.f64("radius") : nullptr;
+    // The two in-plane axes, and the particles on the table.
+    int u = -1, w = -1;
+    for (int a = 0; a < dim_; ++a)
+      if (a != up_) (u < 0 ? u : w) = a;
+    std::vector<std::size_t> on;
+    double cu = 0, cw = 0;
+    for (std::size_t i = 0; i < n_fluid; ++i)
+      if (x[i * dim_ + up_] - table_ <= layer_) {
+        on.push_back(i);
+        cu += x[i * dim_ + u], cw += w >= 0 ? x[i * dim_ + w] : 0;
+      }
+    if (has_centre_) cu = centre_[0], cw = centre_[1];
+    else if (!on.empty()) cu /= on.size(), cw /= on.size();
+    std::vector<double> row = {t, 0, 0};
+    double sum = 0;
+    for (int k = 0; k < directions_; ++k) {
+      const double phi = M_PI * k / directions_, eu = std::cos(phi), ew = std::sin(phi);
+      double plus = 0, minus = 0;
+      for (std::size_t i : on) {
+        const double du = x[i * dim_ + u] - cu, dw = w >= 0 ? x[i * dim_ + w] - cw : 0;
+        if (std::abs(-ew * du + eu * dw) > band_) continue;
+        const double along = eu * du + ew * dw, edge = r ? r[i] : half_spacing_;
+        plus = std::max(plus, along + edge), minus = std::max(minus, -along + edge);
+      }
+      row.push_back(plus + minus);
+      sum += plus + minus;
+    }
+    row[1] = sum / directions_;
+    if (!rows_.empty() && t > rows_.back()[0]) row[2] = 0.5 * (row[1] - rows_.back()[1]) / (t - rows_.back()[0]);
+    rows_.push_back(std::move(row));
+  }
+  std::string status() const override {
+    return rows_.empty() ? std::string() : fmt::format("{} {:.1f} mm", name_, rows_.back()[1] * 1e3);
+  }
+  std::string stop_reason() const override {
+    if (!end_run_ || !scan()) return {};
+    return fmt::format("the spread radius changed by less than {:g} m/s x {:g} s over the last {:g} s", stop_speed_, hold_, hold_);
+  }
+  void finish(nlohmann::json& metrics, nlohmann::json&) const override {
+    if (rows_.empty()) return;
+    metrics[name_ + "_mm"] = rows_.back()[1] * 1e3;
+    metrics[name_ + "_initial_mm"] = rows_.front()[1] * 1e3;
+    const auto stop = scan();
+    metrics[name_ + "_stopped"] = stop.has_value();
+    metrics[name_ + "_stop_time_s"] = stop ? nlohmann::json(*stop) : nlohmann::json(nullptr);
+    metrics[name_ + "_stop_speed_m_per_s"] = stop_speed_;
+    metrics[name_ + "_hold_s"] = hold_;
+  }
+
+ private:
+  // When the spreading stopped (the start of the first quiet window), scanning the rows not seen
+  // yet. A sample ends a quiet window when the flow has started by then (the radius grew by
+  // stop_speed x hold) and over [t - hold, t], which begins at or after `after` and after the first
+  // sample, the radius varied by at most stop_speed x hold. Kept from the rows alone: a resumed run
+  // rescans its restored rows.
+  std::optional<double> scan() const {
+    const double limit = stop_speed_ * hold_;
+    for (; scanned_ < rows_.size() && !stop_; ++scanned_) {
+      const std::size_t k = scanned_;
+      started_ = started_ || 0.5 * (rows_[k][1] - rows_.front()[1]) > limit;
+      const double t0 = rows_[k][0] - hold_;
+      if (!started_ || t0 < after_ - 1e-12 || t0 < rows_.front()[0] - 1e-12) continue;
+      double lo = rows_[k][1], hi = lo;
+      bool quiet = true;
+      for (std::size_t j = k; quiet && j-- > 0 && rows_[j][0] >= t0 - 1e-12;) {
+        lo = std::min(lo, rows_[j][1]), hi = std::max(hi, rows_[j][1]);
+        quiet = 0.5 * (hi - lo) <= limit;
+      }
+      if (quiet) stop_ = t0;
+    }
+    return stop_;
+  }
+  int dim_, up_ = 2, directions_ = 4;
+  double half_spacing_, table_ = 0, layer_ = 0.01, band_ = 0.005, stop_speed_ = 0.005, hold_ = 0.5, after_ = 0;
+  bool end_run_ = true, has_centre_ = false;
+  double centre_[2] = {0, 0};
+  mutable std::size_t scanned_ = 0;
+  mutable bool started_ = false;
+  mutable std::optional<double> stop_;
+};
+
 }  // namespace
 
 std::string Probe::csv() const {
@@ -670,6 +803,7 @@ std::vector<std::unique_ptr<Probe>> make_probes(const Scene& scene) {
     else if (spec.type == "hydrostatic") probes.push_back(std::make_unique<HydrostaticProbe>(scene, spec));
     else if (spec.type == "motion") probes.push_back(std::make_unique<MotionProbe>(scene, spec));
     else if (spec.type == "field_means") probes.push_back(std::make_unique<FieldMeansProbe>(scene, spec));
+    else if (spec.type == "spread") probes.push_back(std::make_unique<SpreadProbe>(scene, spec));
     else probes.push_back(std::make_unique<ProfileProbe>(scene, spec));
   }
   return probes;
