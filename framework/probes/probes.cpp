@@ -658,14 +658,16 @@ class FieldMeansProbe final : public Probe {
 // The spread of a flow-table test (SPEC §5.7): the mean of `directions` diameters through the
 // centre, each the extent of the particles on the table (centre within `layer` of its surface)
 // lying within `band` of that diameter's line, from the outer edge on one side to the outer edge
-// on the other (a particle's radius, or half a spacing, beyond its centre). The run may end when
+// on the other (a particle's radius, or half a spacing, beyond its centre). Walking out from the
+// centre, a side ends at the first gap wider than `gap` between successive centres: grains that
+// left the body of the spread (a sphere rolls on without rolling resistance) are not its edge. The run may end when
 // the spreading has stopped: the spread radius changed by less than `stop_speed` x `hold` over the
 // last `hold` seconds, once the flow has started (the radius grew by that much) and t >= `after`.
 // Reads positions (and radii where the method has them) only: the same probe serves SPH and DEM.
 class SpreadProbe final : public Probe {
  public:
   SpreadProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), half_spacing_(0.5 * s.sph.spacing) {
-    ProbeArgs a(spec, {"table", "layer", "band", "directions", "stop_speed", "hold", "after"}, {"up", "end_run"}, {"centre"});
+    ProbeArgs a(spec, {"table", "layer", "band", "gap", "directions", "stop_speed", "hold", "after"}, {"up", "end_run"}, {"centre"});
     name_ = spec.name;
     up_ = a.axis("up", dim_ - 1, dim_);
     table_ = a.number("table", 0.0);
@@ -674,6 +676,8 @@ class SpreadProbe final : public Probe {
     layer_ = a.number("layer", 0.01);
     // 5 mm either side of the line: a few grains of 1-2 mm (or SPH spacings) wide.
     band_ = a.number("band", 0.005);
+    // 10 mm: 2.5 of the largest grain diameters of the flow-table mortar (SPEC §5.2, r <= 2 mm).
+    gap_ = a.number("gap", 0.01);
     const double dirs = a.number("directions", dim_ == 3 ? 4 : 1);
     // A settled spread creeps by a grain now and then: 5 mm/s of the radius held for 0.5 s lets it
     // grow by at most 2.5 mm (5 mm, 2.4 % of the 210 mm spread of series 1) in the last half second.
@@ -684,7 +688,7 @@ class SpreadProbe final : public Probe {
     auto positive = [&](const char* k, double v) {
       if (!(v > 0)) throw InputError(a.where(k), fmt::format("{} must be > 0, got {:g}", k, v));
     };
-    positive("layer", layer_), positive("band", band_), positive("stop_speed", stop_speed_), positive("hold", hold_);
+    positive("layer", layer_), positive("band", band_), positive("gap", gap_), positive("stop_speed", stop_speed_), positive("hold", hold_);
     if (!(after_ >= 0)) throw InputError(a.where("after"), fmt::format("after must be >= 0 s, got {:g}", after_));
     if (dim_ == 2 && dirs != 1) throw InputError(a.where("directions"), "a 2D spread has one diameter (directions: 1)");
     if (dirs != std::floor(dirs) || dirs < 1 || dirs > 36)
@@ -722,15 +726,25 @@ class SpreadProbe final : public Probe {
     double sum = 0;
     for (int k = 0; k < directions_; ++k) {
       const double phi = M_PI * k / directions_, eu = std::cos(phi), ew = std::sin(phi);
-      double plus = 0, minus = 0;
+      side_[0].clear(), side_[1].clear();
       for (std::size_t i : on) {
         const double du = x[i * dim_ + u] - cu, dw = w >= 0 ? x[i * dim_ + w] - cw : 0;
         if (std::abs(-ew * du + eu * dw) > band_) continue;
         const double along = eu * du + ew * dw, edge = r ? r[i] : half_spacing_;
-        plus = std::max(plus, along + edge), minus = std::max(minus, -along + edge);
+        side_[along < 0].push_back({std::abs(along), edge});
       }
-      row.push_back(plus + minus);
-      sum += plus + minus;
+      double d = 0;
+      for (auto& sd : side_) {
+        std::sort(sd.begin(), sd.end());
+        double last = 0, reach = 0;
+        for (const auto& [along, edge] : sd) {
+          if (along - last > gap_) break;
+          last = along, reach = std::max(reach, along + edge);
+        }
+        d += reach;
+      }
+      row.push_back(d);
+      sum += d;
     }
     row[1] = sum / directions_;
     if (!rows_.empty() && t > rows_.back()[0]) row[2] = 0.5 * (row[1] - rows_.back()[1]) / (t - rows_.back()[0]);
@@ -778,7 +792,8 @@ class SpreadProbe final : public Probe {
     return stop_;
   }
   int dim_, up_ = 2, directions_ = 4;
-  double half_spacing_, table_ = 0, layer_ = 0.01, band_ = 0.005, stop_speed_ = 0.005, hold_ = 0.5, after_ = 0;
+  double half_spacing_, table_ = 0, layer_ = 0.01, band_ = 0.005, gap_ = 0.01, stop_speed_ = 0.005, hold_ = 0.5, after_ = 0;
+  std::vector<std::pair<double, double>> side_[2];  // per sample: (distance from the centre, edge) on each side
   bool end_run_ = true, has_centre_ = false;
   double centre_[2] = {0, 0};
   mutable std::size_t scanned_ = 0;

@@ -43,7 +43,8 @@ std::unique_ptr<Probe> make_probe(const std::string& probe) {
 
 // A pancake of radius R (centres) on the table around (cx, cy): particles of radius r on the
 // eight half-lines at multiples of 45 degrees, every 2 mm out to R; plus one grain far out but
-// 12 mm above the table (not on it) and one far out at 22.5 degrees (off every diameter's line).
+// 12 mm above the table (not on it), one far out at 22.5 degrees (off every diameter's line; with
+// gap: 1 it counts on that line) and one that rolled away, 30 mm beyond the edge on the 0-degree line.
 struct Pancake {
   double cx = 0.02, cy = -0.01, r = 0.0015;
   void place(ParticleStore& store, double R) const {
@@ -54,6 +55,7 @@ struct Pancake {
         pts.push_back({cx + 0.002 * m * std::cos(k * M_PI / 4), cy + 0.002 * m * std::sin(k * M_PI / 4), r});
     pts.push_back({cx + 2 * R, cy, 0.012});
     pts.push_back({cx + 2 * R * std::cos(M_PI / 8), cy + 2 * R * std::sin(M_PI / 8), r});
+    pts.push_back({cx + R + 0.03, cy, r});
     store.resize(pts.size());
     double* x = store.f64("position");
     double* rad = store.f64("radius");
@@ -80,7 +82,8 @@ TEST(SpreadProbe, DiametersAreTheEdgeToEdgeExtentThroughTheCentre) {
     probe->sample(store, store.size(), 0);
     const auto& row = probe->rows().back();
     ASSERT_EQ(row.size(), 3u + 4u);  // t, spread, speed, d0..d3
-    // Every diameter: centre to the last grain (50 mm) plus its radius, on both sides: 103 mm.
+    // Every diameter: centre to the last grain (50 mm) plus its radius, on both sides: 103 mm; the
+    // grain 30 mm beyond the edge is past a gap wider than 10 mm.
     for (int k = 0; k < 4; ++k) EXPECT_NEAR(row[3 + k], 2 * (0.05 + p.r), 1e-12) << "direction " << k << centre;
     EXPECT_NEAR(row[1], 0.103, 1e-12);
   }
@@ -89,16 +92,17 @@ TEST(SpreadProbe, DiametersAreTheEdgeToEdgeExtentThroughTheCentre) {
 TEST(SpreadProbe, EightDirectionsSeeTheirOwnLines) {
   // 8 diameters: the ones at 22.5 degrees steps see the line's own grains only near the centre
   // (band 5 mm), except the one through the far grain at 22.5 degrees (100 mm out).
-  auto probe = make_probe("{type: spread, directions: 8, centre: [0.02, -0.01]}");
+  auto probe = make_probe("{type: spread, directions: 8, centre: [0.02, -0.01], gap: 1}");
   ParticleStore store = dem_store();
   Pancake p;
   p.place(store, 0.05);
   probe->sample(store, store.size(), 0);
   const auto& row = probe->rows().back();
   ASSERT_EQ(row.size(), 3u + 8u);
-  EXPECT_NEAR(row[3 + 0], 0.103, 1e-12);
+  EXPECT_NEAR(row[3 + 0], 0.103 + 0.03, 1e-12);  // no gap is too wide: the stray grain counts
   EXPECT_NEAR(row[3 + 2], 0.103, 1e-12);
-  // Direction 1 (22.5 deg): the far grain at +100 mm; on the other side the grains of the
+  // Direction 1 (22.5 deg): the far grain at +100 mm (the gap to it does not count here); on the
+  // other side the grains of the
   // 0- and 45-degree lines within 5 mm of the line: those at s sin(22.5 deg) <= 5 mm, s <= 13 mm
   // (the 12 mm ones).
   EXPECT_NEAR(row[3 + 1], (0.1 + p.r) + (0.012 * std::cos(M_PI / 8) + p.r), 1e-12);
