@@ -78,13 +78,19 @@ std::optional<std::string> compressibility_warning(const Scene& s, const Particl
                      where, c0, g * depth, depth, std::sqrt(v2), std::sqrt(std::max(g * depth, v2) / kDelta), 100 * expected);
 }
 
-std::unique_ptr<Prepared> prepare(const std::string& file, const std::string& text, const Overrides& overrides) {
+void set_threads(const Scene& scene, int requested);
+
+// threads: as RunOptions::threads; set before the method's set-up, which may run a settle stage.
+std::unique_ptr<Prepared> prepare(const std::string& file, const std::string& text, const Overrides& overrides, int threads,
+                                  bool skip_stages = false) {
   auto p = std::make_unique<Prepared>();
   p->scene = text.empty() ? parse_scene_file(file, overrides) : parse_scene_text(text, file, overrides);
+  set_threads(p->scene, threads);
   p->loader = std::make_unique<PluginLoader>(PluginLoader::search_path(p->scene.plugin_paths));
   resolve_plugins(p->scene, *p->loader);
   p->probes = make_probes(p->scene);
   p->method = p->scene.method == "dem" ? make_dem(p->scene) : make_sph(p->scene);
+  if (skip_stages) p->method->skip_set_up_stages();
   p->method->setup(p->store);
   for (const auto& pr : p->probes) pr->check_fields(p->store);
   p->warnings = p->method->warnings();
@@ -224,6 +230,7 @@ class Runner {
     st.solver_counters = stats_.solver_counters;
     for (const auto& pr : p_.probes) st.probe_rows.push_back(pr->rows());
     st.vtk_entries = vtk_.entries();
+    st.method_state = p_.method->saved_state();
     write_checkpoint(opts_.out_dir, p_.store, st);
     write_csvs();
   }
@@ -315,8 +322,7 @@ void set_threads(const Scene& scene, int requested) {
 }  // namespace
 
 int run_scene(const std::string& scene_file, const RunOptions& opts) {
-  auto p = prepare(scene_file, "", opts.overrides);
-  set_threads(p->scene, opts.threads);
+  auto p = prepare(scene_file, "", opts.overrides, opts.threads);
   fs::create_directories(opts.out_dir);
   // What a resumed run needs: the scene as resolved (overrides applied) and where it came from.
   // The thread count is recorded as used: the per-thread sums of a resumed run must be the same.
@@ -336,11 +342,10 @@ int resume_run(const std::string& dir, const RunOptions& opts_in) {
   std::stringstream text;
   text << scene_in.rdbuf();
   // Relative plugin paths and file names resolve as in the original scene file.
-  auto p = prepare(origin["scene_file"].get<std::string>(), text.str(), {});
   RunOptions opts = opts_in;
   opts.out_dir = dir;
   if (opts.threads == 0) opts.threads = origin["threads"].get<int>();
-  set_threads(p->scene, opts.threads);
+  auto p = prepare(origin["scene_file"].get<std::string>(), text.str(), {}, opts.threads, true);
   // A kill while a file was being written leaves its <name>.tmp beside the intact previous file;
   // the resumed run rewrites it, so the leftover goes.
   for (const auto& f : fs::directory_iterator(dir))
@@ -352,6 +357,7 @@ int resume_run(const std::string& dir, const RunOptions& opts_in) {
     throw InputError(SourceLocation{dir, 0, 0, ""}, e.what());
   }
   p->method->clock() = st.clock;
+  p->method->restore_state(st.method_state);
   p->method->resume(p->store);
   Runner runner(*p, opts);
   runner.restore(st);
@@ -359,10 +365,10 @@ int resume_run(const std::string& dir, const RunOptions& opts_in) {
 }
 
 void explain_scene(const std::string& scene_file, const Overrides& overrides, std::ostream& out) {
-  auto p = prepare(scene_file, "", overrides);
+  auto p = prepare(scene_file, "", overrides, 0, true);
   explain(*p, out);
 }
 
-void validate_scene(const std::string& scene_file, const Overrides& overrides) { prepare(scene_file, "", overrides); }
+void validate_scene(const std::string& scene_file, const Overrides& overrides) { prepare(scene_file, "", overrides, 0, true); }
 
 }  // namespace cf

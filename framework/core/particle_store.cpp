@@ -104,6 +104,18 @@ void ParticleStore::reorder(const std::vector<std::size_t>& order) {
   }
 }
 
+void ParticleStore::select(const std::vector<std::size_t>& keep) {
+  for (std::size_t k : keep)
+    if (k >= n_) throw std::logic_error("select: index beyond the store");
+  for (size_t f = 0; f < decls_.size(); ++f) {
+    const size_t stride = decls_[f].components * element_size(decls_[f].type);
+    std::vector<unsigned char> tmp(keep.size() * stride);
+    for (size_t k = 0; k < keep.size(); ++k) std::memcpy(tmp.data() + k * stride, data_[f].data() + keep[k] * stride, stride);
+    data_[f].swap(tmp);
+  }
+  n_ = keep.size();
+}
+
 std::size_t ParticleStore::bytes_per_particle() const {
   std::size_t b = 0;
   for (const auto& d : decls_) b += d.components * element_size(d.type);

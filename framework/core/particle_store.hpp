@@ -51,6 +51,9 @@ class ParticleStore {
 
   // new index k holds what old index order[k] held, for every field.
   void reorder(const std::vector<std::size_t>& order);
+  // Keeps the particles at the listed indices (distinct), in that order, and drops the others; ids
+  // are kept, so they may have gaps afterwards.
+  void select(const std::vector<std::size_t>& keep);
 
   std::size_t bytes_per_particle() const;  // from the declarations
   std::size_t allocated_bytes() const;     // what the store actually holds

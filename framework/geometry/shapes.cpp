@@ -62,8 +62,8 @@ class Plane final : public Shape {
 // trapezoid {0 ≤ h ≤ height, |ρ| ≤ r(h)} in the (ρ, h) half-plane.
 class Frustum final : public Shape {
  public:
-  Frustum(int d, Vec3 base, Vec3 axis, double height, double rb, double rt)
-      : base_(base), height_(height), rb_(rb), rt_(rt) {
+  Frustum(int d, Vec3 base, Vec3 axis, double height, double rb, double rt, bool open)
+      : base_(base), height_(height), rb_(rb), rt_(rt), open_(open) {
     dim = d;
     double n = norm(axis);
     if (!(n > 0) || !(height > 0) || rb < 0 || rt < 0 || (rb == 0 && rt == 0))
@@ -80,7 +80,8 @@ class Frustum final : public Shape {
     const double pts[4][2] = {{0, 0}, {rb_, 0}, {rt_, height_}, {0, height_}};
     double best = std::numeric_limits<double>::infinity();
     bool inside = h >= 0 && h <= height_ && rho <= rb_ + (rt_ - rb_) * h / height_;
-    for (int e = 1; e < 4; ++e) {  // the axis edge (3→0) is not a surface
+    // Open: the lateral surface alone, a sheet with two sides, at the unsigned distance.
+    for (int e = open_ ? 2 : 1; e < (open_ ? 3 : 4); ++e) {  // the axis edge (3→0) is not a surface
       const double* a = pts[e - 1];
       const double* b = pts[e];
       double ex = b[0] - a[0], ey = b[1] - a[1];
@@ -88,7 +89,7 @@ class Frustum final : public Shape {
       double dx = rho - (a[0] + t * ex), dy = h - (a[1] + t * ey);
       best = std::min(best, std::sqrt(dx * dx + dy * dy));
     }
-    return inside ? -best : best;
+    return inside && !open_ ? -best : best;
   }
   void bounds(Vec3& lo, Vec3& hi) const override {
     double r = std::max(rb_, rt_);
@@ -103,6 +104,7 @@ class Frustum final : public Shape {
  private:
   Vec3 base_, axis_;
   double height_, rb_, rt_;
+  bool open_;
 };
 
 class Polygon final : public Shape {
@@ -160,8 +162,8 @@ std::unique_ptr<Shape> make_box(int dim, Vec3 lo, Vec3 hi) { return std::make_un
 std::unique_ptr<Shape> make_plane(int dim, Vec3 point, Vec3 normal, double extent) {
   return std::make_unique<Plane>(dim, point, normal, extent);
 }
-std::unique_ptr<Shape> make_frustum(int dim, Vec3 base, Vec3 axis, double height, double rb, double rt) {
-  return std::make_unique<Frustum>(dim, base, axis, height, rb, rt);
+std::unique_ptr<Shape> make_frustum(int dim, Vec3 base, Vec3 axis, double height, double rb, double rt, bool open) {
+  return std::make_unique<Frustum>(dim, base, axis, height, rb, rt, open);
 }
 std::unique_ptr<Shape> make_polygon(std::vector<std::array<double, 2>> vertices) {
   return std::make_unique<Polygon>(std::move(vertices));

@@ -28,8 +28,10 @@ std::unique_ptr<Shape> make_box(int dim, Vec3 lo, Vec3 hi);
 // Half-space {x : (x − point)·normal ≤ 0}; bounds are clipped to ±extent.
 std::unique_ptr<Shape> make_plane(int dim, Vec3 point, Vec3 normal, double extent);
 // Axis from `base` along `axis` (normalised), length `height`; radius r_base at the base and
-// r_top at the top (equal for a cylinder).
-std::unique_ptr<Shape> make_frustum(int dim, Vec3 base, Vec3 axis, double height, double r_base, double r_top);
+// r_top at the top (equal for a cylinder). Open: the lateral surface only, without its end caps (a
+// mould, a tube): a sheet, whose "signed" distance is the unsigned distance to it, so it holds no
+// volume and is a wall from either side.
+std::unique_ptr<Shape> make_frustum(int dim, Vec3 base, Vec3 axis, double height, double r_base, double r_top, bool open = false);
 // Simple polygon in the x–y plane (either orientation).
 std::unique_ptr<Shape> make_polygon(std::vector<std::array<double, 2>> vertices);
 

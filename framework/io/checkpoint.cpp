@@ -94,6 +94,8 @@ void write_checkpoint(const std::string& dir, const ParticleStore& store, const 
   }
   w.put<std::uint64_t>(st.vtk_entries.size());
   for (const auto& [t, f] : st.vtk_entries) w.put(t), w.str(f);
+  w.put<std::uint64_t>(st.method_state.size());
+  for (const auto& [k, v] : st.method_state) w.str(k), w.put(v);
   // The new checkpoint is complete on disk before the current one becomes the previous one: a kill
   // at any moment leaves at least one whole checkpoint.
   const std::string path = dir + "/checkpoint.bin", fresh = dir + "/checkpoint.new.bin";
@@ -152,6 +154,11 @@ void read_checkpoint(const std::string& dir, ParticleStore& store, RunState& st)
   }
   st.vtk_entries.resize(r.get<std::uint64_t>());
   for (auto& [t, f] : st.vtk_entries) t = r.get<double>(), f = r.str();
+  st.method_state.clear();
+  for (auto k = r.get<std::uint64_t>(); k > 0; --k) {
+    std::string name = r.str();
+    st.method_state[name] = r.get<double>();
+  }
 }
 
 std::uint64_t state_hash(const ParticleStore& store) {

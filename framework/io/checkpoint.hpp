@@ -23,6 +23,7 @@ struct RunState {
   std::map<std::string, std::int64_t> solver_counters;  // implicit viscosity: solves, iterations
   std::vector<std::vector<std::vector<double>>> probe_rows;
   std::vector<std::pair<double, std::string>> vtk_entries;
+  std::map<std::string, double> method_state;  // the method's own figures (Method::saved_state)
 };
 
 void write_checkpoint(const std::string& dir, const ParticleStore& store, const RunState& state);

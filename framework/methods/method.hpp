@@ -39,8 +39,15 @@ class Method {
   // Advances one step; throws UnstableError with a diagnostic naming the step, the particle and
   // the quantity, with the store put back to the last good state.
   virtual StepStats advance(ParticleStore& store) = 0;
-  // Called after a checkpoint was loaded into the store.
+  // Called before setup() when the set-up stages that take a run of their own (a settle stage) are
+  // not wanted: a resumed run loads their result from its checkpoint; --explain and validate only
+  // look at the scene.
+  virtual void skip_set_up_stages() {}
+  // Called after a checkpoint was loaded into the store, with the figures saved_state() gave.
   virtual void resume(ParticleStore& store) = 0;
+  virtual void restore_state(const std::map<std::string, double>& /*saved*/) {}
+  // Figures of set-up stages that a checkpoint carries (they are reported in every later summary).
+  virtual std::map<std::string, double> saved_state() const { return {}; }
   virtual MethodClock& clock() = 0;
   virtual void explain(std::ostream& out) const = 0;
   virtual std::size_t auxiliary_bytes() const = 0;  // neighbour lists and other non-field memory

@@ -16,7 +16,7 @@ namespace {
 
 const std::vector<std::string> kTopKeys = {"name",      "description", "method", "dimension", "domain", "gravity",
                                            "plugin_paths", "sph",      "dem",       "materials", "boundaries", "regions", "time",
-                                           "output",    "probes",      "run"};
+                                           "output",    "probes",      "run",       "settle"};
 const std::vector<std::string> kShapeKeys = {"box", "cylinder", "cone", "polygon", "plane", "walls"};
 
 // Applies "a.b.c=value" to the YAML tree; "material." is accepted for "materials.".
@@ -70,7 +70,7 @@ std::string apply_override(YAML::Node root, const std::string& assignment) {
   return path;
 }
 
-std::shared_ptr<Shape> parse_shape(const YamlCursor& region, const std::string& key, int dim) {
+std::shared_ptr<Shape> parse_shape(const YamlCursor& region, const std::string& key, int dim, bool wall = false) {
   YamlCursor c = region.child(key);
   if (key == "box") {
     c.allow_keys({"min", "max"});
@@ -81,15 +81,17 @@ std::shared_ptr<Shape> parse_shape(const YamlCursor& region, const std::string& 
   }
   if (key == "cylinder" || key == "cone") {
     const bool cone = key == "cone";
-    if (cone) c.allow_keys({"base", "axis", "height", "base_radius", "top_radius"});
-    else c.allow_keys({"base", "axis", "height", "radius"});
+    if (cone) c.allow_keys({"base", "axis", "height", "base_radius", "top_radius", "open"});
+    else c.allow_keys({"base", "axis", "height", "radius", "open"});
     Vec3 base = c.vector("base", "m", dim), axis = c.vector("axis", "", dim);
     double h = c.quantity("height", "m", Range::positive());
     double rb = c.quantity(cone ? "base_radius" : "radius", "m", cone ? Range::non_negative() : Range::positive());
     double rt = cone ? c.quantity("top_radius", "m", Range::non_negative()) : rb;
     if (rb == 0 && rt == 0) c.fail("the two radii cannot both be 0");
     if (axis[0] == 0 && axis[1] == 0 && axis[2] == 0) c.child("axis").fail("the axis must not be zero");
-    return make_frustum(dim, base, axis, h, rb, rt);
+    const bool open = c.has("open") && c.boolean("open");
+    if (open && !wall) c.child("open").fail("an open cylinder or cone is a sheet without volume: only a wall (dem.walls) may be open");
+    return make_frustum(dim, base, axis, h, rb, rt, open);
   }
   if (key == "plane") {
     c.allow_keys({"point", "normal", "extent"});
@@ -330,10 +332,16 @@ void parse_dem(const YamlCursor& d, Scene& s, int dim) {
       for (const auto& k : kShapeKeys)
         if (k != "walls" && w.has(k)) shapes.push_back(k);
       if (shapes.size() != 1) w.fail("a wall has exactly one shape: box, cylinder, cone, polygon or plane");
-      spec.shape = parse_shape(w, shapes[0], dim);
+      spec.shape = parse_shape(w, shapes[0], dim, true);
       spec.inside = w.word("side", {"outside", "inside"}, "outside") == "inside";
+      if (spec.inside && w.child(shapes[0]).has("open") && w.child(shapes[0]).boolean("open"))
+        w.child("side").fail("an open wall is a sheet, a wall from either side: drop side: inside");
       if (w.has("motion")) spec.motion = parse_motion(w.child("motion"), dim);
-      std::vector<std::string> reserved = {"law", "preset", "side", "motion", shapes[0]};
+      const std::string stage = w.word("stage", {"both", "settle", "flow"}, "both");
+      spec.stage = stage == "settle" ? WallSpec::Stage::settle : stage == "flow" ? WallSpec::Stage::flow : WallSpec::Stage::both;
+      if (spec.stage != WallSpec::Stage::both && !s.settle.given)
+        w.child("stage").fail("a wall of one stage needs a settle: stage in the scene (the top-level settle key)");
+      std::vector<std::string> reserved = {"law", "preset", "side", "motion", "stage", shapes[0]};
       if (w.has("law")) spec.law = plugin_use(w, PluginKind::contact, reserved);
       else w.allow_keys(reserved);
       s.dem.walls.push_back(std::move(spec));
@@ -359,7 +367,8 @@ void parse_dem(const YamlCursor& d, Scene& s, int dim) {
         }
         (k == 0 ? spec.a : spec.b) = n;
       }
-      spec.law = plugin_use(c, PluginKind::contact, {"between", "law", "preset"});
+      spec.law = plugin_use(c, PluginKind::contact, {"between", "law", "preset", "add"});
+      spec.add = c.has("add") && c.boolean("add");
       s.dem.contacts.push_back(std::move(spec));
     }
   }
@@ -436,6 +445,25 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
     for (size_t i = 0; i < pp.size(); ++i) {
       std::string d = pp.element(i).node().Scalar();
       s.plugin_paths.push_back(!d.empty() && d[0] == '/' ? d : base + "/" + d);
+    }
+  }
+
+  if (top.has("settle")) {
+    YamlCursor st = top.child("settle");
+    st.expect_map();
+    st.allow_keys({"until_kinetic_energy", "max_time", "damping", "strike_off"});
+    if (!dem) st.fail("the settle stage is implemented for method: dem only in this version");
+    SettleSpec& se = s.settle;
+    se.given = true;
+    se.where = st.loc();
+    se.kinetic_energy = st.quantity("until_kinetic_energy", "J", Range::positive());
+    se.max_time = st.quantity("max_time", "s", Range::positive());
+    se.damping = st.quantity("damping", "", {0, 1, true, false}, 0.0);
+    if (st.has("strike_off")) {
+      if (s.gravity[0] == 0 && s.gravity[1] == 0 && s.gravity[2] == 0)
+        st.child("strike_off").fail("strike_off is a height along -gravity: the scene needs gravity");
+      se.strike = true;
+      se.strike_height = st.quantity("strike_off", "m", Range{});
     }
   }
 
@@ -649,10 +677,15 @@ void combine_pairs(Scene& s) {
     return std::size_t(-1);
   };
   std::map<std::pair<std::size_t, std::size_t>, const ContactPairSpec*> given;
+  std::multimap<std::pair<std::size_t, std::size_t>, const ContactPairSpec*> added;
   for (const auto& c : s.dem.contacts) {
     std::size_t a = index_of(c.a), b = index_of(c.b);
     if (a >= nm && b >= nm) throw InputError(c.where, "a contact pair needs at least one material: walls do not touch walls");
     if (a > b) std::swap(a, b);
+    if (c.add) {
+      added.emplace(std::make_pair(a, b), &c);
+      continue;
+    }
     if (!given.emplace(std::make_pair(a, b), &c).second)
       throw InputError(c.where, fmt::format("the pair [{}, {}] is given twice under dem.contacts", c.a, c.b));
   }
@@ -709,28 +742,48 @@ void combine_pairs(Scene& s) {
         }
         pair.values = ParamValues(v);
       }
-      const StandingTimeSpec& st = s.dem.standing_time;
-      if (st.given && pair.plugin->info.name == "parallel_bond") {
-        // (4-27, 4-28): the law's stiffnesses are k_n0, k_s0; the bonds get k(t) = (N_f/N) Δk + k_0.
+      // (4-27, 4-28): a parallel bond's stiffnesses are k_n0, k_s0; the bonds get k(t) = (N_f/N) Δk + k_0.
+      auto standing_time = [&](DemPair& law, const std::string& at) {
+        const StandingTimeSpec& st = s.dem.standing_time;
+        if (!st.given || law.plugin->info.name != "parallel_bond") return;
         dem::StandingTimeInputs in = st.inputs;
-        in.kn0 = pair.values["normal_stiffness"], in.ks0 = pair.values["shear_stiffness"];
+        in.kn0 = law.values["normal_stiffness"], in.ks0 = law.values["shear_stiffness"];
         const dem::StandingTimeState state = dem::evaluate(in, st.time);
-        std::map<std::string, double> v = pair.values.all();
+        std::map<std::string, double> v = law.values.all();
         v["normal_stiffness"] = state.kn, v["shear_stiffness"] = state.ks;
-        pair.values = ParamValues(v);
+        law.values = ParamValues(v);
         for (const auto& [key, value] : {std::pair{"normal_stiffness", state.kn}, std::pair{"shear_stiffness", state.ks}}) {
-          const std::string kp = path + "." + key;
+          const std::string kp = at + "." + key;
           // A combined pair has its k_0 under this path already: k(t) replaces it there.
           auto it = std::find_if(s.values.begin(), s.values.end(), [&](const ResolvedValue& r) { return r.path == kp; });
           if (it != s.values.end()) it->value = value, it->source = "standing_time";
           else s.values.push_back({kp, value, "N/m^3", "standing_time"});
         }
         bonded_by_standing_time = true;
-      }
-      try {
-        pair.law = pair.plugin->info.make_contact(pair.values);
-      } catch (const std::invalid_argument& e) {
-        throw InputError(SourceLocation{s.file, 0, 0, path}, fmt::format("contact '{}' of {}: {}", pair.plugin->info.name, pair.label, e.what()));
+      };
+      auto build = [&](DemPair& law) {
+        try {
+          law.law = law.plugin->info.make_contact(law.values);
+        } catch (const std::invalid_argument& e) {
+          throw InputError(SourceLocation{s.file, 0, 0, path}, fmt::format("contact '{}' of {}: {}", law.plugin->info.name, pair.label, e.what()));
+        }
+      };
+      standing_time(pair, path);
+      build(pair);
+      for (auto [it, end] = added.equal_range({a, b}); it != end; ++it) {
+        const ContactPairSpec& c = *it->second;
+        bool twice = c.law.plugin == pair.plugin;
+        for (const DemPair& other : pair.added) twice |= other.plugin == c.law.plugin;
+        if (twice)
+          throw InputError(c.law.where, fmt::format("the pair [{}, {}] has the law {} already: add a law it does not have", c.a, c.b,
+                                                    c.law.name));
+        DemPair law;
+        law.plugin = c.law.plugin;
+        law.values = c.law.values;
+        // Under its own name: the pair's first law has its values under `path` already.
+        standing_time(law, path + "." + law.plugin->info.name);
+        build(law);
+        pair.added.push_back(std::move(law));
       }
       s.dem.pairs.push_back(std::move(pair));
     }

@@ -98,6 +98,8 @@ struct WallSpec {
   bool inside = false;  // particles inside the solid (a container) rather than outside it
   VelocityProgram motion;
   PluginUse law;  // contact properties of the wall; name empty when it gives none
+  // When the wall is there: both stages, or only the settle stage (a fill collar) or the flow.
+  enum class Stage { both, settle, flow } stage = Stage::both;
 };
 
 // DEM: contact parameters given for one pair of entities (two materials, or a material and a wall).
@@ -105,6 +107,7 @@ struct ContactPairSpec {
   SourceLocation where;
   std::string a, b;
   PluginUse law;
+  bool add = false;  // acts in parallel with the pair's law (a parallel bond beside the linear contact)
 };
 
 // DEM: the contact law of one pair type, combined from its entities or given per pair.
@@ -116,6 +119,9 @@ struct DemPair {
   const RegisteredPlugin* plugin = nullptr;
   ParamValues values;
   std::shared_ptr<ContactLaw> law;
+  // Laws acting in parallel with this one on the same contacts (dem.contacts entries with add:
+  // true), their forces summed; each has plugin, values and law set.
+  std::vector<DemPair> added;
 };
 
 // DEM: a rigid clump made of the particles with these ids (ids count the particles from 0 in
@@ -184,6 +190,21 @@ struct SphSpec {
   ImplicitViscositySpec implicit;
 };
 
+// A pre-stage (top-level `settle:`, any method that implements it): the particles fall under gravity
+// with every wall held at its start position until the mean kinetic energy per particle falls below
+// `kinetic_energy` (after having risen above it) or `max_time` has passed; then those whose centre
+// lies above `strike_height` (along -gravity) are removed, the clock is reset to 0 and the run
+// proper starts: walls move, set-up that needs the packed bed (clumps, bonds) happens then.
+struct SettleSpec {
+  bool given = false;
+  SourceLocation where;
+  double kinetic_energy = 0;  // J per particle
+  double max_time = 0;        // s
+  double damping = 0;         // DEM: Cundall's local damping during the stage only
+  bool strike = false;
+  double strike_height = 0;  // m, along -gravity from the origin
+};
+
 struct TimeSpec {
   double end = 0;
   double dt_max = 0;  // 0: none
@@ -210,6 +231,7 @@ struct Scene {
   std::vector<BoundarySpec> boundaries;
   std::vector<RegionSpec> regions;
   std::vector<ProbeSpec> probes;
+  SettleSpec settle;
   TimeSpec time;
   OutputSpec output;
   std::uint64_t seed = 1;

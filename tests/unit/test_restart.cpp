@@ -2,6 +2,7 @@
 // bit-identical to an uninterrupted run; checkpoints are written atomically beside the previous one.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <thread>
@@ -31,17 +32,20 @@ TEST(Restart, DeterministicRunsAreBitIdentical) {
 // `tag` keeps the scratch folders of tests that ctest runs at the same time apart.
 void kill_and_resume(const std::string& tag, const std::string& scene, const std::string& args, const std::string& csv) {
   const std::string ref = scratch_dir("restart_ref_" + tag);
+  const auto t0 = std::chrono::steady_clock::now();
   Result r = run_cfsim("run " + scene + " -o " + ref + args);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const double full_wall = read_json(ref + "/summary.json")["wall_s"].get<double>();
   ASSERT_GT(full_wall, 1.0) << "the reference run must last long enough to be killed mid-way";
+  // The set-up before the time loop (a settle stage, above all) is not in wall_s: the kill waits it out.
+  const double lead = std::max(0.0, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - full_wall);
 
   // Kill the second run once it has written a checkpoint and before it ends.
   std::string run;
   bool killed_mid_way = false;
   for (int attempt = 0; attempt < 5 && !killed_mid_way; ++attempt) {
     run = scratch_dir("restart_killed_" + tag);
-    const double delay = 0.5 * full_wall * (1 + 0.2 * attempt);
+    const double delay = lead + 0.5 * full_wall * (1 + 0.2 * attempt);
     Result k = run_shell(std::string(CFSIM_BINARY) + " run " + scene + " -o " + run + args + " & pid=$!; sleep " +
                          std::to_string(delay) + "; kill -9 $pid; wait $pid; echo exit=$?");
     killed_mid_way = fs::exists(run + "/checkpoint.bin") && !fs::exists(run + "/summary.json") &&
@@ -72,6 +76,16 @@ TEST(Restart, KilledAndResumedAtRestEndsBitIdentical) {
   kill_and_resume("at_rest", source_path("configs/verification/still_water.yaml"),
                   " --set time.end=3 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q",
                   "hydrostatic.csv");
+}
+
+// A DEM run after its settle stage: the checkpoint holds the settled, struck-off bed with its clumps
+// and bonds; the resumed run skips the stage, rebuilds the clumps from the checkpoint and reports
+// the stage's figures as the run would.
+TEST(Restart, KilledAfterTheSettleStageAndResumedEndsBitIdentical) {
+  kill_and_resume("settle", source_path("configs/verification/dem_settle_fill.yaml"),
+                  " --set time.end=0.6 --set run.deterministic=true --set output.checkpoint_interval=0.2 --set output.vtk=true"
+                  " --set output.vtk_interval=0.1 -q",
+                  "spread.csv");
 }
 
 // The implicit viscous solve starts from the last step's viscous acceleration, a restart field.

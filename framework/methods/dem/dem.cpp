@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -110,6 +111,9 @@ class Dem final : public Method {
   bool prepare(ParticleStore& store) override;
   StepStats advance(ParticleStore& store) override;
   void resume(ParticleStore& store) override;
+  void skip_set_up_stages() override { skip_stages_ = true; }
+  void restore_state(const std::map<std::string, double>& saved) override;
+  std::map<std::string, double> saved_state() const override;
   MethodClock& clock() override { return clock_; }
   void explain(std::ostream& out) const override;
   std::size_t auxiliary_bytes() const override {
@@ -137,6 +141,10 @@ class Dem final : public Method {
   void setup_clumps();
   bool has_clumps() const { return !scene_.dem.clumps.empty() || scene_.dem.standing_time.given; }
   void body_forces();
+  void start_forces();
+  void sort_and_build(ParticleStore& store);
+  void settle_stage(ParticleStore& store);
+  void set_stage(bool settling);
   void refresh_index();
   void place_members(const Body& b);
   void kick_body(Body& b, double half);
@@ -160,12 +168,17 @@ class Dem final : public Method {
   std::vector<Body> bodies_;
   std::vector<std::uint32_t> index_of_;  // particle id → index, refreshed after every reorder
   std::int32_t* clump_ = nullptr;        // clump of each particle, −1: none
-  double *offset_ = nullptr, *orient_ = nullptr;
+  double *offset_ = nullptr, *orient_ = nullptr, *body_ = nullptr;
   // The standing-time set-up's figures (dem.standing_time), for metrics and --explain.
   dem::StandingTimeState standing_{};
   double clumped_target_ = 0;  // N_h
   std::size_t clumps_requested_ = 0, clumps_made_ = 0, bonds_placed_ = 0;
   std::vector<std::string> warnings_;
+  // The settle stage (scene settle:): while it runs the walls hold still and only the walls of its
+  // stage are there (wall_on_); its figures go to the metrics and the checkpoints.
+  bool settling_ = false, skip_stages_ = false;
+  std::vector<std::uint8_t> wall_on_;
+  std::map<std::string, double> settle_figures_;
 
   double *x_, *v_, *w_, *r_, *m_, *f_, *t_, *x_build_;
   std::int32_t *mat_, *partner_;
@@ -195,25 +208,31 @@ Dem<D>::Dem(Scene& scene)
     PairType pt;
     pt.kind = dp.wall ? ContactPair::particle_wall : ContactPair::particle_particle;
     pt.label = dp.label;
-    LawUse use;
-    use.law = dp.law.get();
-    for (const FieldSpec& fs : dp.plugin->info.fields) {
-      const std::string name = dp.plugin->info.name + "." + fs.name;
-      int idx = -1;
-      for (std::size_t k = 0; k < fields_.size(); ++k)
-        if (fields_[k].name == name) idx = static_cast<int>(k);
-      if (idx < 0) {
-        const int c = fs.components == FieldSpec::kVector ? D : fs.components == FieldSpec::kSpin ? S : fs.components;
-        fields_.push_back({name, c, fs.components == FieldSpec::kVector || fs.components == FieldSpec::kSpin, nullptr});
-        idx = static_cast<int>(fields_.size()) - 1;
+    // The pair's law and those added in parallel: their forces sum, their springs add.
+    std::vector<const DemPair*> laws = {&dp};
+    for (const DemPair& add : dp.added) laws.push_back(&add);
+    for (const DemPair* law : laws) {
+      LawUse use;
+      use.law = law->law.get();
+      for (const FieldSpec& fs : law->plugin->info.fields) {
+        const std::string name = law->plugin->info.name + "." + fs.name;
+        int idx = -1;
+        for (std::size_t k = 0; k < fields_.size(); ++k)
+          if (fields_[k].name == name) idx = static_cast<int>(k);
+        if (idx < 0) {
+          const int c = fs.components == FieldSpec::kVector ? D : fs.components == FieldSpec::kSpin ? S : fs.components;
+          fields_.push_back({name, c, fs.components == FieldSpec::kVector || fs.components == FieldSpec::kSpin, nullptr});
+          idx = static_cast<int>(fields_.size()) - 1;
+        }
+        use.fields.push_back(idx);
+        pt.fields.push_back(idx);
       }
-      use.fields.push_back(idx);
-      pt.fields.push_back(idx);
+      pt.laws.push_back(use);
+      pt.bond_gap = std::max(pt.bond_gap, law->law->bond_gap());
+      const ContactStiffness k = law->law->stiffness();
+      pt.k.normal += k.normal, pt.k.shear += k.shear;
     }
-    pt.laws.push_back(use);
-    pt.bond_gap = dp.law->bond_gap();
     pt.bonds = pt.bond_gap >= 0;
-    pt.k = dp.law->stiffness();
     bonds_ |= pt.bonds;
     gap = std::max(gap, pt.bond_gap);
     const int idx = static_cast<int>(pairs_.size());
@@ -247,6 +266,9 @@ void Dem<D>::declare(ParticleStore& s) {
     f("clump", 1, true, true, FieldType::i32);
     f("clump.offset", D, false, true);     // the member's offset in the clump's principal frame
     f("clump.orientation", 4, true, true);  // the clump's quaternion (w, x, y, z), on each member
+    // The clump's centre, velocity and principal moments, on each member: a resumed run takes them
+    // as they were rather than recomputing them from the members (which rounds differently).
+    f("clump.body", 3 * D, false, true);
   }
 }
 
@@ -257,7 +279,8 @@ void Dem<D>::bind(ParticleStore& s) {
   mat_ = s.i32("material"), partner_ = s.i32("contact.partner"), id_ = s.ids();
   if (bonds_) bonded_ = s.u8("contact.bonded");
   for (auto& sf : fields_) sf.data = s.f64(sf.name);
-  if (has_clumps()) clump_ = s.i32("clump"), offset_ = s.f64("clump.offset"), orient_ = s.f64("clump.orientation");
+  if (has_clumps())
+    clump_ = s.i32("clump"), offset_ = s.f64("clump.offset"), orient_ = s.f64("clump.orientation"), body_ = s.f64("clump.body");
 }
 
 template <int D>
@@ -277,6 +300,7 @@ void Dem<D>::place_members(const Body& b) {
       for (int a = 0; a < 3; ++a) {
         x_[i * 3 + a] = b.X[a] + d[a], v_[i * 3 + a] = b.V[a] + wd[a], w_[i * 3 + a] = b.W[a];
         orient_[i * 4 + a] = b.q[a];
+        body_[i * 9 + a] = b.X[a], body_[i * 9 + 3 + a] = b.V[a], body_[i * 9 + 6 + a] = b.inertia[a];
       }
       orient_[i * 4 + 3] = b.q[3];
     }
@@ -361,7 +385,11 @@ void Dem<D>::setup_clumps() {
     std::vector<double> ms, rs;
     Vec3 p{0, 0, 0};
     double mtot = 0;
-    for (std::int64_t id : specs[c].members) {
+    // In id order: a resumed run rebuilds the member lists from the clump field in that order, and
+    // the sums over members must come out the same.
+    std::vector<std::int64_t> members = specs[c].members;
+    std::sort(members.begin(), members.end());
+    for (std::int64_t id : members) {
       if (id >= static_cast<std::int64_t>(n_))
         throw InputError(specs[c].where, fmt::format("particle {} does not exist: the regions create ids 0 to {}", id, n_ - 1));
       const std::size_t i = static_cast<std::size_t>(id);  // ids are still the creation order here
@@ -397,6 +425,10 @@ void Dem<D>::setup_clumps() {
 template <int D>
 void Dem<D>::wall_state(int w, double t, Vec3& shift, Vec3& vel) const {
   const VelocityProgram& prog = scene_.dem.walls[w].motion;
+  if (settling_) {  // held at the start: the prescribed motions begin with the run proper
+    shift = prog.empty() ? Vec3{0, 0, 0} : prog.displacement(0), vel = {0, 0, 0};
+    return;
+  }
   shift = prog.empty() ? Vec3{0, 0, 0} : prog.displacement(t);
   vel = prog.empty() ? Vec3{0, 0, 0} : prog.at(t);
 }
@@ -468,10 +500,17 @@ void Dem<D>::setup(ParticleStore& store) {
     mat_[i] = sd.mat;
     std::fill_n(partner_ + i * K_, K_, kEmpty);
   }
-  seed_standing_time_clumps();
-  setup_clumps();
+  const bool settle = scene_.settle.given && !skip_stages_;
+  set_stage(settle);
+  if (clump_) std::fill_n(clump_, n_, -1);
+  // Clumps and bonds are made in the packed bed: after the settle stage when there is one.
+  if (!scene_.settle.given) {
+    seed_standing_time_clumps();
+    setup_clumps();
+  }
   // A particle that starts touching or behind a wall would be shot out or trapped: refuse it.
   for (int w = 0; w < nw_; ++w) {
+    if (!wall_on_[w]) continue;
     Vec3 shift, vel;
     wall_state(w, 0, shift, vel);
     for (std::size_t i = 0; i < n_; ++i) {
@@ -501,21 +540,147 @@ void Dem<D>::setup(ParticleStore& store) {
     throw InputError(SourceLocation{scene_.file, 0, 0, "time.dt_max"},
                      "no contact law has a stiffness to set the time step: give time.dt_max");
 
+  sort_and_build(store);
+  if (settle) {
+    settle_stage(store);
+    seed_standing_time_clumps();
+    setup_clumps();
+    sort_and_build(store);
+  }
+  if (bonds_) contact_forces(0, 0, true);
+  if (bonded_)
+    for (std::size_t g = 0; g < n_ * K_; ++g) bonds_placed_ += partner_[g] != kEmpty && bonded_[g];
+  start_forces();
+}
+
+template <int D>
+void Dem<D>::sort_and_build(ParticleStore& store) {
   auto order = search_.sorted_order(x_, n_);
   store.reorder(order);
   bind(store);
   std::copy(x_, x_ + n_ * D, x_build_);
   search_.build(x_build_, n_);
   refresh_index();
-  if (bonds_) contact_forces(0, 0, true);
-  contact_forces(0, 0, false);
-  if (bonded_)
-    for (std::size_t g = 0; g < n_ * K_; ++g) bonds_placed_ += partner_[g] != kEmpty && bonded_[g];
+}
+
+// The forces of the current positions, which the first step of velocity Verlet starts from.
+template <int D>
+void Dem<D>::start_forces() {
+  contact_forces(clock_.time, 0, false);
   for (std::size_t i = 0; i < n_; ++i) {
     for (int a = 0; a < D; ++a) f_[i * D + a] = slabs_.sum(i, a) + m_[i] * scene_.gravity[a];
     for (int a = 0; a < S; ++a) t_[i * S + a] = slabs_.sum(i, D + a);
   }
   body_forces();
+}
+
+template <int D>
+void Dem<D>::set_stage(bool settling) {
+  settling_ = settling;
+  wall_on_.assign(nw_, 1);
+  for (int w = 0; w < nw_; ++w) {
+    const WallSpec::Stage st = scene_.dem.walls[w].stage;
+    wall_on_[w] = st == WallSpec::Stage::both || (st == WallSpec::Stage::settle) == settling;
+  }
+}
+
+// The settle stage: the particles fall with the walls held until the mean kinetic energy per
+// particle (translation and rotation), having risen above the bound, falls below it, or until
+// max_time. Then the bed is struck off level, the survivors are renumbered in their creation order
+// (ids 0..n-1 again, as the clump set-up expects), start at rest without contact history, and the
+// clock starts at 0.
+template <int D>
+void Dem<D>::settle_stage(ParticleStore& store) {
+  const SettleSpec& se = scene_.settle;
+  const double c = inertia_factor();
+  auto kinetic = [&] {
+    double e = 0;
+    for (std::size_t i = 0; i < n_; ++i) {
+      for (int a = 0; a < D; ++a) e += 0.5 * m_[i] * v_[i * D + a] * v_[i * D + a];
+      for (int a = 0; a < S; ++a) e += 0.5 * c * m_[i] * r_[i] * r_[i] * w_[i * S + a] * w_[i * S + a];
+    }
+    return e / static_cast<double>(n_);
+  };
+  start_forces();
+  bool risen = false, reached = false;
+  double peak = 0;
+  // Every 20 steps: the energy changes little over 20 steps and the sum costs a pass over the store.
+  while (clock_.time < se.max_time - 1e-12) {
+    prepare(store);
+    advance(store);
+    if (clock_.step % 20 != 0) continue;
+    const double ke = kinetic();
+    peak = std::max(peak, ke);
+    if (ke > se.kinetic_energy) {
+      risen = true;
+    } else if (risen) {
+      reached = true;
+      break;
+    }
+  }
+  const double ke = kinetic();
+  const std::size_t before = n_;
+  double g = 0;
+  for (int a = 0; a < D; ++a) g += scene_.gravity[a] * scene_.gravity[a];
+  g = std::sqrt(g);
+  std::vector<std::size_t> keep;
+  for (std::size_t i = 0; i < n_; ++i) {
+    double h = 0;
+    for (int a = 0; a < D; ++a) h -= x_[i * D + a] * (g > 0 ? scene_.gravity[a] / g : 0);
+    if (!se.strike || h <= se.strike_height) keep.push_back(i);
+  }
+  if (keep.empty())
+    throw InputError(se.where, fmt::format("the strike-off at {:g} m removed all {} particles: the bed settled below it", se.strike_height, n_));
+  std::sort(keep.begin(), keep.end(), [&](std::size_t a, std::size_t b) { return id_[a] < id_[b]; });
+  store.select(keep);
+  n_ = keep.size();
+  bind(store);
+  for (std::size_t i = 0; i < n_; ++i) {
+    id_[i] = static_cast<std::int64_t>(i);
+    std::fill_n(v_ + i * D, D, 0.0);
+    std::fill_n(w_ + i * S, S, 0.0);
+    std::fill_n(partner_ + i * K_, K_, kEmpty);
+  }
+  settle_figures_ = {{"settle.particles", static_cast<double>(n_)},
+                     {"settle.particles_before_strike_off", static_cast<double>(before)},
+                     {"settle.removed", static_cast<double>(before - n_)},
+                     {"settle.time_s", clock_.time},
+                     {"settle.steps", static_cast<double>(clock_.step)},
+                     {"settle.kinetic_energy_per_particle_J", ke},
+                     {"settle.peak_kinetic_energy_per_particle_J", peak},
+                     {"settle.reached", reached ? 1.0 : 0.0}};
+  if (!reached)
+    warnings_.push_back(fmt::format("settle: the mean kinetic energy per particle is {:.3g} J after max_time = {:g} s, above "
+                                    "until_kinetic_energy = {:.3g} J; the run starts from this bed (raise settle.max_time or "
+                                    "settle.damping)",
+                                    ke, se.max_time, se.kinetic_energy));
+  clock_ = MethodClock{};
+  set_stage(false);
+}
+
+template <int D>
+std::map<std::string, double> Dem<D>::saved_state() const {
+  std::map<std::string, double> m = settle_figures_;
+  m["standing_time.clumps_requested"] = static_cast<double>(clumps_requested_);
+  m["standing_time.clumps_made"] = static_cast<double>(clumps_made_);
+  m["standing_time.bonds_placed"] = static_cast<double>(bonds_placed_);
+  m["standing_time.clumped_particles_target"] = clumped_target_;
+  return m;
+}
+
+template <int D>
+void Dem<D>::restore_state(const std::map<std::string, double>& saved) {
+  auto get = [&](const std::string& k, double fallback) {
+    auto it = saved.find(k);
+    return it == saved.end() ? fallback : it->second;
+  };
+  for (const auto& [k, v] : saved)
+    if (k.rfind("settle.", 0) == 0) settle_figures_[k] = v;
+  clumps_requested_ = static_cast<std::size_t>(get("standing_time.clumps_requested", double(clumps_requested_)));
+  clumps_made_ = static_cast<std::size_t>(get("standing_time.clumps_made", double(clumps_made_)));
+  bonds_placed_ = static_cast<std::size_t>(get("standing_time.bonds_placed", double(bonds_placed_)));
+  clumped_target_ = get("standing_time.clumped_particles_target", clumped_target_);
+  if (scene_.dem.standing_time.given) standing_ = dem::evaluate(scene_.dem.standing_time.inputs, scene_.dem.standing_time.time);
 }
 
 // After a reorder every contact goes back to the slots of its lower-index particle.
@@ -568,24 +733,27 @@ void Dem<D>::resume(ParticleStore& store) {
   refresh_index();
   migrate_slots();  // a no-op for a store in the order it was saved in
   search_.build(x_build_, n_);
+  // After a settle stage the clumps were made from the settled bed, which this set-up skipped: their
+  // members are the checkpoint's clump field.
+  if (scene_.settle.given && clump_) {
+    scene_.dem.clumps.clear();
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (clump_[i] < 0) continue;
+      if (scene_.dem.clumps.size() <= static_cast<std::size_t>(clump_[i])) scene_.dem.clumps.resize(clump_[i] + 1);
+      scene_.dem.clumps[clump_[i]].members.push_back(id_[i]);
+    }
+    for (auto& c : scene_.dem.clumps) std::sort(c.members.begin(), c.members.end());
+  }
   // The clumps' state from their members: centre and momentum, the spin and orientation they carry.
   const auto& specs = scene_.dem.clumps;
   bodies_.clear();
   for (std::size_t c = 0; c < specs.size() && D == 3; ++c) {
     Body b;
     b.ids = specs[c].members;
-    std::vector<Vec3> xs;
-    std::vector<double> ms, rs;
-    for (std::int64_t id : b.ids) {
-      const std::size_t i = index_of_[id];
-      const Vec3 o{offset_[i * 3], offset_[i * 3 + 1], offset_[i * 3 + 2]};
-      xs.push_back(o), ms.push_back(m_[i]), rs.push_back(r_[i]);
-      for (int a = 0; a < 3; ++a) b.X[a] += m_[i] * x_[i * 3 + a], b.V[a] += m_[i] * v_[i * 3 + a];
-    }
-    const RigidBody rb = rigid_body(xs, ms, rs);  // in the principal frame already: diagonal
-    b.mass = rb.mass;
-    for (int a = 0; a < 3; ++a) b.inertia[a] = rb.tensor[a][a], b.X[a] /= b.mass, b.V[a] /= b.mass;
+    std::sort(b.ids.begin(), b.ids.end());  // the order setup_clumps sums in
+    for (std::int64_t id : b.ids) b.mass += m_[index_of_[id]];
     const std::size_t i0 = index_of_[b.ids[0]];
+    for (int a = 0; a < 3; ++a) b.X[a] = body_[i0 * 9 + a], b.V[a] = body_[i0 * 9 + 3 + a], b.inertia[a] = body_[i0 * 9 + 6 + a];
     b.W = {w_[i0 * 3], w_[i0 * 3 + 1], w_[i0 * 3 + 2]};
     b.q = {orient_[i0 * 4], orient_[i0 * 4 + 1], orient_[i0 * 4 + 2], orient_[i0 * 4 + 3]};
     bodies_.push_back(std::move(b));
@@ -707,6 +875,7 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
         }
         if (!bond_pass)
           for (int w = 0; w < nw_; ++w) {
+            if (!wall_on_[w]) continue;
             double n[D];
             const double dist = wall_distance(w, wshift[w], xi, n);
             const std::int32_t code = wall_partner(w);
@@ -773,7 +942,8 @@ template <int D>
 StepStats Dem<D>::advance(ParticleStore&) {
   const double t = clock_.time;
   StepStats st{dt_, limiter_};
-  if (t + st.dt > scene_.time.end) st.dt = scene_.time.end - t, st.limiter = "end";
+  const double end = settling_ ? scene_.settle.max_time : scene_.time.end;
+  if (t + st.dt > end) st.dt = end - t, st.limiter = "end";
   const double dt = st.dt, half = 0.5 * dt;
   const double c = inertia_factor();
   const bool periodic = scene_.domain.any_periodic();
@@ -818,7 +988,7 @@ StepStats Dem<D>::advance(ParticleStore&) {
   }
   // First particle whose new state is not finite or has left the domain.
   std::size_t first = n_;
-  const double alpha = scene_.dem.damping;
+  const double alpha = settling_ ? scene_.settle.damping : scene_.dem.damping;
 #pragma omp parallel for schedule(static) reduction(min : first)
   for (std::size_t i = 0; i < n_; ++i) {
     bool ok = scene_.domain.inside(x_ + i * D);
@@ -903,6 +1073,7 @@ std::map<std::string, double> Dem<D>::metrics() const {
           {"contacts_per_particle", n_ ? 2.0 * pp / n_ : 0},
           {"time_step_s", dt_},
           {"critical_time_step_s", dt_crit_}};
+  for (const auto& [k, v] : settle_figures_) m[k] = v;
   if (!scene_.dem.standing_time.given) return m;
   m["standing_time.clumped_fraction"] = standing_.clumped_fraction;
   m["standing_time.flocculated_fraction"] = standing_.flocculated_fraction;
@@ -913,11 +1084,15 @@ std::map<std::string, double> Dem<D>::metrics() const {
   m["standing_time.clumps_requested"] = static_cast<double>(clumps_requested_);
   m["standing_time.clumps_made"] = static_cast<double>(clumps_made_);
   m["standing_time.bonds_placed"] = static_cast<double>(bonds_placed_);
-  for (const DemPair& dp : scene_.dem.pairs)
-    if (dp.plugin->info.name == "parallel_bond") {
-      m["standing_time.kn_N_per_m3." + dp.label] = dp.values["normal_stiffness"];
-      m["standing_time.ks_N_per_m3." + dp.label] = dp.values["shear_stiffness"];
-    }
+  for (const DemPair& dp : scene_.dem.pairs) {
+    std::vector<const DemPair*> laws = {&dp};
+    for (const DemPair& add : dp.added) laws.push_back(&add);
+    for (const DemPair* law : laws)
+      if (law->plugin->info.name == "parallel_bond") {
+        m["standing_time.kn_N_per_m3." + dp.label] = law->values["normal_stiffness"];
+        m["standing_time.ks_N_per_m3." + dp.label] = law->values["shear_stiffness"];
+      }
+  }
   return m;
 }
 
@@ -930,9 +1105,17 @@ void Dem<D>::explain(std::ostream& out) const {
   for (const auto& pt : pairs_) {
     out << fmt::format("  contact {} ({}): ", pt.label, pt.kind == ContactPair::particle_wall ? "particle-wall" : "particle-particle");
     for (const DemPair& dp : scene_.dem.pairs)
-      if (dp.label == pt.label) out << dp.plugin->info.name;
+      if (dp.label == pt.label) {
+        out << dp.plugin->info.name;
+        for (const DemPair& add : dp.added) out << " + " << add.plugin->info.name;
+      }
     out << fmt::format(", k_n = {:g} N/m, k_s = {:g} N/m{}\n", pt.k.normal, pt.k.shear, pt.bonds ? ", bonds" : "");
   }
+  if (scene_.settle.given)
+    out << fmt::format("  settle stage first (not run for --explain): walls held, until {:g} J per particle or {:g} s, local "
+                       "damping {:g}{}; the particle count above is before it\n",
+                       scene_.settle.kinetic_energy, scene_.settle.max_time, scene_.settle.damping,
+                       scene_.settle.strike ? fmt::format(", struck off at {:g} m", scene_.settle.strike_height) : "");
   if (scene_.dem.standing_time.given)
     out << fmt::format("  standing time {:g} s: t_e = {:g} s, N_h/N = {:.4g}, N_f/N = {:.4g}; {} of {} clumps of {} particles, "
                        "{} bonds between free particles\n",

@@ -11,6 +11,7 @@
 // YAML (per entity; combined per contact by dem.combine, or given per pair under contacts:):
 //   materials: {grains: {density: 2088, law: linear, normal_stiffness: 500, shear_stiffness: 200,
 //                        friction: 0.2, normal_damping: 0.3, shear_damping: 0.1}}
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -41,6 +42,11 @@ class Linear final : public cf::ContactLaw {
       const double* n = b.normal + k * D;
       const double* v = b.rel_velocity + k * D;
       double* xi = xi_all + k * D;
+      // Apart (a pair the engine keeps because a parallel bond holds it): no contact, no history.
+      if (b.overlap[k] < 0) {
+        std::fill_n(xi, D, 0.0);
+        continue;
+      }
       const double m = b.eff_mass[k];
       const double dn = 2 * cn_ * std::sqrt(m * kn_), ds = 2 * cs_ * std::sqrt(m * ks_);
       double un = 0;
