@@ -82,9 +82,9 @@ void set_threads(const Scene& scene, int requested);
 
 // threads: as RunOptions::threads; set before the method's set-up, which may run a settle stage.
 std::unique_ptr<Prepared> prepare(const std::string& file, const std::string& text, const Overrides& overrides, int threads,
-                                  bool skip_stages = false) {
+                                  const std::string& variant = "", bool skip_stages = false) {
   auto p = std::make_unique<Prepared>();
-  p->scene = text.empty() ? parse_scene_file(file, overrides) : parse_scene_text(text, file, overrides);
+  p->scene = text.empty() ? parse_scene_file(file, overrides, variant) : parse_scene_text(text, file, overrides);
   set_threads(p->scene, threads);
   p->loader = std::make_unique<PluginLoader>(PluginLoader::search_path(p->scene.plugin_paths));
   resolve_plugins(p->scene, *p->loader);
@@ -108,7 +108,7 @@ std::string human_bytes(double b) {
 
 void explain(const Prepared& p, std::ostream& out) {
   const Scene& s = p.scene;
-  out << fmt::format("scene: {} ({})\n", s.name, s.file);
+  out << fmt::format("scene: {} ({}){}\n", s.name, s.file, s.variant.empty() ? "" : ", variant " + s.variant);
   out << "plugins loaded:\n";
   for (const auto& rp : p.loader->loaded())
     out << fmt::format("  {} {} {} from {}\n", to_string(rp.info.kind), rp.info.name, rp.info.version, rp.library);
@@ -186,6 +186,7 @@ class Runner {
     }
     write_csvs();
     write_summary(status, diagnostic, wall(start));
+    if (!opts_.quiet) print_lines(&Probe::final_line);
     return code;
   }
 
@@ -206,6 +207,14 @@ class Runner {
     const double t = p_.method->clock().time;
     for (auto& pr : p_.probes) pr->sample(p_.store, p_.method->fluid_count(), t);
     ++probe_samples_;
+    if (!opts_.quiet) print_lines(&Probe::log_line);
+  }
+  // Probe lines go to stdout (the progress display is on stderr), whole lines, so a log keeps them.
+  void print_lines(std::string (Probe::*line)() const) const {
+    bool any = false;
+    for (const auto& pr : p_.probes)
+      if (auto l = (*pr.*line)(); !l.empty()) std::cout << (isatty(STDOUT_FILENO) && isatty(STDERR_FILENO) ? "\r\033[K" : "") << l << "\n", any = true;
+    if (any) std::cout << std::flush;
   }
   // The first probe whose criterion ends the run: "<probe>: <why>".
   std::string probe_stop() const {
@@ -251,6 +260,7 @@ class Runner {
     nlohmann::json j;
     j["scene"] = s.name;
     j["scene_file"] = s.file;
+    if (!s.variant.empty()) j["variant"] = s.variant;
     j["method"] = s.method;
     j["dimension"] = s.domain.dim;
     j["status"] = status;
@@ -322,11 +332,13 @@ void set_threads(const Scene& scene, int requested) {
 }  // namespace
 
 int run_scene(const std::string& scene_file, const RunOptions& opts) {
-  auto p = prepare(scene_file, "", opts.overrides, opts.threads);
+  auto p = prepare(scene_file, "", opts.overrides, opts.threads, opts.variant);
   fs::create_directories(opts.out_dir);
   // What a resumed run needs: the scene as resolved (overrides applied) and where it came from.
   // The thread count is recorded as used: the per-thread sums of a resumed run must be the same.
-  nlohmann::json origin = {{"scene_file", fs::absolute(scene_file).string()}, {"threads", omp_get_max_threads()}};
+  nlohmann::json origin = {{"scene_file", fs::absolute(scene_file).string()},
+                           {"variant", opts.variant},
+                           {"threads", omp_get_max_threads()}};
   write_file_atomic(opts.out_dir + "/scene.yaml", p->scene.text + "\n");
   write_file_atomic(opts.out_dir + "/run.json", origin.dump(2) + "\n");
   Runner runner(*p, opts);
@@ -345,7 +357,8 @@ int resume_run(const std::string& dir, const RunOptions& opts_in) {
   RunOptions opts = opts_in;
   opts.out_dir = dir;
   if (opts.threads == 0) opts.threads = origin["threads"].get<int>();
-  auto p = prepare(origin["scene_file"].get<std::string>(), text.str(), {}, opts.threads, true);
+  auto p = prepare(origin["scene_file"].get<std::string>(), text.str(), {}, opts.threads, "", true);
+  p->scene.variant = origin.value("variant", "");  // scene.yaml holds the variant already applied
   // A kill while a file was being written leaves its <name>.tmp beside the intact previous file;
   // the resumed run rewrites it, so the leftover goes.
   for (const auto& f : fs::directory_iterator(dir))
@@ -364,11 +377,13 @@ int resume_run(const std::string& dir, const RunOptions& opts_in) {
   return runner.run(true);
 }
 
-void explain_scene(const std::string& scene_file, const Overrides& overrides, std::ostream& out) {
-  auto p = prepare(scene_file, "", overrides, 0, true);
+void explain_scene(const std::string& scene_file, const Overrides& overrides, std::ostream& out, const std::string& variant) {
+  auto p = prepare(scene_file, "", overrides, 0, variant, true);
   explain(*p, out);
 }
 
-void validate_scene(const std::string& scene_file, const Overrides& overrides) { prepare(scene_file, "", overrides, 0, true); }
+void validate_scene(const std::string& scene_file, const Overrides& overrides, const std::string& variant) {
+  prepare(scene_file, "", overrides, 0, variant, true);
+}
 
 }  // namespace cf
