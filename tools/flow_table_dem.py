@@ -1,0 +1,64 @@
+#!/usr/bin/env python3
+"""Runs the DEM flow-table scene of one mortar series (configs/flow_table/dem_series<N>.yaml) with the
+parallel-bond values of Tables 4.2/4.3 multiplied by one unit factor, and prints the spread.
+
+The factor multiplies every bond stiffness and strength together (k_n0, k_s0, the standing-time
+growth dk_n, dk_s, sigma_c, tau_c): one reading of the tables' units (SPEC 5.2 units note); the
+calibration in docs/calibration_dem.md varies it. Usage:
+
+  tools/flow_table_dem.py --series 1 --factor 1000 [--quick] [--friction 0.2] [--threads 1] --out DIR
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# Table 4.2 (k_n0, k_s0, sigma_c, tau_c) and Table 4.3's stiffness growth per series (SPEC 5.2).
+BOND = {"normal_stiffness": 5500.0, "shear_stiffness": 600.0, "tensile_strength": 550.0, "shear_strength": 22.0}
+GROWTH = {1: (2000.0, 800.0), 2: (3000.0, 500.0), 3: (3000.0, 500.0), 4: (3000.0, 500.0)}
+
+
+def bond_sets(series, factor):
+    sets = [f"dem.contacts.0.{k}={v * factor:.10g}" for k, v in BOND.items()]
+    dkn, dks = GROWTH[series]
+    sets += [f"dem.standing_time.bond_stiffness_growth.normal={dkn * factor:.10g}",
+             f"dem.standing_time.bond_stiffness_growth.shear={dks * factor:.10g}"]
+    return sets
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--series", type=int, choices=[1, 2, 3, 4], required=True)
+    ap.add_argument("--factor", type=float, required=True, help="unit factor on the bond stiffnesses and strengths")
+    ap.add_argument("--friction", type=float, help="particle friction (Table 4.1: 0.2)")
+    ap.add_argument("--quick", action="store_true", help="the scene's quick variant")
+    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--cfsim", default=os.path.join(ROOT, "build", "bin", "cfsim"))
+    ap.add_argument("--set", action="append", default=[], help="further KEY.PATH=VALUE")
+    a = ap.parse_args()
+    scene = os.path.join(ROOT, "configs", "flow_table", f"dem_series{a.series}.yaml")
+    cmd = [a.cfsim, "run", scene, "-o", a.out, "-q", "--threads", str(a.threads)]
+    if a.quick:
+        cmd += ["--variant", "quick"]
+    sets = bond_sets(a.series, a.factor) + a.set
+    if a.friction is not None:
+        sets.append(f"materials.mortar.friction={a.friction:g}")
+    for s in sets:
+        cmd += ["--set", s]
+    print(" ".join(cmd), flush=True)
+    rc = subprocess.call(cmd)
+    summary = json.load(open(os.path.join(a.out, "summary.json")))
+    m = summary["metrics"]
+    print(json.dumps({"series": a.series, "factor": a.factor, "quick": a.quick, "status": summary["status"],
+                      "ended_by": summary.get("ended_by"), "particles": summary["particles"]["total"],
+                      "spread_mm": m.get("spread_mm"), "spread_stopped": m.get("spread_stopped"),
+                      "spread_stop_time_s": m.get("spread_stop_time_s"), "steps": summary["steps"],
+                      "simulated_time_s": summary["simulated_time_s"], "wall_s": summary["wall_s"]}))
+    return rc
+
+
+if __name__ == "__main__":
+    sys.exit(main())
