@@ -86,7 +86,7 @@ const std::vector<BadScene>& bad_scenes() {
        "{file}:11:11: YAML syntax error: end of map flow not found (a '{' before this point is never closed with '}')"},
       {"unknown_top_key", "gravity:", "gravty:", {},
        "{file}:5:1: gravty: unknown key 'gravty' (did you mean 'gravity'?); valid keys: name, description, method, "
-       "dimension, domain, gravity, plugin_paths, sph, dem, materials, boundaries, regions, time, output, probes, run, variants"},
+       "dimension, domain, gravity, plugin_paths, sph, dem, materials, boundaries, regions, time, output, probes, run, variants, settle"},
       {"unknown_deep_key", "box: {min:", "box: {mn:", {},
        "{file}:14:43: regions.0.box.mn: unknown key 'mn' (did you mean 'min'?); valid keys: min, max"},
       {"unknown_sph_key", "  sound_speed: 20\n", "  sound_speed: 20\n  cfll: 0.3\n", {},
