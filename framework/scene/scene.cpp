@@ -16,7 +16,7 @@ namespace {
 
 const std::vector<std::string> kTopKeys = {"name",      "description", "method", "dimension", "domain", "gravity",
                                            "plugin_paths", "sph",      "dem",       "materials", "boundaries", "regions", "time",
-                                           "output",    "probes",      "run",       "variants"};
+                                           "output",    "probes",      "run",       "variants", "settle"};
 const std::vector<std::string> kShapeKeys = {"box", "cylinder", "cone", "polygon", "plane", "walls"};
 
 // Sets `value` at the dotted key path in the YAML tree (list elements by index, missing map keys
@@ -207,7 +207,7 @@ PluginUse plugin_use(const YamlCursor& c, PluginKind kind, const std::vector<std
 ProbeSpec parse_probe(const YamlCursor& c) {
   ProbeSpec p;
   p.where = c.loc();
-  p.type = c.word("type", {"front", "hydrostatic", "velocity_profile", "field_means", "motion", "balance"});
+  p.type = c.word("type", {"front", "hydrostatic", "velocity_profile", "field_means", "motion", "balance", "spread"});
   p.name = c.text("name", p.type);
   for (const auto& k : c.keys()) {
     if (k == "type" || k == "name") continue;
@@ -411,7 +411,11 @@ void parse_dem(const YamlCursor& d, Scene& s, int dim) {
       if (w.has("motion")) spec.motion = parse_motion(w.child("motion"), dim);
       // A wall that is removed at a given time (a plug pulled out of an outlet, a gate that vanishes).
       if (w.has("active_until")) spec.active_until = w.quantity("active_until", "s", Range{});
-      std::vector<std::string> reserved = {"law", "preset", "side", "motion", "active_until", shapes[0]};
+      const std::string stage = w.word("stage", {"both", "settle", "flow"}, "both");
+      spec.stage = stage == "settle" ? WallSpec::Stage::settle : stage == "flow" ? WallSpec::Stage::flow : WallSpec::Stage::both;
+      if (spec.stage != WallSpec::Stage::both && !s.settle.given)
+        w.child("stage").fail("a wall of one stage needs a settle: stage in the scene (the top-level settle key)");
+      std::vector<std::string> reserved = {"law", "preset", "side", "motion", "active_until", "stage", shapes[0]};
       if (w.has("law")) spec.law = plugin_use(w, PluginKind::contact, reserved);
       else w.allow_keys(reserved);
       s.dem.walls.push_back(std::move(spec));
@@ -437,7 +441,8 @@ void parse_dem(const YamlCursor& d, Scene& s, int dim) {
         }
         (k == 0 ? spec.a : spec.b) = n;
       }
-      spec.law = plugin_use(c, PluginKind::contact, {"between", "law", "preset"});
+      spec.law = plugin_use(c, PluginKind::contact, {"between", "law", "preset", "add"});
+      spec.add = c.has("add") && c.boolean("add");
       s.dem.contacts.push_back(std::move(spec));
     }
   }
@@ -516,6 +521,25 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
     for (size_t i = 0; i < pp.size(); ++i) {
       std::string d = pp.element(i).node().Scalar();
       s.plugin_paths.push_back(!d.empty() && d[0] == '/' ? d : base + "/" + d);
+    }
+  }
+
+  if (top.has("settle")) {
+    YamlCursor st = top.child("settle");
+    st.expect_map();
+    st.allow_keys({"until_kinetic_energy", "max_time", "damping", "strike_off"});
+    if (!dem) st.fail("the settle stage is implemented for method: dem only in this version");
+    SettleSpec& se = s.settle;
+    se.given = true;
+    se.where = st.loc();
+    se.kinetic_energy = st.quantity("until_kinetic_energy", "J", Range::positive());
+    se.max_time = st.quantity("max_time", "s", Range::positive());
+    se.damping = st.quantity("damping", "", {0, 1, true, false}, 0.0);
+    if (st.has("strike_off")) {
+      if (s.gravity[0] == 0 && s.gravity[1] == 0 && s.gravity[2] == 0)
+        st.child("strike_off").fail("strike_off is a height along -gravity: the scene needs gravity");
+      se.strike = true;
+      se.strike_height = st.quantity("strike_off", "m", Range{});
     }
   }
 
@@ -731,13 +755,14 @@ void combine_pairs(Scene& s) {
     return std::size_t(-1);
   };
   // A pair given several times with different laws gets them all, acting in parallel (forces
-  // summed): the td-DEM's linear contact and parallel bond between two paste particles.
-  std::map<std::pair<std::size_t, std::size_t>, std::vector<const ContactPairSpec*>> given;
+  // summed): the td-DEM's linear contact and parallel bond between two paste particles. An entry
+  // with add: true acts beside the pair's combined per-entity law instead of replacing it.
+  std::map<std::pair<std::size_t, std::size_t>, std::vector<const ContactPairSpec*>> given, added;
   for (const auto& c : s.dem.contacts) {
     std::size_t a = index_of(c.a), b = index_of(c.b);
     if (a >= nm && b >= nm) throw InputError(c.where, "a contact pair needs at least one material: walls do not touch walls");
     if (a > b) std::swap(a, b);
-    auto& laws = given[{a, b}];
+    auto& laws = (c.add ? added : given)[{a, b}];
     for (const ContactPairSpec* o : laws)
       if (o->law.name == c.law.name)
         throw InputError(c.where, fmt::format("the pair [{}, {}] is given twice with the law {} under dem.contacts", c.a, c.b, c.law.name));
@@ -800,6 +825,17 @@ void combine_pairs(Scene& s) {
         pair.values = ParamValues(v);
         laws.push_back(pair);
       }
+      // Laws added beside the pair's own (add: true), e.g. a parallel bond beside the combined linear contact.
+      if (auto it = added.find({a, b}); it != added.end())
+        for (const ContactPairSpec* c : it->second) {
+          for (const DemPair& l : laws)
+            if (l.plugin == c->law.plugin)
+              throw InputError(c->law.where, fmt::format("the pair [{}, {}] has the law {} already: add a law it does not have", c->a,
+                                                         c->b, c->law.name));
+          pair.plugin = c->law.plugin;
+          pair.values = c->law.values;
+          laws.push_back(pair);
+        }
       for (DemPair& pair : laws) {
         const StandingTimeSpec& st = s.dem.standing_time;
         if (st.given && pair.plugin->info.name == "parallel_bond") {
@@ -811,7 +847,7 @@ void combine_pairs(Scene& s) {
           v["normal_stiffness"] = state.kn, v["shear_stiffness"] = state.ks;
           pair.values = ParamValues(v);
           for (const auto& [key, value] : {std::pair{"normal_stiffness", state.kn}, std::pair{"shear_stiffness", state.ks}}) {
-            const std::string kp = path + "." + key;
+            const std::string kp = (laws.size() > 1 ? path + "." + pair.plugin->info.name : path) + "." + key;
             // A combined pair has its k_0 under this path already: k(t) replaces it there.
             auto it = std::find_if(s.values.begin(), s.values.end(), [&](const ResolvedValue& r) { return r.path == kp; });
             if (it != s.values.end()) it->value = value, it->source = "standing_time";

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -124,6 +125,9 @@ class Dem final : public Method {
   bool prepare(ParticleStore& store) override;
   StepStats advance(ParticleStore& store) override;
   void resume(ParticleStore& store) override;
+  void skip_set_up_stages() override { skip_stages_ = true; }
+  void restore_state(const std::map<std::string, double>& saved) override;
+  std::map<std::string, double> saved_state() const override;
   MethodClock& clock() override { return clock_; }
   void explain(std::ostream& out) const override;
   std::size_t auxiliary_bytes() const override {
@@ -152,6 +156,10 @@ class Dem final : public Method {
   void setup_clumps();
   bool has_clumps() const { return !scene_.dem.clumps.empty() || scene_.dem.standing_time.given; }
   void body_forces();
+  void start_forces();
+  void sort_and_build(ParticleStore& store);
+  void settle_stage(ParticleStore& store);
+  void set_stage(bool settling);
   void refresh_index();
   void place_members(const Body& b);
   void kick_body(Body& b, double half);
@@ -190,6 +198,11 @@ class Dem final : public Method {
   double clumped_target_ = 0;  // N_h
   std::size_t clumps_requested_ = 0, clumps_made_ = 0, bonds_placed_ = 0;
   std::vector<std::string> warnings_;
+  // The settle stage (scene settle:): while it runs the walls hold still and only the walls of its
+  // stage are there (wall_on_); its figures go to the metrics and the checkpoints.
+  bool settling_ = false, skip_stages_ = false;
+  std::vector<std::uint8_t> wall_on_;
+  std::map<std::string, double> settle_figures_;
 
   double *x_, *v_, *w_, *r_, *m_, *f_, *t_, *x_build_;
   std::int32_t *mat_, *partner_;
@@ -398,7 +411,11 @@ void Dem<D>::setup_clumps() {
     std::vector<double> ms, rs;
     Vec3 p{0, 0, 0};
     double mtot = 0;
-    for (std::int64_t id : specs[c].members) {
+    // In id order: a resumed run rebuilds the member lists from the clump field in that order, and
+    // the sums over members must come out the same.
+    std::vector<std::int64_t> members = specs[c].members;
+    std::sort(members.begin(), members.end());
+    for (std::int64_t id : members) {
       if (id >= static_cast<std::int64_t>(n_))
         throw InputError(specs[c].where, fmt::format("particle {} does not exist: the regions create ids 0 to {}", id, n_ - 1));
       const std::size_t i = static_cast<std::size_t>(id);  // ids are still the creation order here
@@ -434,6 +451,10 @@ void Dem<D>::setup_clumps() {
 template <int D>
 void Dem<D>::wall_state(int w, double t, Vec3& shift, Vec3& vel) const {
   const VelocityProgram& prog = scene_.dem.walls[w].motion;
+  if (settling_) {  // held at the start: the prescribed motions begin with the run proper
+    shift = prog.empty() ? Vec3{0, 0, 0} : prog.displacement(0), vel = {0, 0, 0};
+    return;
+  }
   shift = prog.empty() ? Vec3{0, 0, 0} : prog.displacement(t);
   vel = prog.empty() ? Vec3{0, 0, 0} : prog.at(t);
 }
@@ -523,13 +544,18 @@ void Dem<D>::setup(ParticleStore& store) {
     mat_[i] = sd.mat;
     std::fill_n(partner_ + i * K_, K_, kEmpty);
   }
-  seed_standing_time_clumps();
-  setup_clumps();
+  const bool settle = scene_.settle.given && !skip_stages_;
+  set_stage(settle);
+  if (clump_) std::fill_n(clump_, n_, -1);
+  // Clumps and bonds are made in the packed bed: after the settle stage when there is one.
+  if (!scene_.settle.given) {
+    seed_standing_time_clumps();
+    setup_clumps();
+  }
   // A particle that starts deep in a wall or behind it would be shot out or trapped: refuse it.
   // An overlap of less than half its radius is a resting contact (a settled bed given as points).
-
   for (int w = 0; w < nw_; ++w) {
-    if (!(0 < scene_.dem.walls[w].active_until)) continue;
+    if (!wall_on_[w] || !(0 < scene_.dem.walls[w].active_until)) continue;
     Vec3 shift, vel;
     wall_state(w, 0, shift, vel);
     for (std::size_t i = 0; i < n_; ++i) {
@@ -559,6 +585,21 @@ void Dem<D>::setup(ParticleStore& store) {
     throw InputError(SourceLocation{scene_.file, 0, 0, "time.dt_max"},
                      "no contact law has a stiffness to set the time step: give time.dt_max");
 
+  sort_and_build(store);
+  if (settle) {
+    settle_stage(store);
+    seed_standing_time_clumps();
+    setup_clumps();
+    sort_and_build(store);
+  }
+  if (bonds_) contact_forces(0, 0, true);
+  if (bonded_)
+    for (std::size_t g = 0; g < n_ * K_; ++g) bonds_placed_ += partner_[g] != kEmpty && bonded_[g];
+  start_forces();
+}
+
+template <int D>
+void Dem<D>::sort_and_build(ParticleStore& store) {
   auto order = search_.sorted_order(x_, n_);
   store.reorder(order);
   bind(store);
@@ -566,15 +607,126 @@ void Dem<D>::setup(ParticleStore& store) {
   search_.build(x_build_, n_);
   near_valid_ = false;
   refresh_index();
-  if (bonds_) contact_forces(0, 0, true);
-  contact_forces(0, 0, false);
-  if (bonded_)
-    for (std::size_t g = 0; g < n_ * K_; ++g) bonds_placed_ += partner_[g] != kEmpty && bonded_[g];
+}
+
+// The forces of the current positions, which the first step of velocity Verlet starts from.
+template <int D>
+void Dem<D>::start_forces() {
+  contact_forces(clock_.time, 0, false);
   for (std::size_t i = 0; i < n_; ++i) {
     for (int a = 0; a < D; ++a) f_[i * D + a] = slabs_.sum(i, a) + m_[i] * scene_.gravity[a];
     for (int a = 0; a < S; ++a) t_[i * S + a] = slabs_.sum(i, D + a);
   }
   body_forces();
+}
+
+template <int D>
+void Dem<D>::set_stage(bool settling) {
+  settling_ = settling;
+  wall_on_.assign(nw_, 1);
+  for (int w = 0; w < nw_; ++w) {
+    const WallSpec::Stage st = scene_.dem.walls[w].stage;
+    wall_on_[w] = st == WallSpec::Stage::both || (st == WallSpec::Stage::settle) == settling;
+  }
+}
+
+// The settle stage: the particles fall with the walls held until the mean kinetic energy per
+// particle (translation and rotation), having risen above the bound, falls below it, or until
+// max_time. Then the bed is struck off level, the survivors are renumbered in their creation order
+// (ids 0..n-1 again, as the clump set-up expects), start at rest without contact history, and the
+// clock starts at 0.
+template <int D>
+void Dem<D>::settle_stage(ParticleStore& store) {
+  const SettleSpec& se = scene_.settle;
+  const double c = inertia_factor();
+  auto kinetic = [&] {
+    double e = 0;
+    for (std::size_t i = 0; i < n_; ++i) {
+      for (int a = 0; a < D; ++a) e += 0.5 * m_[i] * v_[i * D + a] * v_[i * D + a];
+      for (int a = 0; a < S; ++a) e += 0.5 * c * m_[i] * r_[i] * r_[i] * w_[i * S + a] * w_[i * S + a];
+    }
+    return e / static_cast<double>(n_);
+  };
+  start_forces();
+  bool risen = false, reached = false;
+  double peak = 0;
+  // Every 20 steps: the energy changes little over 20 steps and the sum costs a pass over the store.
+  while (clock_.time < se.max_time - 1e-12) {
+    prepare(store);
+    advance(store);
+    if (clock_.step % 20 != 0) continue;
+    const double ke = kinetic();
+    peak = std::max(peak, ke);
+    if (ke > se.kinetic_energy) {
+      risen = true;
+    } else if (risen) {
+      reached = true;
+      break;
+    }
+  }
+  const double ke = kinetic();
+  const std::size_t before = n_;
+  double g = 0;
+  for (int a = 0; a < D; ++a) g += scene_.gravity[a] * scene_.gravity[a];
+  g = std::sqrt(g);
+  std::vector<std::size_t> keep;
+  for (std::size_t i = 0; i < n_; ++i) {
+    double h = 0;
+    for (int a = 0; a < D; ++a) h -= x_[i * D + a] * (g > 0 ? scene_.gravity[a] / g : 0);
+    if (!se.strike || h <= se.strike_height) keep.push_back(i);
+  }
+  if (keep.empty())
+    throw InputError(se.where, fmt::format("the strike-off at {:g} m removed all {} particles: the bed settled below it", se.strike_height, n_));
+  std::sort(keep.begin(), keep.end(), [&](std::size_t a, std::size_t b) { return id_[a] < id_[b]; });
+  store.select(keep);
+  n_ = keep.size();
+  bind(store);
+  for (std::size_t i = 0; i < n_; ++i) {
+    id_[i] = static_cast<std::int64_t>(i);
+    std::fill_n(v_ + i * D, D, 0.0);
+    std::fill_n(w_ + i * S, S, 0.0);
+    std::fill_n(partner_ + i * K_, K_, kEmpty);
+  }
+  settle_figures_ = {{"settle.particles", static_cast<double>(n_)},
+                     {"settle.particles_before_strike_off", static_cast<double>(before)},
+                     {"settle.removed", static_cast<double>(before - n_)},
+                     {"settle.time_s", clock_.time},
+                     {"settle.steps", static_cast<double>(clock_.step)},
+                     {"settle.kinetic_energy_per_particle_J", ke},
+                     {"settle.peak_kinetic_energy_per_particle_J", peak},
+                     {"settle.reached", reached ? 1.0 : 0.0}};
+  if (!reached)
+    warnings_.push_back(fmt::format("settle: the mean kinetic energy per particle is {:.3g} J after max_time = {:g} s, above "
+                                    "until_kinetic_energy = {:.3g} J; the run starts from this bed (raise settle.max_time or "
+                                    "settle.damping)",
+                                    ke, se.max_time, se.kinetic_energy));
+  clock_ = MethodClock{};
+  set_stage(false);
+}
+
+template <int D>
+std::map<std::string, double> Dem<D>::saved_state() const {
+  std::map<std::string, double> m = settle_figures_;
+  m["standing_time.clumps_requested"] = static_cast<double>(clumps_requested_);
+  m["standing_time.clumps_made"] = static_cast<double>(clumps_made_);
+  m["standing_time.bonds_placed"] = static_cast<double>(bonds_placed_);
+  m["standing_time.clumped_particles_target"] = clumped_target_;
+  return m;
+}
+
+template <int D>
+void Dem<D>::restore_state(const std::map<std::string, double>& saved) {
+  auto get = [&](const std::string& k, double fallback) {
+    auto it = saved.find(k);
+    return it == saved.end() ? fallback : it->second;
+  };
+  for (const auto& [k, v] : saved)
+    if (k.rfind("settle.", 0) == 0) settle_figures_[k] = v;
+  clumps_requested_ = static_cast<std::size_t>(get("standing_time.clumps_requested", double(clumps_requested_)));
+  clumps_made_ = static_cast<std::size_t>(get("standing_time.clumps_made", double(clumps_made_)));
+  bonds_placed_ = static_cast<std::size_t>(get("standing_time.bonds_placed", double(bonds_placed_)));
+  clumped_target_ = get("standing_time.clumped_particles_target", clumped_target_);
+  if (scene_.dem.standing_time.given) standing_ = dem::evaluate(scene_.dem.standing_time.inputs, scene_.dem.standing_time.time);
 }
 
 // After a reorder every contact goes back to the slots of its lower-index particle.
@@ -630,11 +782,24 @@ void Dem<D>::resume(ParticleStore& store) {
   search_.build(x_build_, n_);
   near_valid_ = false;
   // The clumps' state as their members carry it.
+  // After a settle stage the clumps were made from the settled bed, which this set-up skipped: their
+  // members are the checkpoint's clump field.
+  if (scene_.settle.given && clump_) {
+    scene_.dem.clumps.clear();
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (clump_[i] < 0) continue;
+      if (scene_.dem.clumps.size() <= static_cast<std::size_t>(clump_[i])) scene_.dem.clumps.resize(clump_[i] + 1);
+      scene_.dem.clumps[clump_[i]].members.push_back(id_[i]);
+    }
+    for (auto& c : scene_.dem.clumps) std::sort(c.members.begin(), c.members.end());
+  }
+  // The clumps' state from their members: centre and momentum, the spin and orientation they carry.
   const auto& specs = scene_.dem.clumps;
   bodies_.clear();
   for (std::size_t c = 0; c < specs.size() && D == 3; ++c) {
     Body b;
     b.ids = specs[c].members;
+    std::sort(b.ids.begin(), b.ids.end());  // the order setup_clumps made them in
     const std::size_t i0 = index_of_[b.ids[0]];
     const double* body = body_ + i0 * 10;
     for (int a = 0; a < 3; ++a) b.X[a] = body[a], b.V[a] = body[3 + a], b.inertia[a] = body[6 + a];
@@ -780,7 +945,7 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
           for (int word = 0; word < wall_words_; ++word)
             for (std::uint64_t bits = near_[i * wall_words_ + word]; bits; bits &= bits - 1) {
               const int w = 64 * word + std::countr_zero(bits);
-              if (!wactive[w]) continue;
+              if (!wactive[w] || !wall_on_[w]) continue;
               double n[D] = {};
               const double dist = wall_distance(w, wshift[w], xi, n);
               if (dist >= ri) continue;
@@ -845,7 +1010,8 @@ template <int D>
 StepStats Dem<D>::advance(ParticleStore&) {
   const double t = clock_.time;
   StepStats st{dt_, limiter_};
-  if (t + st.dt > scene_.time.end) st.dt = scene_.time.end - t, st.limiter = "end";
+  const double end = settling_ ? scene_.settle.max_time : scene_.time.end;
+  if (t + st.dt > end) st.dt = end - t, st.limiter = "end";
   const double dt = st.dt, half = 0.5 * dt;
   const double c = inertia_factor();
   const bool periodic = scene_.domain.any_periodic();
@@ -890,7 +1056,7 @@ StepStats Dem<D>::advance(ParticleStore&) {
   }
   // First particle whose new state is not finite or has left the domain.
   std::size_t first = n_;
-  const double alpha = scene_.dem.damping;
+  const double alpha = settling_ ? scene_.settle.damping : scene_.dem.damping;
 #pragma omp parallel for schedule(static) reduction(min : first)
   for (std::size_t i = 0; i < n_; ++i) {
     bool ok = scene_.domain.inside(x_ + i * D);
@@ -975,6 +1141,7 @@ std::map<std::string, double> Dem<D>::metrics() const {
           {"contacts_per_particle", n_ ? 2.0 * pp / n_ : 0},
           {"time_step_s", dt_},
           {"critical_time_step_s", dt_crit_}};
+  for (const auto& [k, v] : settle_figures_) m[k] = v;
   if (!scene_.dem.standing_time.given) return m;
   m["standing_time.clumped_fraction"] = standing_.clumped_fraction;
   m["standing_time.flocculated_fraction"] = standing_.flocculated_fraction;
@@ -1007,6 +1174,11 @@ void Dem<D>::explain(std::ostream& out) const {
     out << laws;
     out << fmt::format(", k_n = {:g} N/m, k_s = {:g} N/m{}\n", pt.k.normal, pt.k.shear, pt.bonds ? ", bonds" : "");
   }
+  if (scene_.settle.given)
+    out << fmt::format("  settle stage first (not run for --explain): walls held, until {:g} J per particle or {:g} s, local "
+                       "damping {:g}{}; the particle count above is before it\n",
+                       scene_.settle.kinetic_energy, scene_.settle.max_time, scene_.settle.damping,
+                       scene_.settle.strike ? fmt::format(", struck off at {:g} m", scene_.settle.strike_height) : "");
   if (scene_.dem.standing_time.given)
     out << fmt::format("  standing time {:g} s: t_e = {:g} s, N_h/N = {:.4g}, N_f/N = {:.4g}; {} of {} clumps of {} particles, "
                        "{} bonds between free particles\n",

@@ -11,6 +11,7 @@
 // YAML (per entity; combined per contact by dem.combine, or given per pair under contacts:):
 //   materials: {grains: {density: 2088, law: linear, normal_stiffness: 500, shear_stiffness: 200,
 //                        friction: 0.2, normal_damping: 0.3, shear_damping: 0.1}}
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
