@@ -286,8 +286,10 @@ void Dem<D>::bind(ParticleStore& s) {
   mat_ = s.i32("material"), partner_ = s.i32("contact.partner"), id_ = s.ids();
   if (bonds_) bonded_ = s.u8("contact.bonded");
   for (auto& sf : fields_) sf.data = s.f64(sf.name);
-  if (has_clumps()) clump_ = s.i32("clump"), offset_ = s.f64("clump.offset"), orient_ = s.f64("clump.orientation"),
-                      body_ = s.f64("clump.body");
+  if (has_clumps()) {
+    clump_ = s.i32("clump"), offset_ = s.f64("clump.offset"), orient_ = s.f64("clump.orientation");
+    body_ = s.f64("clump.body");
+  }
 }
 
 template <int D>
