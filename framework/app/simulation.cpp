@@ -78,9 +78,10 @@ std::optional<std::string> compressibility_warning(const Scene& s, const Particl
                      where, c0, g * depth, depth, std::sqrt(v2), std::sqrt(std::max(g * depth, v2) / kDelta), 100 * expected);
 }
 
-std::unique_ptr<Prepared> prepare(const std::string& file, const std::string& text, const Overrides& overrides) {
+std::unique_ptr<Prepared> prepare(const std::string& file, const std::string& text, const Overrides& overrides,
+                                  const std::string& variant = "") {
   auto p = std::make_unique<Prepared>();
-  p->scene = text.empty() ? parse_scene_file(file, overrides) : parse_scene_text(text, file, overrides);
+  p->scene = text.empty() ? parse_scene_file(file, overrides, variant) : parse_scene_text(text, file, overrides);
   p->loader = std::make_unique<PluginLoader>(PluginLoader::search_path(p->scene.plugin_paths));
   resolve_plugins(p->scene, *p->loader);
   p->probes = make_probes(p->scene);
@@ -102,7 +103,7 @@ std::string human_bytes(double b) {
 
 void explain(const Prepared& p, std::ostream& out) {
   const Scene& s = p.scene;
-  out << fmt::format("scene: {} ({})\n", s.name, s.file);
+  out << fmt::format("scene: {} ({}){}\n", s.name, s.file, s.variant.empty() ? "" : ", variant " + s.variant);
   out << "plugins loaded:\n";
   for (const auto& rp : p.loader->loaded())
     out << fmt::format("  {} {} {} from {}\n", to_string(rp.info.kind), rp.info.name, rp.info.version, rp.library);
@@ -155,12 +156,14 @@ class Runner {
           c["linear_iterations_max"] = std::max<std::int64_t>(c["linear_iterations_max"], st.linear_iterations_max);
           c["unconverged_steps"] += !st.converged;
         }
-        if (s.output.probe_interval <= 0 || clock.time >= probe_samples_ * s.output.probe_interval - 1e-12) sample_probes();
+        bool sampled = false;
+        if (s.output.probe_interval <= 0 || clock.time >= probe_samples_ * s.output.probe_interval - 1e-12) sample_probes(), sampled = true;
         if (s.output.vtk_interval > 0 && clock.time >= vtk_written_ * s.output.vtk_interval - 1e-12) write_vtk();
         if (progress && std::chrono::duration<double>(Clock::now() - last_progress).count() > 0.5) {
           last_progress = Clock::now();
           show_progress(wall(start));
         }
+        if (sampled && !(ended_by_ = probe_stop()).empty()) break;
       }
     } catch (const UnstableError& e) {
       status = "unstable";
@@ -177,7 +180,9 @@ class Runner {
       if (vtk_.entries().empty() || vtk_.entries().back().first < clock.time) write_vtk();
     }
     write_csvs();
+    if (code == 0 && s.output.points) write_points();
     write_summary(status, diagnostic, wall(start));
+    if (!opts_.quiet) print_lines(&Probe::final_line);
     return code;
   }
 
@@ -198,10 +203,36 @@ class Runner {
     const double t = p_.method->clock().time;
     for (auto& pr : p_.probes) pr->sample(p_.store, p_.method->fluid_count(), t);
     ++probe_samples_;
+    if (!opts_.quiet) print_lines(&Probe::log_line);
+  }
+  // Probe lines go to stdout (the progress display is on stderr), whole lines, so a log keeps them.
+  void print_lines(std::string (Probe::*line)() const) const {
+    bool any = false;
+    for (const auto& pr : p_.probes)
+      if (auto l = (*pr.*line)(); !l.empty()) std::cout << (isatty(STDOUT_FILENO) && isatty(STDERR_FILENO) ? "\r\033[K" : "") << l << "\n", any = true;
+    if (any) std::cout << std::flush;
+  }
+  // The first probe whose criterion ends the run: "<probe>: <why>".
+  std::string probe_stop() const {
+    for (const auto& pr : p_.probes)
+      if (auto why = pr->stop_reason(); !why.empty()) return pr->name() + ": " + why;
+    return {};
   }
   void write_vtk() {
     if (p_.scene.output.vtk) vtk_.write(p_.store, p_.method->clock().time);
     ++vtk_written_;
+  }
+  // The end state as "x y [z] r" lines, for the points region of a following run.
+  void write_points() {
+    const ParticleStore& st = p_.store;
+    const int dim = p_.scene.domain.dim;
+    const double *x = st.f64("position"), *r = st.f64("radius");
+    std::string text;
+    for (std::size_t i = 0; i < p_.method->fluid_count(); ++i) {
+      for (int a = 0; a < dim; ++a) text += fmt::format("{:.10g} ", x[i * dim + a]);
+      text += fmt::format("{:.10g}\n", r[i]);
+    }
+    write_file_atomic(opts_.out_dir + "/points.txt", text);
   }
   void write_csvs() {
     for (const auto& pr : p_.probes) write_file_atomic(opts_.out_dir + "/" + pr->name() + ".csv", pr->csv());
@@ -236,10 +267,13 @@ class Runner {
     nlohmann::json j;
     j["scene"] = s.name;
     j["scene_file"] = s.file;
+    if (!s.variant.empty()) j["variant"] = s.variant;
     j["method"] = s.method;
     j["dimension"] = s.domain.dim;
     j["status"] = status;
     if (!diagnostic.empty()) j["diagnostic"] = diagnostic;
+    // What ended the run: a probe's criterion, or the end time (time.end) or step limit.
+    j["ended_by"] = status != "completed" ? status : !ended_by_.empty() ? ended_by_ : c.time >= s.time.end ? "time.end" : "time.max_steps";
     j["git_revision"] = kGitRevision;
     j["cfsim_version"] = kVersion;
     nlohmann::json plugins = nlohmann::json::array();
@@ -292,6 +326,7 @@ class Runner {
   VtkSeries vtk_;
   std::int64_t vtk_written_ = 0, probe_samples_ = 0;
   double wall_before_ = 0;
+  std::string ended_by_;
   RunState stats_;  // only its time-step and solver statistics are used here
 };
 
@@ -304,12 +339,14 @@ void set_threads(const Scene& scene, int requested) {
 }  // namespace
 
 int run_scene(const std::string& scene_file, const RunOptions& opts) {
-  auto p = prepare(scene_file, "", opts.overrides);
+  auto p = prepare(scene_file, "", opts.overrides, opts.variant);
   set_threads(p->scene, opts.threads);
   fs::create_directories(opts.out_dir);
   // What a resumed run needs: the scene as resolved (overrides applied) and where it came from.
   // The thread count is recorded as used: the per-thread sums of a resumed run must be the same.
-  nlohmann::json origin = {{"scene_file", fs::absolute(scene_file).string()}, {"threads", omp_get_max_threads()}};
+  nlohmann::json origin = {{"scene_file", fs::absolute(scene_file).string()},
+                           {"variant", opts.variant},
+                           {"threads", omp_get_max_threads()}};
   write_file_atomic(opts.out_dir + "/scene.yaml", p->scene.text + "\n");
   write_file_atomic(opts.out_dir + "/run.json", origin.dump(2) + "\n");
   Runner runner(*p, opts);
@@ -326,6 +363,7 @@ int resume_run(const std::string& dir, const RunOptions& opts_in) {
   text << scene_in.rdbuf();
   // Relative plugin paths and file names resolve as in the original scene file.
   auto p = prepare(origin["scene_file"].get<std::string>(), text.str(), {});
+  p->scene.variant = origin.value("variant", "");  // scene.yaml holds the variant already applied
   RunOptions opts = opts_in;
   opts.out_dir = dir;
   if (opts.threads == 0) opts.threads = origin["threads"].get<int>();
@@ -347,11 +385,13 @@ int resume_run(const std::string& dir, const RunOptions& opts_in) {
   return runner.run(true);
 }
 
-void explain_scene(const std::string& scene_file, const Overrides& overrides, std::ostream& out) {
-  auto p = prepare(scene_file, "", overrides);
+void explain_scene(const std::string& scene_file, const Overrides& overrides, std::ostream& out, const std::string& variant) {
+  auto p = prepare(scene_file, "", overrides, variant);
   explain(*p, out);
 }
 
-void validate_scene(const std::string& scene_file, const Overrides& overrides) { prepare(scene_file, "", overrides); }
+void validate_scene(const std::string& scene_file, const Overrides& overrides, const std::string& variant) {
+  prepare(scene_file, "", overrides, variant);
+}
 
 }  // namespace cf

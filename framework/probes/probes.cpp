@@ -87,10 +87,24 @@ class ProbeArgs {
 class FrontProbe final : public Probe {
  public:
   FrontProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), dx_(s.sph.spacing) {
-    ProbeArgs a(spec, {"origin", "column_width", "viscosity", "density", "fit_after"}, {"axis", "reference"}, {});
+    ProbeArgs a(spec, {"origin", "column_width", "viscosity", "density", "fit_after", "stop_speed", "stop_window", "stop_after", "print_interval"},
+                {"axis", "reference"}, {});
     name_ = spec.name;
-    axis_ = a.axis("axis", 0, dim_);
+    // "-x" measures against the axis: the front of a spread on the far side of its centre.
+    std::vector<std::string> axes = {"x", "y", "-x", "-y"};
+    if (dim_ == 3) axes.insert(axes.end(), {"z", "-z"});
+    const std::string axis = a.word("axis", axes, "x");
+    sign_ = axis[0] == '-' ? -1 : 1;
+    axis_ = axis.back() - 'x';
     origin_ = a.number("origin", 0.0);
+    stop_speed_ = a.number("stop_speed", 0.0);
+    stop_window_ = a.number("stop_window", 0.5);
+    stop_after_ = a.number("stop_after", 0.0);
+    print_interval_ = a.number("print_interval", 0.0);
+    if (stop_speed_ < 0) throw InputError(a.where("stop_speed"), fmt::format("stop_speed must be >= 0 m/s (0: never stop), got {:g}", stop_speed_));
+    if (stop_window_ <= 0) throw InputError(a.where("stop_window"), fmt::format("stop_window must be > 0 s, got {:g}", stop_window_));
+    if (stop_after_ < 0) throw InputError(a.where("stop_after"), fmt::format("stop_after must be >= 0 s, got {:g}", stop_after_));
+    if (print_interval_ < 0) throw InputError(a.where("print_interval"), fmt::format("print_interval must be >= 0 s (0: no lines), got {:g}", print_interval_));
     const std::string ref = a.word("reference", {"none", "martin_moyce", "huppert"}, "none");
     reference_ = ref == "martin_moyce" ? Reference::martin_moyce : ref == "huppert" ? Reference::huppert : Reference::none;
     if (reference_ == Reference::martin_moyce) width_ = a.number("column_width");
@@ -110,8 +124,8 @@ class FrontProbe final : public Probe {
   void sample(const ParticleStore& store, std::size_t n_fluid, double t) override {
     const double* x = store.f64("position");
     double front = -1e300;
-    for (std::size_t i = 0; i < n_fluid; ++i) front = std::max(front, x[i * dim_ + axis_]);
-    front -= origin_;
+    for (std::size_t i = 0; i < n_fluid; ++i) front = std::max(front, sign_ * x[i * dim_ + axis_]);
+    front -= sign_ * origin_;
     if (reference_ == Reference::martin_moyce) {
       rows_.push_back({t, front, t * std::sqrt(2 * g_ / width_), front / width_});
     } else if (reference_ == Reference::huppert) {
@@ -128,9 +142,39 @@ class FrontProbe final : public Probe {
   std::string status() const override {
     return rows_.empty() ? std::string() : fmt::format("{} {:.1f} mm", name_, rows_.back()[1] * 1e3);
   }
+  std::string stop_reason() const override {
+    if (stop_speed_ <= 0 || !stopped_at(rows_.size())) return {};
+    return fmt::format("front speed below {:g} m/s over {:g} s at t = {:.4g} s", stop_speed_, stop_window_, rows_.back()[0]);
+  }
+  std::string log_line() const override {
+    const std::size_t n = rows_.size();
+    if (print_interval_ <= 0 || n == 0) return {};
+    // Due at the first sample and at the first sample past each multiple of the interval.
+    if (n > 1 && std::floor(rows_[n - 1][0] / print_interval_ + 1e-9) == std::floor(rows_[n - 2][0] / print_interval_ + 1e-9)) return {};
+    const double v = window_speed(n);
+    return fmt::format("t = {:.2f} s  {} = {:.1f} mm  speed = {}", rows_[n - 1][0], name_, rows_[n - 1][1] * 1e3,
+                       std::isnan(v) ? std::string("-") : fmt::format("{:.3f} m/s", v));
+  }
+  std::string final_line() const override {
+    if (rows_.empty()) return {};
+    const auto& r = rows_.back();
+    if (stop_speed_ <= 0) return fmt::format("{}: {:.1f} mm at t = {:.4g} s", name_, r[1] * 1e3, r[0]);
+    if (stopped_at(rows_.size()))
+      return fmt::format("{} stopped at {:.1f} mm, t = {:.4g} s (speed below {:g} m/s over {:g} s)", name_, r[1] * 1e3, r[0], stop_speed_, stop_window_);
+    const double v = window_speed(rows_.size());
+    return fmt::format("{} did not stop by t = {:.4g} s: {:.1f} mm, speed {} (criterion: below {:g} m/s over {:g} s, after {:g} s)", name_,
+                       r[0], r[1] * 1e3, std::isnan(v) ? std::string("-") : fmt::format("{:.3f} m/s", v), stop_speed_, stop_window_, stop_after_);
+  }
   void finish(nlohmann::json& metrics, nlohmann::json& errors) const override {
     if (rows_.empty()) return;
     metrics[name_ + "_distance_mm"] = rows_.back()[1] * 1e3;
+    if (stop_speed_ > 0) {
+      // The run ends at the sample where the criterion fires, so it can only have fired there.
+      const bool stopped = stopped_at(rows_.size());
+      metrics[name_ + "_stopped"] = stopped;
+      if (stopped) metrics[name_ + "_stop_time_s"] = rows_.back()[0];
+      metrics[name_ + "_final_speed_m_per_s"] = window_speed(rows_.size());
+    }
     if (reference_ == Reference::martin_moyce) finish_martin_moyce(metrics, errors);
     if (reference_ == Reference::huppert) finish_huppert(metrics, errors);
   }
@@ -192,9 +236,30 @@ class FrontProbe final : public Probe {
                       {"reference", ref}});
   }
 
+  // Mean front speed over the window ending at sample n-1: (x(t) - x(t - window)) / window, with
+  // x(t - window) interpolated between samples; NaN until a whole window has been sampled.
+  double window_speed(std::size_t n) const {
+    if (n == 0) return std::nan("");
+    const double t = rows_[n - 1][0], t0 = t - stop_window_;
+    if (t0 < rows_[0][0] - 1e-12) return std::nan("");
+    std::size_t k = n - 1;
+    while (k > 0 && rows_[k - 1][0] > t0) --k;
+    if (k == 0) return (rows_[n - 1][1] - rows_[0][1]) / (t - rows_[0][0]);
+    const auto &a = rows_[k - 1], &b = rows_[k];
+    const double x0 = a[1] + (t0 - a[0]) / (b[0] - a[0]) * (b[1] - a[1]);
+    return (rows_[n - 1][1] - x0) / stop_window_;
+  }
+  // The stop criterion at sample n-1: a whole window sampled after stop_after, its speed below stop_speed.
+  bool stopped_at(std::size_t n) const {
+    if (stop_speed_ <= 0 || n == 0 || rows_[n - 1][0] < stop_after_ + stop_window_ - 1e-12) return false;
+    const double v = window_speed(n);
+    return !std::isnan(v) && std::abs(v) < stop_speed_;
+  }
+
   enum class Reference { none, martin_moyce, huppert };
-  int dim_, axis_ = 0;
+  int dim_, axis_ = 0, sign_ = 1;
   double dx_, origin_ = 0, width_ = 1, g_ = 9.81;
+  double stop_speed_ = 0, stop_window_ = 0.5, stop_after_ = 0, print_interval_ = 0;
   double viscosity_ = 0, density_ = 0, fit_after_ = 0;
   Reference reference_ = Reference::none;
 };
@@ -558,11 +623,22 @@ class MotionProbe final : public Probe {
 class FieldMeansProbe final : public Probe {
  public:
   FieldMeansProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim) {
-    ProbeArgs a(spec, {"min_speed"}, {}, {}, {"fields"});
+    ProbeArgs a(spec, {"min_speed"}, {}, {"min", "max"}, {"fields"});
     name_ = spec.name;
     // The speed below which the source calls a flow stopped (SPEC §5.5).
     min_speed_ = a.number("min_speed", 0.015);
     if (!(min_speed_ >= 0)) throw InputError(a.where("min_speed"), fmt::format("min_speed must be >= 0 m/s, got {:g}", min_speed_));
+    // An optional box (min, max; either may be given): only the particles inside it at a sample count,
+    // e.g. the lower and the upper half of a column.
+    for (int c = 0; c < 3; ++c) lo_[c] = -std::numeric_limits<double>::infinity(), hi_[c] = -lo_[c];
+    for (const char* k : {"min", "max"}) {
+      const auto v = a.list(k);
+      if (v.empty()) continue;
+      if (static_cast<int>(v.size()) != dim_) throw InputError(a.where(k), fmt::format("'{}' needs {} coordinates, got {}", k, dim_, v.size()));
+      for (int c = 0; c < dim_; ++c) (k[1] == 'i' ? lo_ : hi_)[c] = v[c];
+    }
+    for (int c = 0; c < dim_; ++c)
+      if (!(lo_[c] < hi_[c])) throw InputError(a.where("max"), fmt::format("the box is empty along axis {}: min {:g} >= max {:g}", c, lo_[c], hi_[c]));
     const auto& asked = a.words("fields");
     if (asked.empty()) throw InputError(a.where("fields"), "name at least one field to average");
     // What may be named: each law's one-component fields (bare or as <law>.<field>), and the engine's.
@@ -611,6 +687,7 @@ class FieldMeansProbe final : public Probe {
   }
   void sample(const ParticleStore& store, std::size_t n_fluid, double t) override {
     const double* v = store.f64("velocity");
+    const double* x = store.f64("position");
     const std::int32_t* group = store.i32("group");
     std::vector<const double*> f;
     for (const auto& c : columns_) f.push_back(store.f64(c.field));
@@ -621,6 +698,9 @@ class FieldMeansProbe final : public Probe {
       double v2 = 0;
       for (int a = 0; a < dim_; ++a) v2 += v[i * dim_ + a] * v[i * dim_ + a];
       if (v2 < min2) continue;
+      bool inside = true;
+      for (int a = 0; a < dim_; ++a) inside = inside && x[i * dim_ + a] >= lo_[a] && x[i * dim_ + a] < hi_[a];
+      if (!inside) continue;
       ++moving;
       for (std::size_t k = 0; k < columns_.size(); ++k)
         if (columns_[k].materials[group[i]]) sum[k] += f[k][i], ++count[k];
@@ -649,7 +729,123 @@ class FieldMeansProbe final : public Probe {
   };
   int dim_;
   double min_speed_ = 0.015;
+  double lo_[3], hi_[3];  // the box the particles must be in (infinite by default)
   std::vector<Column> columns_;
+  SourceLocation where_;
+};
+
+// A balance under an outlet: the mass of the particles below a level (along `axis`, the last by
+// default) against time, as the balance of the funnel test weighs what has flowed out. The flow
+// starts at `start` (the plug pulled); what is above the level then is the initial mass. It ends
+// when the container holds at most `empty_fraction` of that (emptied), or when the outflow over
+// the last `stall_time` is below `stall_rate` while more is left (no flow); with stop: yes (the
+// default) either ends the run. flow_time_s: from the start until the outflow first reaches
+// `flow_fraction` of its final value (interpolated between samples), so that a last straggler does
+// not set it; mean_outflow_rate_kg_s = outflow_mass_kg / flow_time_s (the source's "total outflow
+// mass over the total flowing time").
+class BalanceProbe final : public Probe {
+ public:
+  BalanceProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim) {
+    ProbeArgs a(spec, {"level", "start", "flow_fraction", "stall_time", "stall_rate", "empty_fraction"}, {"axis", "stop"}, {});
+    name_ = spec.name;
+    axis_ = a.axis("axis", dim_ - 1, dim_);
+    level_ = a.number("level");
+    start_ = a.number("start", 0.0);
+    flow_fraction_ = a.number("flow_fraction", 0.95);
+    stall_time_ = a.number("stall_time", 1.0);
+    stall_rate_ = a.number("stall_rate", -1.0);
+    empty_fraction_ = a.number("empty_fraction", 0.01);
+    stop_ = a.word("stop", {"yes", "no"}, "yes") == "yes";
+    auto check = [&](const char* k, double v, bool ok, const char* range) {
+      if (!ok) throw InputError(a.where(k), fmt::format("{} must be {}, got {:g}", k, range, v));
+    };
+    check("flow_fraction", flow_fraction_, flow_fraction_ > 0 && flow_fraction_ <= 1, "in (0, 1]");
+    check("stall_time", stall_time_, stall_time_ > 0, "> 0 s");
+    if (spec.numbers.count("stall_rate")) check("stall_rate", stall_rate_, stall_rate_ > 0, "> 0 kg/s");
+    check("empty_fraction", empty_fraction_, empty_fraction_ >= 0 && empty_fraction_ < 1, "in [0, 1)");
+    where_ = spec.where;
+  }
+  void check_fields(const ParticleStore& store) const override {
+    if (!store.has("mass")) throw InputError(where_, "a balance probe weighs particles: this method's particles have no 'mass' field");
+  }
+  std::vector<std::string> columns() const override { return {"t", "outflow_kg", "held_kg"}; }
+  void sample(const ParticleStore& store, std::size_t n, double t) override {
+    const double* x = store.f64("position");
+    const double* m = store.f64("mass");
+    double below = 0, above = 0;
+    for (std::size_t i = 0; i < n; ++i) (x[i * dim_ + axis_] < level_ ? below : above) += m[i];
+    rows_.push_back({t, below, above});
+  }
+  std::string status() const override {
+    return rows_.empty() ? std::string() : fmt::format("{}: out {:.4g} kg, held {:.4g} kg", name_, rows_.back()[1], rows_.back()[2]);
+  }
+  std::string stop_reason() const override {
+    if (!stop_) return {};
+    const State st = state();
+    if (st.emptied) return fmt::format("emptied (at most {:g} of the initial mass above the level)", empty_fraction_);
+    if (st.no_flow) return fmt::format("no flow (outflow below {:.3g} kg/s for {:g} s with {:.3g} kg left)", st.stall_rate, stall_time_, st.held);
+    return {};
+  }
+  void finish(nlohmann::json& metrics, nlohmann::json&) const override {
+    const State st = state();
+    if (st.first < 0) return;
+    const auto& r0 = rows_[st.first];
+    const double initial = r0[1] + r0[2], out = rows_.back()[1] - r0[1];
+    // The first time the outflow reaches flow_fraction of its final value, between samples.
+    double t_flow = rows_.back()[0] - r0[0], t_last = 0;
+    bool found = false;
+    for (std::size_t k = st.first; k < rows_.size(); ++k) {
+      const double o = rows_[k][1] - r0[1];
+      if (k > static_cast<std::size_t>(st.first) && o != rows_[k - 1][1] - r0[1]) t_last = rows_[k][0] - r0[0];
+      if (found || out <= 0 || o < flow_fraction_ * out) continue;
+      found = true;
+      const double o0 = rows_[k - (k > static_cast<std::size_t>(st.first))][1] - r0[1];
+      const double t0 = rows_[k - (k > static_cast<std::size_t>(st.first))][0], t1 = rows_[k][0];
+      const double f = o > o0 ? (flow_fraction_ * out - o0) / (o - o0) : 1.0;
+      t_flow = t0 + f * (t1 - t0) - r0[0];
+    }
+    metrics["initial_mass_kg"] = initial;
+    metrics["outflow_mass_kg"] = out;
+    metrics["outflow_fraction"] = initial > 0 ? out / initial : 0.0;
+    metrics["flow_time_s"] = t_flow;
+    metrics["flow_time_fraction"] = flow_fraction_;
+    metrics["last_outflow_time_s"] = t_last;
+    metrics["mean_outflow_rate_kg_s"] = t_flow > 0 ? out / t_flow : 0.0;
+    metrics["no_flow"] = st.no_flow;
+    metrics["emptied"] = st.emptied;
+    metrics["stall_rate_kg_s"] = st.stall_rate;
+    metrics["stall_time_s"] = stall_time_;
+  }
+
+ private:
+  struct State {
+    long first = -1;  // the first row at or after the start
+    bool emptied = false, no_flow = false;
+    double held = 0, stall_rate = 0;
+  };
+  State state() const {
+    State st;
+    for (std::size_t k = 0; k < rows_.size() && st.first < 0; ++k)
+      if (rows_[k][0] >= start_ - 1e-12) st.first = static_cast<long>(k);
+    if (st.first < 0) return st;
+    const auto& r0 = rows_[st.first];
+    const auto& last = rows_.back();
+    const double initial = r0[1] + r0[2];
+    st.held = last[2];
+    st.stall_rate = stall_rate_ > 0 ? stall_rate_ : 0.01 * initial;  // default: 1 % of the initial mass per second
+    st.emptied = last[2] <= empty_fraction_ * initial;
+    if (st.emptied) return st;
+    // The latest sample at least stall_time before the last, after the start.
+    for (std::size_t k = rows_.size(); k-- > static_cast<std::size_t>(st.first);)
+      if (rows_[k][0] <= last[0] - stall_time_ + 1e-12) {
+        st.no_flow = (last[1] - rows_[k][1]) / (last[0] - rows_[k][0]) < st.stall_rate;
+        break;
+      }
+    return st;
+  }
+  int dim_, axis_ = 2;
+  double level_ = 0, start_ = 0, flow_fraction_ = 0.95, stall_time_ = 1, stall_rate_ = -1, empty_fraction_ = 0.01;
+  bool stop_ = true;
   SourceLocation where_;
 };
 
@@ -670,6 +866,12 @@ std::vector<std::unique_ptr<Probe>> make_probes(const Scene& scene) {
     else if (spec.type == "hydrostatic") probes.push_back(std::make_unique<HydrostaticProbe>(scene, spec));
     else if (spec.type == "motion") probes.push_back(std::make_unique<MotionProbe>(scene, spec));
     else if (spec.type == "field_means") probes.push_back(std::make_unique<FieldMeansProbe>(scene, spec));
+    else if (spec.type == "balance") {
+      // Its metrics have fixed names (outflow_mass_kg, ...): one balance per scene.
+      for (const auto& p : probes)
+        if (dynamic_cast<const BalanceProbe*>(p.get())) throw InputError(spec.where, "a scene has at most one balance probe");
+      probes.push_back(std::make_unique<BalanceProbe>(scene, spec));
+    }
     else probes.push_back(std::make_unique<ProfileProbe>(scene, spec));
   }
   return probes;

@@ -16,8 +16,46 @@ namespace {
 
 const std::vector<std::string> kTopKeys = {"name",      "description", "method", "dimension", "domain", "gravity",
                                            "plugin_paths", "sph",      "dem",       "materials", "boundaries", "regions", "time",
-                                           "output",    "probes",      "run"};
+                                           "output",    "probes",      "run",       "variants"};
 const std::vector<std::string> kShapeKeys = {"box", "cylinder", "cone", "polygon", "plane", "walls"};
+
+// Sets `value` at the dotted key path in the YAML tree (list elements by index, missing map keys
+// created); `where` locates the assignment in errors.
+void assign_at_path(YAML::Node root, const std::string& path, const YAML::Node& value, const SourceLocation& where) {
+  auto fail = [&](const std::string& message) {
+    SourceLocation l = where;
+    l.key_path = path;
+    throw InputError(l, message);
+  };
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+  if (path.empty() || path.back() == '.' || std::find(parts.begin(), parts.end(), "") != parts.end())
+    fail("expected KEY.PATH=VALUE with no empty key between the dots");
+  auto index = [&](const YAML::Node& list, const std::string& part) {
+    char* end = nullptr;
+    unsigned long idx = std::strtoul(part.c_str(), &end, 10);
+    if (*end != '\0' || idx >= list.size()) fail(fmt::format("'{}' is not an index of the list", part));
+    return idx;
+  };
+  YAML::Node cur = root;
+  for (size_t k = 0; k + 1 < parts.size(); ++k) {
+    YAML::Node next;
+    if (cur.IsScalar())
+      fail(fmt::format("'{}' is a single value, it has no key '{}'", fmt::join(parts.begin(), parts.begin() + k, "."), parts[k]));
+    if (cur.IsSequence()) {
+      next.reset(cur[index(cur, parts[k])]);
+    } else {
+      if (!cur[parts[k]].IsDefined()) cur[parts[k]] = YAML::Node(YAML::NodeType::Map);
+      next.reset(cur[parts[k]]);
+    }
+    cur.reset(next);
+  }
+  if (cur.IsScalar())
+    fail(fmt::format("'{}' is a single value, it has no key '{}'", fmt::join(parts.begin(), parts.end() - 1, "."), parts.back()));
+  if (cur.IsSequence()) cur[index(cur, parts.back())] = value;
+  else cur[parts.back()] = value;
+}
 
 // Applies "a.b.c=value" to the YAML tree; "material." is accepted for "materials.".
 std::string apply_override(YAML::Node root, const std::string& assignment) {
@@ -32,45 +70,59 @@ std::string apply_override(YAML::Node root, const std::string& assignment) {
   } catch (const YAML::Exception& e) {
     throw InputError(SourceLocation{"--set", 0, 0, path}, std::string("value is not valid YAML: ") + e.msg);
   }
-  std::vector<std::string> parts;
-  std::stringstream ss(path);
-  for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
-  if (path.back() == '.' || std::find(parts.begin(), parts.end(), "") != parts.end())
-    throw InputError(SourceLocation{"--set", 0, 0, path}, "expected KEY.PATH=VALUE with no empty key between the dots");
-  YAML::Node cur = root;
-  for (size_t k = 0; k + 1 < parts.size(); ++k) {
-    YAML::Node next;
-    if (cur.IsScalar())
-      throw InputError(SourceLocation{"--set", 0, 0, path},
-                       fmt::format("'{}' is a single value, it has no key '{}'", fmt::join(parts.begin(), parts.begin() + k, "."), parts[k]));
-    if (cur.IsSequence()) {
-      char* end = nullptr;
-      unsigned long idx = std::strtoul(parts[k].c_str(), &end, 10);
-      if (*end != '\0' || idx >= cur.size())
-        throw InputError(SourceLocation{"--set", 0, 0, path}, fmt::format("'{}' is not an index of the list", parts[k]));
-      next.reset(cur[idx]);
-    } else {
-      if (!cur[parts[k]].IsDefined()) cur[parts[k]] = YAML::Node(YAML::NodeType::Map);
-      next.reset(cur[parts[k]]);
-    }
-    cur.reset(next);
-  }
-  if (cur.IsScalar())
-    throw InputError(SourceLocation{"--set", 0, 0, path},
-                     fmt::format("'{}' is a single value, it has no key '{}'", fmt::join(parts.begin(), parts.end() - 1, "."), parts.back()));
-  if (cur.IsSequence()) {
-    char* end = nullptr;
-    unsigned long idx = std::strtoul(parts.back().c_str(), &end, 10);
-    if (*end != '\0' || idx >= cur.size())
-      throw InputError(SourceLocation{"--set", 0, 0, path}, fmt::format("'{}' is not an index of the list", parts.back()));
-    cur[idx] = value;
-  } else {
-    cur[parts.back()] = value;
-  }
+  assign_at_path(root, path, value, SourceLocation{"--set", 0, 0, path});
   return path;
 }
 
-std::shared_ptr<Shape> parse_shape(const YamlCursor& region, const std::string& key, int dim) {
+SourceLocation mark_location(const std::string& file, const YAML::Mark& m, const std::string& key_path) {
+  SourceLocation l{file, 0, 0, key_path};
+  if (m.line >= 0) l.line = m.line + 1, l.column = m.column + 1;
+  return l;
+}
+
+// `variants:` names sets of KEY.PATH: value that a run selects with --variant NAME; they apply like
+// --set (before it), so a coarse quick case lives in the file of the full one. The block is removed
+// from the tree: the resolved scene (checkpoints, scene.yaml) is the variant itself. Returns the
+// key paths the variant set, with where each was given.
+std::map<std::string, SourceLocation> apply_variant(YAML::Node root, const std::string& file, const std::string& variant) {
+  std::map<std::string, SourceLocation> set;
+  if (!root.IsMap()) return set;
+  const YAML::Node variants = root["variants"];
+  if (!variants.IsDefined() || variants.IsNull()) {
+    if (!variant.empty())
+      throw InputError(SourceLocation{"--variant", 0, 0, variant}, fmt::format("{} defines no variants", file));
+    return set;
+  }
+  if (!variants.IsMap())
+    throw InputError(mark_location(file, variants.Mark(), "variants"),
+                     "expected a mapping of variant names, each a mapping of KEY.PATH: value");
+  std::vector<std::string> names;
+  for (auto it = variants.begin(); it != variants.end(); ++it) {
+    const std::string name = it->first.Scalar();
+    if (!it->second.IsMap())
+      throw InputError(mark_location(file, it->second.Mark(), "variants." + name),
+                       "a variant is a mapping of KEY.PATH: value (e.g. sph.spacing: 0.01)");
+    names.push_back(name);
+  }
+  if (!variant.empty()) {
+    if (std::find(names.begin(), names.end(), variant) == names.end())
+      throw InputError(SourceLocation{"--variant", 0, 0, variant},
+                       fmt::format("{} has no variant '{}'; its variants: {}", file, variant, fmt::join(names, ", ")));
+    for (auto it = variants[variant].begin(); it != variants[variant].end(); ++it) {
+      std::string path = it->first.Scalar();
+      if (path.rfind("material.", 0) == 0) path = "materials." + path.substr(9);
+      if (path == "variants" || path.rfind("variants.", 0) == 0)
+        throw InputError(mark_location(file, it->first.Mark(), "variants." + variant + "." + path), "a variant cannot change the variants");
+      SourceLocation where = mark_location(file, it->first.Mark(), "variants." + variant + "." + path);
+      assign_at_path(root, path, it->second, where);
+      set[path] = where;
+    }
+  }
+  root.remove("variants");
+  return set;
+}
+
+std::shared_ptr<Shape> parse_shape(const YamlCursor& region, const std::string& key, int dim, bool wall = false) {
   YamlCursor c = region.child(key);
   if (key == "box") {
     c.allow_keys({"min", "max"});
@@ -81,15 +133,18 @@ std::shared_ptr<Shape> parse_shape(const YamlCursor& region, const std::string& 
   }
   if (key == "cylinder" || key == "cone") {
     const bool cone = key == "cone";
-    if (cone) c.allow_keys({"base", "axis", "height", "base_radius", "top_radius"});
-    else c.allow_keys({"base", "axis", "height", "radius"});
+    std::vector<std::string> keys = {"base", "axis", "height"};
+    for (const char* k : cone ? std::vector<const char*>{"base_radius", "top_radius"} : std::vector<const char*>{"radius"}) keys.push_back(k);
+    if (wall) keys.push_back("open");
+    else if (c.has("open")) c.child("open").fail("an open surface has no inside to fill: 'open' is for walls (dem.walls)");
+    c.allow_keys(keys);
     Vec3 base = c.vector("base", "m", dim), axis = c.vector("axis", "", dim);
     double h = c.quantity("height", "m", Range::positive());
     double rb = c.quantity(cone ? "base_radius" : "radius", "m", cone ? Range::non_negative() : Range::positive());
     double rt = cone ? c.quantity("top_radius", "m", Range::non_negative()) : rb;
     if (rb == 0 && rt == 0) c.fail("the two radii cannot both be 0");
     if (axis[0] == 0 && axis[1] == 0 && axis[2] == 0) c.child("axis").fail("the axis must not be zero");
-    return make_frustum(dim, base, axis, h, rb, rt);
+    return make_frustum(dim, base, axis, h, rb, rt, wall && c.boolean("open", false));
   }
   if (key == "plane") {
     c.allow_keys({"point", "normal", "extent"});
@@ -152,7 +207,7 @@ PluginUse plugin_use(const YamlCursor& c, PluginKind kind, const std::vector<std
 ProbeSpec parse_probe(const YamlCursor& c) {
   ProbeSpec p;
   p.where = c.loc();
-  p.type = c.word("type", {"front", "hydrostatic", "velocity_profile", "field_means", "motion"});
+  p.type = c.word("type", {"front", "hydrostatic", "velocity_profile", "field_means", "motion", "balance"});
   p.name = c.text("name", p.type);
   for (const auto& k : c.keys()) {
     if (k == "type" || k == "name") continue;
@@ -188,10 +243,16 @@ ProbeSpec parse_probe(const YamlCursor& c) {
   return p;
 }
 
+void parse_dem_points(const YamlCursor& r, RegionSpec& spec, int dim, const std::string& file);
+
 // The particles of a DEM region: radius, and a lattice or given centres.
 void parse_dem_region(const YamlCursor& r, RegionSpec& spec, int dim, const std::string& file) {
-  YamlCursor rad = r.child("radius");
-  if (rad.is_map()) {
+  parse_dem_points(r, spec, dim, file);
+  if (spec.point_radii_given) {
+    if (r.has("radius")) r.child("radius").fail("the points file gives each particle's radius: drop radius");
+    spec.radius_min = *std::min_element(spec.point_radii.begin(), spec.point_radii.end());
+    spec.radius_max = *std::max_element(spec.point_radii.begin(), spec.point_radii.end());
+  } else if (YamlCursor rad = r.child("radius"); rad.is_map()) {
     rad.allow_keys({"min", "max"});
     spec.radius_min = rad.quantity("min", "m", Range::positive());
     spec.radius_max = rad.quantity("max", "m", Range::positive());
@@ -205,6 +266,10 @@ void parse_dem_region(const YamlCursor& r, RegionSpec& spec, int dim, const std:
                                         2 * spec.radius_max));
   spec.jitter = r.quantity("jitter", "m", Range::non_negative(), 0.0);
   if (r.has("angular_velocity")) spec.angular_velocity = r.vector("angular_velocity", "1/s", dim == 3 ? 3 : 1);
+}
+
+// Given centres: a list, or a file of "x y [z] [r]" lines.
+void parse_dem_points(const YamlCursor& r, RegionSpec& spec, int dim, const std::string& file) {
   if (!r.has("points")) return;
   spec.has_points = true;
   YamlCursor pts = r.child("points");
@@ -229,6 +294,15 @@ void parse_dem_region(const YamlCursor& r, RegionSpec& spec, int dim, const std:
       while (got < dim && ls >> x[got]) ++got;
       if (got == 0 && line.find_first_not_of(" \t\r") == std::string::npos) continue;
       if (got != dim) throw InputError(SourceLocation{name, ln, 1, pts.path()}, fmt::format("expected {} coordinates (m)", dim));
+      // An optional radius after the coordinates (a bed written by output.points): on every line or none.
+      double radius = 0;
+      const bool has_radius = static_cast<bool>(ls >> radius);
+      if (spec.points.empty()) spec.point_radii_given = has_radius;
+      if (has_radius != spec.point_radii_given)
+        throw InputError(SourceLocation{name, ln, 1, pts.path()},
+                         fmt::format("expected {} coordinates{} (m), as on the first line", dim, spec.point_radii_given ? " and a radius" : ""));
+      if (has_radius && !(radius > 0)) throw InputError(SourceLocation{name, ln, 1, pts.path()}, fmt::format("radius must be > 0 m, got {:g}", radius));
+      if (has_radius) spec.point_radii.push_back(radius);
       spec.points.push_back(x);
     }
   }
@@ -330,10 +404,14 @@ void parse_dem(const YamlCursor& d, Scene& s, int dim) {
       for (const auto& k : kShapeKeys)
         if (k != "walls" && w.has(k)) shapes.push_back(k);
       if (shapes.size() != 1) w.fail("a wall has exactly one shape: box, cylinder, cone, polygon or plane");
-      spec.shape = parse_shape(w, shapes[0], dim);
+      spec.shape = parse_shape(w, shapes[0], dim, true);
       spec.inside = w.word("side", {"outside", "inside"}, "outside") == "inside";
+      if (spec.inside && w.child(shapes[0]).has("open") && w.child(shapes[0]).boolean("open"))
+        w.child("side").fail("an open surface holds particles on both sides: drop 'side' (or close the shape for side: inside)");
       if (w.has("motion")) spec.motion = parse_motion(w.child("motion"), dim);
-      std::vector<std::string> reserved = {"law", "preset", "side", "motion", shapes[0]};
+      // A wall that is removed at a given time (a plug pulled out of an outlet, a gate that vanishes).
+      if (w.has("active_until")) spec.active_until = w.quantity("active_until", "s", Range{});
+      std::vector<std::string> reserved = {"law", "preset", "side", "motion", "active_until", shapes[0]};
       if (w.has("law")) spec.law = plugin_use(w, PluginKind::contact, reserved);
       else w.allow_keys(reserved);
       s.dem.walls.push_back(std::move(spec));
@@ -385,12 +463,14 @@ void parse_dem(const YamlCursor& d, Scene& s, int dim) {
   if (d.has("standing_time")) parse_standing_time(d.child("standing_time"), s);
 }
 
-Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides) {
+Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides, const std::string& variant) {
   Scene s;
   s.file = file;
+  s.variant = variant;
   YamlContext ctx;
   ctx.file = file;
   ctx.values = &s.values;
+  ctx.from_variant = apply_variant(root, file, variant);
   for (const auto& o : overrides) ctx.overridden.insert(apply_override(root, o));
   s.overridden.assign(ctx.overridden.begin(), ctx.overridden.end());
   YamlCursor top(root, "", &ctx);
@@ -611,8 +691,10 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
 
   if (top.has("output")) {
     YamlCursor o = top.child("output");
-    o.allow_keys({"vtk", "vtk_interval", "probe_interval", "checkpoint_interval"});
+    o.allow_keys({"vtk", "vtk_interval", "probe_interval", "checkpoint_interval", "points"});
     s.output.vtk = o.boolean("vtk", true);
+    s.output.points = o.boolean("points", false);
+    if (s.output.points && !dem) o.child("points").fail("output.points writes DEM particles (centres and radii); this scene is method: sph");
     s.output.vtk_interval = o.quantity("vtk_interval", "s", Range::non_negative(), 0.0);
     s.output.probe_interval = o.quantity("probe_interval", "s", Range::non_negative(), 0.0);
     s.output.checkpoint_interval = o.quantity("checkpoint_interval", "s", Range::non_negative(), 0.0);
@@ -648,13 +730,18 @@ void combine_pairs(Scene& s) {
       if (entity_name(k) == n) return k;
     return std::size_t(-1);
   };
-  std::map<std::pair<std::size_t, std::size_t>, const ContactPairSpec*> given;
+  // A pair given several times with different laws gets them all, acting in parallel (forces
+  // summed): the td-DEM's linear contact and parallel bond between two paste particles.
+  std::map<std::pair<std::size_t, std::size_t>, std::vector<const ContactPairSpec*>> given;
   for (const auto& c : s.dem.contacts) {
     std::size_t a = index_of(c.a), b = index_of(c.b);
     if (a >= nm && b >= nm) throw InputError(c.where, "a contact pair needs at least one material: walls do not touch walls");
     if (a > b) std::swap(a, b);
-    if (!given.emplace(std::make_pair(a, b), &c).second)
-      throw InputError(c.where, fmt::format("the pair [{}, {}] is given twice under dem.contacts", c.a, c.b));
+    auto& laws = given[{a, b}];
+    for (const ContactPairSpec* o : laws)
+      if (o->law.name == c.law.name)
+        throw InputError(c.where, fmt::format("the pair [{}, {}] is given twice with the law {} under dem.contacts", c.a, c.b, c.law.name));
+    laws.push_back(&c);
   }
   s.dem.pairs.clear();
   bool bonded_by_standing_time = false;
@@ -666,10 +753,13 @@ void combine_pairs(Scene& s) {
       pair.other = static_cast<int>(pair.wall ? b - nm : b);
       pair.label = entity_name(a) + "-" + entity_name(b);
       const std::string path = "contacts." + pair.label;
+      std::vector<DemPair> laws;
       if (auto it = given.find({a, b}); it != given.end()) {
-        const PluginUse& use = it->second->law;
-        pair.plugin = use.plugin;
-        pair.values = use.values;
+        for (const ContactPairSpec* c : it->second) {
+          pair.plugin = c->law.plugin;
+          pair.values = c->law.values;
+          laws.push_back(pair);
+        }
       } else {
         const PluginUse &ua = entity(a), &ub = entity(b);
         const SourceLocation where{s.file, 0, 0, "dem.contacts"};
@@ -708,31 +798,34 @@ void combine_pairs(Scene& s) {
                               a == b ? entity_path(a) : fmt::format("{} of {}, {}", rule, entity_path(a), entity_path(b))});
         }
         pair.values = ParamValues(v);
+        laws.push_back(pair);
       }
-      const StandingTimeSpec& st = s.dem.standing_time;
-      if (st.given && pair.plugin->info.name == "parallel_bond") {
-        // (4-27, 4-28): the law's stiffnesses are k_n0, k_s0; the bonds get k(t) = (N_f/N) Δk + k_0.
-        dem::StandingTimeInputs in = st.inputs;
-        in.kn0 = pair.values["normal_stiffness"], in.ks0 = pair.values["shear_stiffness"];
-        const dem::StandingTimeState state = dem::evaluate(in, st.time);
-        std::map<std::string, double> v = pair.values.all();
-        v["normal_stiffness"] = state.kn, v["shear_stiffness"] = state.ks;
-        pair.values = ParamValues(v);
-        for (const auto& [key, value] : {std::pair{"normal_stiffness", state.kn}, std::pair{"shear_stiffness", state.ks}}) {
-          const std::string kp = path + "." + key;
-          // A combined pair has its k_0 under this path already: k(t) replaces it there.
-          auto it = std::find_if(s.values.begin(), s.values.end(), [&](const ResolvedValue& r) { return r.path == kp; });
-          if (it != s.values.end()) it->value = value, it->source = "standing_time";
-          else s.values.push_back({kp, value, "N/m^3", "standing_time"});
+      for (DemPair& pair : laws) {
+        const StandingTimeSpec& st = s.dem.standing_time;
+        if (st.given && pair.plugin->info.name == "parallel_bond") {
+          // (4-27, 4-28): the law's stiffnesses are k_n0, k_s0; the bonds get k(t) = (N_f/N) Δk + k_0.
+          dem::StandingTimeInputs in = st.inputs;
+          in.kn0 = pair.values["normal_stiffness"], in.ks0 = pair.values["shear_stiffness"];
+          const dem::StandingTimeState state = dem::evaluate(in, st.time);
+          std::map<std::string, double> v = pair.values.all();
+          v["normal_stiffness"] = state.kn, v["shear_stiffness"] = state.ks;
+          pair.values = ParamValues(v);
+          for (const auto& [key, value] : {std::pair{"normal_stiffness", state.kn}, std::pair{"shear_stiffness", state.ks}}) {
+            const std::string kp = path + "." + key;
+            // A combined pair has its k_0 under this path already: k(t) replaces it there.
+            auto it = std::find_if(s.values.begin(), s.values.end(), [&](const ResolvedValue& r) { return r.path == kp; });
+            if (it != s.values.end()) it->value = value, it->source = "standing_time";
+            else s.values.push_back({kp, value, "N/m^3", "standing_time"});
+          }
+          bonded_by_standing_time = true;
         }
-        bonded_by_standing_time = true;
+        try {
+          pair.law = pair.plugin->info.make_contact(pair.values);
+        } catch (const std::invalid_argument& e) {
+          throw InputError(SourceLocation{s.file, 0, 0, path}, fmt::format("contact '{}' of {}: {}", pair.plugin->info.name, pair.label, e.what()));
+        }
+        s.dem.pairs.push_back(std::move(pair));
       }
-      try {
-        pair.law = pair.plugin->info.make_contact(pair.values);
-      } catch (const std::invalid_argument& e) {
-        throw InputError(SourceLocation{s.file, 0, 0, path}, fmt::format("contact '{}' of {}: {}", pair.plugin->info.name, pair.label, e.what()));
-      }
-      s.dem.pairs.push_back(std::move(pair));
     }
   if (s.dem.standing_time.given && !bonded_by_standing_time)
     throw InputError(s.dem.standing_time.where, "the standing-time model sets the stiffnesses of parallel bonds, but no contact "
@@ -754,7 +847,8 @@ std::vector<PluginUse*> Scene::plugin_uses() {
   return uses;
 }
 
-Scene parse_scene_text(const std::string& text, const std::string& file_name, const Overrides& overrides) {
+Scene parse_scene_text(const std::string& text, const std::string& file_name, const Overrides& overrides,
+                       const std::string& variant) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -765,15 +859,15 @@ Scene parse_scene_text(const std::string& text, const std::string& file_name, co
     if (e.msg == "end of sequence flow not found") hint = " (a '[' before this point is never closed with ']')";
     throw InputError(SourceLocation{file_name, e.mark.line + 1, e.mark.column + 1, ""}, "YAML syntax error: " + e.msg + hint);
   }
-  return parse(root, file_name, overrides);
+  return parse(root, file_name, overrides, variant);
 }
 
-Scene parse_scene_file(const std::string& path, const Overrides& overrides) {
+Scene parse_scene_file(const std::string& path, const Overrides& overrides, const std::string& variant) {
   std::ifstream in(path);
   if (!in) throw InputError(SourceLocation{path, 0, 0, ""}, "cannot read the scene file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_scene_text(ss.str(), path, overrides);
+  return parse_scene_text(ss.str(), path, overrides, variant);
 }
 
 void resolve_plugins(Scene& scene, PluginLoader& loader) {
