@@ -92,10 +92,11 @@ TEST(LinearContact, RestitutionFormGivesTheCriticalRatioOfTheDampedSpring) {
   b.normal = {0, 0, 1};
   b.rv = {0, 0, un};
   b.meff = {m};
+  b.overlap = {1e-9};  // touching: the law acts only on overlap
   law->evaluate(b.view(1e-6));
   const double zeta = -std::log(e) / std::sqrt(M_PI * M_PI + std::log(e) * std::log(e));
   EXPECT_NEAR(zeta, 0.35785713, 1e-8);  // SCENE.md's β for e = 0.3
-  EXPECT_NEAR(b.force[2], -2 * zeta * std::sqrt(m * k) * un, 1e-15);
+  EXPECT_NEAR(b.force[2], -k * 1e-9 - 2 * zeta * std::sqrt(m * k) * un, 1e-15);
 }
 
 TEST(LinearContact, RestitutionWithoutItsDampingFormIsRefused) {
