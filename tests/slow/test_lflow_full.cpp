@@ -1,6 +1,8 @@
 // L-flow test at the dissertation's resolution (issue 6, SPEC §5.5): the full variants of
 // configs/lflow/ (2D, dx = 0.1/31 m, 31 x 77 = 2387 mortar particles; the source has 2376), each
-// run until the front stops. Hours on two cores: label slow. Results: docs/lflow_results.md.
+// run until the front stops. Hours on two cores: label slow. Results: docs/lflow_results.md. These
+// are the dissertation's claims, not yet what the code gives: the one full case run so far (series 5,
+// vgm + slip) had not stopped at 14.9 s (452 mm, front at 0.022 m/s), so expect the stop checks to fail.
 #include <gtest/gtest.h>
 
 #include <map>

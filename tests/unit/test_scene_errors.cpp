@@ -134,9 +134,9 @@ const std::vector<BadScene>& bad_scenes() {
       // A probe's own keys (make_probes) are reported where the key is, not where the probe starts.
       {"unknown_probe_key", "time:", "probes:\n  - {type: front, name: f, axiss: x}\ntime:", {},
        "{file}:17:28: probes.0.axiss: unknown key 'axiss' of a front probe (did you mean 'axis'?); valid keys: type, name, "
-       "origin, column_width, viscosity, density, fit_after, axis, reference"},
+       "origin, column_width, viscosity, density, fit_after, stop_speed, stop_window, stop_after, print_interval, axis, reference"},
       {"bad_probe_axis", "time:", "probes:\n  - {type: front, axis: w}\ntime:", {},
-       "{file}:17:19: probes.0.axis: 'w' is not one of x, y"},
+       "{file}:17:19: probes.0.axis: 'w' is not one of x, y, -x, -y"},
       {"missing_law", "law: newtonian, ", "", {},
        "{file}:10:10: materials.water.law: missing key: the name of the constitutive law (a plugin; `cfsim plugins` "
        "lists them)"},
