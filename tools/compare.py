@@ -22,6 +22,9 @@ compare.yaml:
     - {key: mean_outflow_rate_kg_s, label: mean outflow rate, unit: kg/s, scale: 1}
   plots:                              # time series, one figure each: a CSV column of every case
     - {csv: balance.csv, x: t, y: mass, label: outflow mass (kg), group_by: group}
+  prepare:                            # optional: a scene run once per seed before the cases (e.g. a
+    scene: fill.yaml                  # container filled by settling); `pass` hands its output files
+    pass: {regions.0.points: points.txt}   # to every case of that seed as --set KEY=<its run>/FILE
   cases:                              # scene relative to the family folder; set: extra --set values
     - {name: s1_06, scene: series1.yaml, set: {dem.standing_time.time: 6 min}, seeds: [1, 2, 3],
        group: series 1, x: 6}
@@ -67,7 +70,7 @@ def load_spec(folder):
     return spec
 
 
-def run_one(cfsim, folder, case, seed, variant, out, reuse, threads):
+def run_one(cfsim, folder, case, seed, variant, out, reuse, threads, extra_sets=None):
     """Runs (or resumes, or reuses) one seed of one case; returns its summary or None."""
     summary_path = os.path.join(out, "summary.json")
     if os.path.exists(summary_path):
@@ -83,7 +86,7 @@ def run_one(cfsim, folder, case, seed, variant, out, reuse, threads):
                "--set", f"run.seed={seed}"]
         if variant:
             cmd += ["--variant", variant]
-        for k, v in (case.get("set") or {}).items():
+        for k, v in list((case.get("set") or {}).items()) + list((extra_sets or {}).items()):
             cmd += ["--set", f"{k}={v}"]
     os.makedirs(out, exist_ok=True)
     with open(os.path.join(out, "compare.log"), "w") as log:
@@ -321,10 +324,28 @@ def main():
     results = {}
     t0 = time.time()
 
+    # The per-seed preparation runs first (all seeds at once), its files then feed that seed's cases.
+    prepared = {}
+    if spec.get("prepare"):
+        prep = dict(spec["prepare"], name="prepare")
+        seeds = sorted({s for c in cases for s in c["seeds"]})
+
+        def prepare(seed):
+            d = os.path.join(out_dir, "prepare", f"seed{seed}")
+            r = run_one(a.cfsim, folder, prep, seed, variant, d, a.reuse, a.threads)
+            return seed, d, r
+
+        with ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
+            for seed, d, r in pool.map(prepare, seeds):
+                if r is None or r.get("status") != "completed":
+                    sys.exit(f"compare: the preparation run of seed {seed} failed (see {d}/compare.log)")
+                prepared[seed] = {k: os.path.join(d, f) for k, f in (prep.get("pass") or {}).items()}
+                print(f"compare: prepare seed {seed}: ok ({r.get('wall_s', 0):.1f} s)", flush=True)
+
     def work(job):
         c, s = job
         d = os.path.join(out_dir, c["name"], f"seed{s}")
-        r = run_one(a.cfsim, folder, c, s, variant, d, a.reuse, a.threads)
+        r = run_one(a.cfsim, folder, c, s, variant, d, a.reuse, a.threads, prepared.get(s))
         print(f"compare: {c['name']} seed {s}: {'ok' if r and r.get('status') in ('completed', 'stopped') else 'FAILED'}"
               f" ({r.get('wall_s', 0) if r else 0:.1f} s)", flush=True)
         return job, d, r
