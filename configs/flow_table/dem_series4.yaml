@@ -64,12 +64,12 @@ dem:
     time: 6 min
     clump_size: 10
     clump_gap: 0.1 mm
-    # Calibrated base set (docs/calibration_dem.md): Table 4.3's growth times the unit factor 20.
-    bond_stiffness_growth: {normal: 60000, shear: 10000}
+    # Calibrated base set (docs/calibration_dem.md): Table 4.3's growth times the unit factor 45 (20 in the quick variant).
+    bond_stiffness_growth: {normal: 135000, shear: 22500}
   contacts:
-    # Calibrated base set (docs/calibration_dem.md): Table 4.2 times the unit factor 20.
-    - {between: [mortar, mortar], law: parallel_bond, add: true, radius_multiplier: 0.5, normal_stiffness: 110000,
-       shear_stiffness: 12000, tensile_strength: 11000, shear_strength: 440, stiffness_radius: 2 mm, bond_gap: 0.1 mm}
+    # Calibrated base set (docs/calibration_dem.md): Table 4.2 times the unit factor 45 (20 in the quick variant).
+    - {between: [mortar, mortar], law: parallel_bond, add: true, radius_multiplier: 0.5, normal_stiffness: 247500,
+       shear_stiffness: 27000, tensile_strength: 24750, shear_strength: 990, stiffness_radius: 2 mm, bond_gap: 0.1 mm}
 materials:
   mortar: {density: 2088, law: linear, normal_stiffness: 500, shear_stiffness: 200, friction: 0.2,
            normal_damping: 0.3, shear_damping: 0.1}
@@ -103,5 +103,11 @@ variants:
     regions.1.jitter: 0.1 mm
     regions.1.cylinder: {base: [0, 0, 0.0605], axis: [0, 0, 1], height: 0.3, radius: 0.0304}
     dem.contacts.0.stiffness_radius: 4 mm
+    # The bond's unit factor calibrated at this size (docs/calibration_dem.md): 20, against 45 at full size.
+    dem.contacts.0.normal_stiffness: 110000
+    dem.contacts.0.shear_stiffness: 12000
+    dem.contacts.0.tensile_strength: 11000
+    dem.contacts.0.shear_strength: 440
+    dem.standing_time.bond_stiffness_growth: {normal: 60000, shear: 10000}
     probes.0.gap: 0.02
     output.vtk: false
