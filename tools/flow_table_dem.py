@@ -15,17 +15,14 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-# Table 4.2 (k_n0, k_s0, sigma_c, tau_c) and Table 4.3's stiffness growth per series (SPEC 5.2).
+# Table 4.2 (k_n0, k_s0, sigma_c, tau_c) (SPEC 5.2); Table 4.3's stiffness growth comes from the
+# series' preset, scaled by the same factor.
 BOND = {"normal_stiffness": 5500.0, "shear_stiffness": 600.0, "tensile_strength": 550.0, "shear_strength": 22.0}
-GROWTH = {1: (2000.0, 800.0), 2: (3000.0, 500.0), 3: (3000.0, 500.0), 4: (3000.0, 500.0)}
 
 
-def bond_sets(series, factor):
+def bond_sets(factor):
     sets = [f"dem.contacts.0.{k}={v * factor:.10g}" for k, v in BOND.items()]
-    dkn, dks = GROWTH[series]
-    sets += [f"dem.standing_time.bond_stiffness_growth.normal={dkn * factor:.10g}",
-             f"dem.standing_time.bond_stiffness_growth.shear={dks * factor:.10g}"]
-    return sets
+    return sets + [f"dem.standing_time.bond_stiffness_growth_scale={factor:.10g}"]
 
 
 def main():
@@ -43,7 +40,7 @@ def main():
     cmd = [a.cfsim, "run", scene, "-o", a.out, "-q", "--threads", str(a.threads)]
     if a.quick:
         cmd += ["--variant", "quick"]
-    sets = bond_sets(a.series, a.factor) + a.set
+    sets = bond_sets(a.factor) + a.set
     if a.friction is not None:
         sets.append(f"materials.mortar.friction={a.friction:g}")
     for s in sets:

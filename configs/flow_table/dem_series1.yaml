@@ -63,8 +63,8 @@ dem:
     time: 6 min
     clump_size: 10
     clump_gap: 0.1 mm
-    # Calibrated base set (docs/calibration_dem.md): Table 4.3's growth times the unit factor 45 (20 in the quick variant).
-    bond_stiffness_growth: {normal: 90000, shear: 36000}
+    # Calibrated base set (docs/calibration_dem.md): the preset's (Table 4.3) growth times the unit factor 45 (20 in the quick variant).
+    bond_stiffness_growth_scale: 45
   contacts:
     # Calibrated base set (docs/calibration_dem.md): Table 4.2 times the unit factor 45 (20 in the quick variant).
     - {between: [mortar, mortar], law: parallel_bond, add: true, radius_multiplier: 0.5, normal_stiffness: 247500,
@@ -107,6 +107,6 @@ variants:
     dem.contacts.0.shear_stiffness: 12000
     dem.contacts.0.tensile_strength: 11000
     dem.contacts.0.shear_strength: 440
-    dem.standing_time.bond_stiffness_growth: {normal: 40000, shear: 16000}
+    dem.standing_time.bond_stiffness_growth_scale: 20
     probes.0.gap: 0.02
     output.vtk: false

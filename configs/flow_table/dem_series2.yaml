@@ -3,7 +3,7 @@
 # dissertation's (its figures are missing): a truncated cone, inner diameter 100 mm at the bottom
 # (on the table), 70 mm at the top, 60 mm high (0.344 L), on a 500 mm table; every dimension is a
 # value below. Experiment: spread 265 mm (Table 3.1). Differs from dem_series1.yaml only by the Table 4.3
-# inputs (preset series_2, its bond-stiffness growth); the base set is series 1's calibration.
+# inputs (preset series_2, with its bond-stiffness growth); the base set is series 1's calibration.
 #
 # Fill: a settling stage (top-level settle:). Particles (r uniform 1-2 mm, rho 2088 kg/m^3) start
 # on a loose jittered lattice in the cone and in a fill collar (an open tube of the cone's top
@@ -64,8 +64,8 @@ dem:
     time: 6 min
     clump_size: 10
     clump_gap: 0.1 mm
-    # Calibrated base set (docs/calibration_dem.md): Table 4.3's growth times the unit factor 45 (20 in the quick variant).
-    bond_stiffness_growth: {normal: 135000, shear: 22500}
+    # Calibrated base set (docs/calibration_dem.md): the preset's (Table 4.3) growth times the unit factor 45 (20 in the quick variant).
+    bond_stiffness_growth_scale: 45
   contacts:
     # Calibrated base set (docs/calibration_dem.md): Table 4.2 times the unit factor 45 (20 in the quick variant).
     - {between: [mortar, mortar], law: parallel_bond, add: true, radius_multiplier: 0.5, normal_stiffness: 247500,
@@ -108,6 +108,6 @@ variants:
     dem.contacts.0.shear_stiffness: 12000
     dem.contacts.0.tensile_strength: 11000
     dem.contacts.0.shear_strength: 440
-    dem.standing_time.bond_stiffness_growth: {normal: 60000, shear: 10000}
+    dem.standing_time.bond_stiffness_growth_scale: 20
     probes.0.gap: 0.02
     output.vtk: false

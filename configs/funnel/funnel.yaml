@@ -11,11 +11,14 @@
 # later time to hold the bed). The balance probe weighs what has passed below the outlet's end
 # (z = 0.100 m) and ends the run when the funnel is empty or the flow has stopped. The outflow falls
 # 90 mm onto the floor of a 190 x 190 mm box.
-# Particles: Table 4.1 per entity, combined in series / by the minimum (particle-wall about 500,
-# 200 N/m, friction 0.2); between two particles the linear contact (250, 100 N/m, friction 0.2,
-# C_n = 0.3, C_s = 0.1) in parallel with the parallel bond (Table 4.2 read as SI, `cao2018`;
-# k_n0 = 5500, k_s0 = 600 N/m^3, replaced by k_n(t), k_s(t) of 4-27, 4-28). These are the Table 4.1
-# values, not a calibrated set (docs/funnel_results.md says which set each run used).
+# Particles: Table 4.1 per entity, combined in series / by the minimum (between two particles
+# k_n 250, k_s 100 N/m, friction 0.2; particle-wall about 500, 200 N/m, friction 0.2), damping
+# ratios C_n 0.3, C_s 0.1 (Table 4.2), and between the free touching particles a parallel bond
+# beside the linear contact (`add: true`) with k(t) of 4-27, 4-28. The bond values are the
+# calibrated base set of the flow table (docs/calibration_dem.md: Tables 4.2/4.3 times the unit
+# factor 45, calibrated on the series 1 spread at this particle size, r 1-2 mm, and never on a
+# funnel result); `bond_stiffness_growth_scale` carries the factor onto whichever preset a case
+# picks. The quick variant keeps the particle size, so it keeps the factor.
 # Cases (series, standing times, seeds): configs/funnel/cases.yaml; tools/funnel_family.py runs them.
 name: funnel
 method: dem
@@ -42,15 +45,16 @@ dem:
            law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
     y_hi: {plane: {point: [0, 0.095, 0], normal: [0, -1, 0], extent: 0.1},
            law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
-  contacts:
-    - {between: [paste, paste], law: linear, normal_stiffness: 250, shear_stiffness: 100, friction: 0.2,
-       normal_damping: 0.3, shear_damping: 0.1}
-    - {between: [paste, paste], law: parallel_bond, preset: cao2018, stiffness_radius: 2 mm, bond_gap: 0.05 mm}
   standing_time:
     preset: series_1
     time: 26 min
     clump_size: 10
-    clump_gap: 0.05 mm
+    clump_gap: 0.1 mm
+    bond_stiffness_growth_scale: 45   # calibrated base set (docs/calibration_dem.md)
+  contacts:
+    # Calibrated base set (docs/calibration_dem.md): Table 4.2 times the unit factor 45.
+    - {between: [paste, paste], law: parallel_bond, add: true, radius_multiplier: 0.5, normal_stiffness: 247500,
+       shear_stiffness: 27000, tensile_strength: 24750, shear_strength: 990, stiffness_radius: 2 mm, bond_gap: 0.1 mm}
 materials:
   paste: {density: 2088, law: linear, normal_stiffness: 500, shear_stiffness: 200, friction: 0.2,
           normal_damping: 0.3, shear_damping: 0.1}

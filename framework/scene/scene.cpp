@@ -316,7 +316,8 @@ void parse_standing_time(const YamlCursor& st, Scene& s) {
   StandingTimeSpec& spec = s.dem.standing_time;
   st.expect_map();
   st.allow_keys({"preset", "time", "temperature", "activation_energy", "setting_time", "water_binder", "number_concentration",
-                 "water_viscosity", "clock_origin", "bond_stiffness_growth", "clump_size", "clump_gap"});
+                 "water_viscosity", "clock_origin", "bond_stiffness_growth", "bond_stiffness_growth_scale", "clump_size",
+                 "clump_gap"});
   spec.given = true;
   spec.where = st.loc();
   const dem::MortarPreset* preset = nullptr;
@@ -359,15 +360,21 @@ void parse_standing_time(const YamlCursor& st, Scene& s) {
   in.number_concentration = input(st, "number_concentration", "1/m^3", Range::positive(), in.number_concentration);
   in.water_viscosity = input(st, "water_viscosity", "Pa.s", Range::positive(), in.water_viscosity);
   in.clock_origin = st.quantity("clock_origin", "s", Range::non_negative(), preset ? in.clock_origin : 0.0);
+  // The scale carries a calibrated unit factor of the bond tables (docs/calibration_dem.md) onto
+  // the preset's growth, so that a case switching the preset keeps the calibration.
+  const double growth_scale = st.quantity("bond_stiffness_growth_scale", "", Range::positive(), 1.0);
   if (st.has("bond_stiffness_growth") || !preset) {
     YamlCursor g = st.child("bond_stiffness_growth");
     g.expect_map();
     g.allow_keys({"normal", "shear"});
-    in.dkn = g.quantity("normal", "N/m^3", Range::non_negative(), preset ? std::optional<double>(in.dkn) : std::nullopt);
-    in.dks = g.quantity("shear", "N/m^3", Range::non_negative(), preset ? std::optional<double>(in.dks) : std::nullopt);
+    in.dkn = growth_scale * g.quantity("normal", "N/m^3", Range::non_negative(), preset ? std::optional<double>(in.dkn) : std::nullopt);
+    in.dks = growth_scale * g.quantity("shear", "N/m^3", Range::non_negative(), preset ? std::optional<double>(in.dks) : std::nullopt);
   } else {
-    s.values.push_back({st.path() + ".bond_stiffness_growth.normal", in.dkn, "N/m^3", "preset " + preset->name});
-    s.values.push_back({st.path() + ".bond_stiffness_growth.shear", in.dks, "N/m^3", "preset " + preset->name});
+    in.dkn *= growth_scale;
+    in.dks *= growth_scale;
+    const std::string source = "preset " + preset->name + (growth_scale != 1.0 ? fmt::format(" x {:g}", growth_scale) : "");
+    s.values.push_back({st.path() + ".bond_stiffness_growth.normal", in.dkn, "N/m^3", source});
+    s.values.push_back({st.path() + ".bond_stiffness_growth.shear", in.dks, "N/m^3", source});
   }
   if (st.has("clump_size")) {
     YamlCursor cs = st.child("clump_size");

@@ -39,11 +39,11 @@ double clumped_fraction(double t_min) {
   return std::min(1.0, t_min / 360.0 * std::exp(44977.0 / 8.3144 * (1.0 / 293.0 - 1.0 / 295.0)));
 }
 // (4-25..4-27) with η = 1 mPa s, N = 1e13 1/m³, T = 295.15 K, Δk_n = 2000, k_n0 = 5500 N/m³ (cao2018).
-double kn_closed_form(double t_min) {
+double kn_closed_form(double t_min, double growth_scale = 1) {
   const double t = 60 * t_min, eta = 1e-3;
   const double nd = 3 * eta / (8 * 1.380649e-23 * 295.15 * t * 1e13 + 3 * eta);
   const double nf = std::max(0.0, 1 - clumped_fraction(t_min) - nd);
-  return nf * 2000 + 5500;
+  return nf * 2000 * growth_scale + 5500;
 }
 
 // The bed set up in-process (one thread), with the store's fields at hand.
@@ -188,6 +188,27 @@ TEST(DemStandingTime, SummaryAndExplainCarryTheFiguresAndTheBondStiffnesses) {
   ASSERT_EQ(e.exit_code, 0) << e.output;
   EXPECT_NE(e.output.find("[standing_time]"), std::string::npos) << e.output;
   EXPECT_NE(e.output.find("6 of 6 clumps of 5 particles"), std::string::npos) << e.output;
+}
+
+// The calibrated unit factor (docs/calibration_dem.md) scales the preset's growth only; k_n0 is the
+// bond law's own value.
+TEST(DemStandingTime, TheGrowthScaleMultipliesThePresetGrowth) {
+  const std::string out = scratch_dir("dem_standing_time_growth_scale");
+  auto r = run_cfsim("run " + source_path(kScene) + " -o " + out + " -q --threads 1 --set dem.standing_time.bond_stiffness_growth_scale=45");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = read_json(out + "/summary.json");
+  EXPECT_NEAR(j["metrics"]["standing_time.kn_N_per_m3.paste-paste"].get<double>(), kn_closed_form(26, 45), 1e-6);
+  bool found = false;
+  for (const auto& p : j["parameters"])
+    if (p["key"] == "dem.standing_time.bond_stiffness_growth.normal") {
+      found = true;
+      EXPECT_EQ(p["value"].get<double>(), 90000);
+      EXPECT_EQ(p["source"], "preset series_1 x 45");
+    }
+  EXPECT_TRUE(found) << j["parameters"].dump();
+  auto e = run_cfsim("validate " + source_path(kScene) + " --set dem.standing_time.bond_stiffness_growth_scale=0");
+  EXPECT_EQ(e.exit_code, 2) << e.output;
+  EXPECT_NE(e.output.find("dem.standing_time.bond_stiffness_growth_scale: expected a value > 0"), std::string::npos) << e.output;
 }
 
 TEST(DemStandingTime, AShortfallOfClumpsIsReported) {
