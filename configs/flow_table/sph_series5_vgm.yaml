@@ -16,9 +16,12 @@
 # half a spacing inside the edge). The run ends when the +x front moves slower than 5 mm/s over 0.5 s,
 # looked at after the cone has cleared (t >= 3 s); a quarter-symmetric flow stops together.
 # c0 = 16 m/s as in the L-flow scenes (g L / c0^2 = 0.2 %).
-# KNOWN PROBLEM (docs/lflow_results.md): the lifted cone carries mortar up with it (negative SPH
-# pressure where the mortar would separate from the wall); the spread this scene gives is not yet a
-# measurement. Not run to its end: the full variant is about 5e4 steps of 15848 particles.
+# The cone is a wall without adhesion (`adhesion: false`): where the mortar would part from it, the
+# WCSPH tension is not felt across the pair, so the lifted cone no longer carries mortar up with it
+# (before, it did). Quick variant (dx = 10 mm, 2026-12-15): the mortar's top falls from 55 to 42 mm
+# while the cone rises, but the vgm mortar hardly spreads (front 47.8 mm from the centre, spread
+# about 106 mm against 168 mm) and creeps at about 1 mm/s when the front criterion ends the run at
+# 3.5 s. Not run to its end at full size: about 5e4 steps of 15848 particles.
 name: flow_table_sph_series5_vgm
 description: flow table, mortar No.5, vgm, SPH 3D, cone lifted in 3 s
 method: sph
@@ -34,7 +37,7 @@ materials:
   mortar: {law: vgm, density: 2198, preset: mortar_no5}
 boundaries:
   table: {law: murata_slip, preset: mortar_no5}
-  cone: {viscous: free_slip, motion: [{until: 3, velocity: [0, 0, 0.03]}]}
+  cone: {viscous: free_slip, adhesion: false, motion: [{until: 3, velocity: [0, 0, 0.03]}]}
 regions:
   - {name: mortar, material: mortar, cone: {base: [0, 0, 0], axis: [0, 0, 1], height: 0.06, base_radius: 0.05, top_radius: 0.035},
      offset: [0.5, 0.5, 0.5], pressure: hydrostatic}

@@ -39,7 +39,7 @@ regions:
      cone: {base: [0, 0, 0.122], axis: [0, 0, 1], height: 0.068, base_radius: 0.0087, top_radius: 0.0471}}
   - {name: column, material: paste, radius: {min: 1 mm, max: 2 mm}, spacing: 4 mm,
      cylinder: {base: [0, 0, 0.190], axis: [0, 0, 1], height: 0.056, radius: 0.0475}}
-# quick (CI; configs/funnel/cases.yaml): the tube, the cone and one lattice layer of the column,
+# quick (CI; configs/funnel/compare.yaml's default variant): the tube, the cone and one lattice layer of the column,
 # 0.4 s of settling; the funnel's quick variant strikes this bed off at z = 0.150 m.
 variants:
   quick: {regions.2.cylinder.height: 0.004, time.end: 0.4}

@@ -19,7 +19,8 @@
 # factor 45, calibrated on the series 1 spread at this particle size, r 1-2 mm, and never on a
 # funnel result); `bond_stiffness_growth_scale` carries the factor onto whichever preset a case
 # picks. The quick variant keeps the particle size, so it keeps the factor.
-# Cases (series, standing times, seeds): configs/funnel/cases.yaml; tools/funnel_family.py runs them.
+# Cases (series, standing times, seeds, both bond sets): configs/funnel/compare.yaml;
+# `tools/compare.py configs/funnel` runs them.
 name: funnel
 method: dem
 dimension: 3
@@ -61,12 +62,15 @@ materials:
 regions:
   - name: bed
     material: paste
-    points: fill_points.txt   # set to the points.txt of the fill run (tools/funnel_family.py does)
+    points: fill_points.txt   # set to the points.txt of the fill run (tools/compare.py does)
     minus: [{box: {min: [-0.1, -0.1, 0.191], max: [0.1, 0.1, 0.3]}}]
 probes:
   - {type: balance, name: balance, level: 0.100, start: 0, flow_fraction: 0.95, stall_time: 1.0, empty_fraction: 0.01}
-# quick (CI; configs/funnel/cases.yaml): on the quick fill, struck off 41 mm lower (z = 0.150 m):
-# the tube and the lowest 30 mm of the cone, about 1 500 particles.
+# quick (CI): on the quick fill, struck off 41 mm lower (z = 0.150 m): the tube and the lowest
+# 30 mm of the cone, about 1 500 particles. It keeps the particles and the funnel, so the outlet is
+# still 5 to 10 particle diameters across (what clogging depends on); a granular discharge rate
+# hardly depends on the fill height (Beverloo), but the flow lasts a fraction as long, so the flow
+# times and masses of quick are not the experiment's.
 variants:
   quick: {regions.0.minus.0.box.min.2: 0.150}
 time: {end: 40}

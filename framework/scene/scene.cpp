@@ -611,13 +611,14 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
       BoundarySpec spec;
       spec.name = name;
       if (b.node().IsMap()) {
-        if (!b.has("law")) b.allow_keys({"law", "viscous", "motion"});
+        if (!b.has("law")) b.allow_keys({"law", "viscous", "adhesion", "motion"});
         spec.no_slip = b.word("viscous", {"no_slip", "free_slip"}, "no_slip") == "no_slip";
         if (b.has("viscous")) spec.viscous_where = b.child("viscous").loc();
+        spec.adhesion = b.boolean("adhesion", true);
         if (b.has("motion")) spec.motion = parse_motion(b.child("motion"), dim);
-        if (b.has("law")) spec.law = plugin_use(b, PluginKind::boundary, {"law", "viscous", "motion", "preset"});
+        if (b.has("law")) spec.law = plugin_use(b, PluginKind::boundary, {"law", "viscous", "adhesion", "motion", "preset"});
       } else if (!b.node().IsNull()) {
-        b.fail("expected a mapping (law, viscous, motion) or nothing");
+        b.fail("expected a mapping (law, viscous, adhesion, motion) or nothing");
       }
       s.boundaries.push_back(std::move(spec));
     }

@@ -64,6 +64,9 @@ struct BoundarySpec {
   std::string name;
   bool no_slip = true;  // viscous coupling with the wall's velocity; false: free slip
   std::optional<SourceLocation> viscous_where;  // where `viscous:` is written, if it is
+  // false: the wall only pushes. A fluid particle's tension (p < 0) is not felt across the pair, so
+  // mortar can part from a wall that moves away (a lifted cone) instead of being sucked along.
+  bool adhesion = true;
   VelocityProgram motion;
   std::optional<PluginUse> law;  // extra wall force (repulsive, murata_slip)
 };

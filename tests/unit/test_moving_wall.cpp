@@ -1,8 +1,11 @@
-// Moving boundary particles follow their velocity program exactly (a gate lifted at 0.1 m/s), and
-// a repulsive wall keeps the fluid on its side.
+// Moving boundary particles follow their velocity program exactly (a gate lifted at 0.1 m/s), a
+// repulsive wall keeps the fluid on its side, and a wall without adhesion lets the fluid part from
+// it (a lid lifted off a layer).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
+#include <string>
 
 #include "core/particle_store.hpp"
 #include "methods/sph/sph.hpp"
@@ -88,6 +91,60 @@ TEST(MovingWall, RepulsiveWallKeepsTheFluidInside) {
     EXPECT_GT(x[2 * i], 0.0) << "fluid particle behind the left wall";
     EXPECT_GT(x[2 * i + 1], 0.0) << "fluid particle below the floor";
   }
+}
+
+// A 5 cm layer of water under a lid that touches it; the lid rises 2 cm in 0.04 s, far faster than
+// the layer could follow by gravity. With adhesion (the default) the parting lid leaves the layer's top
+// in tension and the WCSPH pressure pulls water up after it; with `adhesion: false` the lid only
+// pushes, and the layer's top stays where it was.
+// Returns how far the layer's highest particle rose.
+double top_rise(bool adhesion) {
+  std::string text = R"(
+name: lid
+method: sph
+dimension: 2
+domain: {min: [-0.05, -0.05], max: [0.15, 0.2]}
+gravity: [0, -9.81]
+sph: {spacing: 0.005, sound_speed: 15}
+materials:
+  water: {law: newtonian, density: 1000, viscosity: 1.0e-3}
+boundaries:
+  tank: {viscous: free_slip}
+  lid: {viscous: free_slip, adhesion: ADHESION, motion: [{until: 0.04, velocity: [0, 0.5]}]}
+regions:
+  - {name: layer, material: water, box: {min: [0.005, 0.005], max: [0.095, 0.05]}, pressure: hydrostatic}
+  - {name: tank, boundary: tank, walls: {min: [0, 0], max: [0.1, 0.15], sides: [x-, x+, y-]}}
+  - {name: lid, boundary: lid, box: {min: [0.005, 0.055], max: [0.095, 0.065]}}
+time: {end: 0.04}
+)";
+  text.replace(text.find("ADHESION"), 8, adhesion ? "true" : "false");
+  cf::Scene scene = cf::parse_scene_text(text, "lid.yaml");
+  cf::PluginLoader loader{{CFSIM_PLUGIN_DIR}};
+  cf::resolve_plugins(scene, loader);
+  auto method = cf::make_sph(scene);
+  cf::ParticleStore store;
+  method->setup(store);
+  auto top = [&] {
+    const double* x = store.f64("position");
+    double y = -1;
+    for (std::size_t i = 0; i < method->fluid_count(); ++i) y = std::max(y, x[2 * i + 1]);
+    return y;
+  };
+  const double start = top();
+  while (method->clock().time < scene.time.end - 1e-12) {
+    method->prepare(store);
+    method->advance(store);
+  }
+  return top() - start;
+}
+
+TEST(MovingWall, WithoutAdhesionTheFluidPartsFromALiftedLid) {
+  const double dx = 0.005;
+  const double free = top_rise(false), stuck = top_rise(true);
+  // Measured: 0.11 dx without adhesion (the top relaxes as the lid's particles leave its kernel; under a
+  // lid at rest it moves 0.002 dx), 4.3 dx with it.
+  EXPECT_LT(free, 0.25 * dx) << "the layer's top rose after a lid that cannot pull";
+  EXPECT_GT(stuck, 1.0 * dx) << "with adhesion the lid should drag the top layer up (the case adhesion: false exists for)";
 }
 
 }  // namespace

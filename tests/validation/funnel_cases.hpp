@@ -1,6 +1,6 @@
-// The funnel family's cases run through cfsim (configs/funnel/cases.yaml): one fill, then the
-// funnel at each standing time on that bed with three clump seeds. Shared by the quick
-// (validation) and the full (slow) tests. (tools/funnel_family.py fills one bed per seed as well.)
+// The funnel family's cases run through cfsim as configs/funnel/compare.yaml defines them: one fill
+// (the family's `prepare` scene), then the funnel at each standing time on that bed with three clump
+// seeds. Shared by the quick (validation) and the full (slow) tests.
 #pragma once
 
 #include <algorithm>
@@ -19,42 +19,51 @@ using cf::test::run_cfsim;
 using cf::test::scratch_dir;
 using cf::test::source_path;
 
+// Which bond values a case runs with: the scenes' calibrated base set, or compare.yaml's
+// `table_si` (Tables 4.2/4.3 read as SI: bonds negligible, the clumps alone act).
+enum class Bonds { calibrated, table_si };
+
 struct Case {
   double rate_kg_s, flow_time_s, outflow_kg, initial_kg;
-  bool no_flow;
+  bool no_flow, emptied;
 };
+
+inline YAML::Node family() { return YAML::LoadFile(source_path("configs/funnel/compare.yaml")); }
+
+inline std::string variant_flag(const std::string& variant) { return variant == "full" ? "" : " --variant " + variant; }
 
 // The bed of fill seed 1, settled once per variant (and reused by every case of that variant).
 inline std::string bed(const std::string& variant) {
-  const YAML::Node cases = YAML::LoadFile(source_path("configs/funnel/cases.yaml"));
-  const std::string sel = variant == "full" ? "" : " --variant " + variant;
   const std::string dir = scratch_dir("funnel_fill_" + variant);
-  auto r = run_cfsim("run " + source_path(cases["fill"].as<std::string>()) + " -o " + dir + " -q --threads 2" + sel + " --set run.seed=1");
+  auto r = run_cfsim("run " + source_path("configs/funnel/" + family()["prepare"]["scene"].as<std::string>()) + " -o " + dir +
+                     " -q --threads 2" + variant_flag(variant) + " --set run.seed=1");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return dir + "/points.txt";
 }
 
 // One case on `points`: the standing-time model with clump seed `seed` (the source's random
 // realisations: the clumps are drawn at random, the bed is the same).
-inline Case run_case(const std::string& variant, const std::string& points, const std::string& preset, int minutes, int seed) {
-  const YAML::Node cases = YAML::LoadFile(source_path("configs/funnel/cases.yaml"));
-  const std::string sel = variant == "full" ? "" : " --variant " + variant;
-  const std::string o = scratch_dir("funnel_" + variant + "_" + preset + "_" + std::to_string(minutes) + "min_seed" + std::to_string(seed));
-  auto r = run_cfsim("run " + source_path(cases["scene"].as<std::string>()) + " -o " + o + " -q --threads 2" + sel +
-                     " --set regions.0.points=" + points + " --set dem.standing_time.preset=" + preset + " --set 'dem.standing_time.time=" +
-                     std::to_string(minutes) + " min' --set run.seed=" + std::to_string(seed));
+inline Case run_case(const std::string& variant, Bonds bonds, const std::string& points, const std::string& preset, int minutes,
+                     int seed) {
+  const std::string tag = bonds == Bonds::table_si ? "_si" : "";
+  const std::string o = scratch_dir("funnel_" + variant + tag + "_" + preset + "_" + std::to_string(minutes) + "min_seed" + std::to_string(seed));
+  std::string sets = " --set regions.0.points=" + points + " --set dem.standing_time.preset=" + preset +
+                     " --set 'dem.standing_time.time=" + std::to_string(minutes) + " min' --set run.seed=" + std::to_string(seed);
+  if (bonds == Bonds::table_si)
+    for (const auto& kv : family()["table_si"]) sets += " --set " + kv.first.as<std::string>() + "=" + kv.second.as<std::string>();
+  auto r = run_cfsim("run " + source_path("configs/funnel/funnel.yaml") + " -o " + o + " -q --threads 2" + variant_flag(variant) + sets);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   const auto m = read_json(o + "/summary.json")["metrics"];
-  return {m["mean_outflow_rate_kg_s"], m["flow_time_s"], m["outflow_mass_kg"], m["initial_mass_kg"], m["no_flow"]};
+  return {m["mean_outflow_rate_kg_s"], m["flow_time_s"], m["outflow_mass_kg"], m["initial_mass_kg"], m["no_flow"], m["emptied"]};
 }
 
 // Rates of every seed at the earlier time all above those at the later time: the fall is larger
 // than the spread of the three realisations (the ranges do not overlap).
-inline void expect_rate_falls(const std::string& variant, const std::string& preset, int early, int late) {
+inline void expect_rate_falls(const std::string& variant, Bonds bonds, const std::string& preset, int early, int late) {
   const std::string points = bed(variant);
   std::vector<double> a, b;
   for (int seed = 1; seed <= 3; ++seed) {
-    const Case e = run_case(variant, points, preset, early, seed), l = run_case(variant, points, preset, late, seed);
+    const Case e = run_case(variant, bonds, points, preset, early, seed), l = run_case(variant, bonds, points, preset, late, seed);
     a.push_back(e.rate_kg_s), b.push_back(l.rate_kg_s);
     // Both flows ran: a bed was weighed, and no more came out than was there.
     EXPECT_GT(e.initial_kg, 0);

@@ -706,6 +706,7 @@ double Sph<D>::pair_pass() {
         // The pair's symmetric part: −(P_i + P_j) + Π_ij, with the masses applied per side. Π uses
         // c̄_ij = c0: the Tait sound speed c0 (ρ/ρ0)³ differs from it by 3δ, about 3 % at δ = 1 %.
         double common = -(pi + p_rho2_[j]);
+        if (!j_fluid && !groups_[group_[j] - nm].spec->adhesion) common = -(std::max(pi, 0.0) + std::max(p_rho2_[j], 0.0));
         if (vr < 0) common += 2 * alpha_c0_h * vr / ((r2 + eta2) * (rhoi + rho_[j]));
         common *= fr;
         double visc = 0;
