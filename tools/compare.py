@@ -20,6 +20,8 @@ compare.yaml:
   variant: quick                      # default variant ("" for the full scenes); --variant overrides
   metrics:                            # summary.json metrics to tabulate, in order
     - {key: mean_outflow_rate_kg_s, label: mean outflow rate, unit: kg/s, scale: 1}
+    - {key: discharge_rate, from: mean_outflow_rate_kg_s, zero_when: no_flow, label: ...}  # derived:
+                                      # the source metric, 0 in a run whose zero_when metric is true
   plots:                              # time series, one figure each: a CSV column of every case
     - {csv: balance.csv, x: t, y: mass, label: outflow mass (kg), group_by: group}
   prepare:                            # optional: a scene run once per seed before the cases (e.g. a
@@ -104,9 +106,15 @@ def run_one(cfsim, folder, case, seed, variant, out, reuse, threads, extra_sets=
     return summary
 
 
+DERIVED = {}  # key -> (source key, boolean key that makes it 0): compare.yaml metrics with `from`
+
+
 def metric(summary, key):
     if summary is None:
         return None
+    if key in DERIVED:
+        source, zero_when = DERIVED[key]
+        return 0.0 if metric(summary, zero_when) is True else metric(summary, source)
     if key in ("wall_s", "steps", "particles", "simulated_time_s", "particle_steps_per_second"):
         return summary.get(key)
     return summary.get("metrics", {}).get(key)
@@ -224,7 +232,7 @@ def report(spec, cases, table, walls, failures, pngs, command, doc_dir, out_dir)
     if spec.get("notes"):
         lines += [spec["notes"].strip(), ""]
     metrics = spec["metrics"]
-    lines += ["| case | seeds | " + " | ".join(f"{m['label']} ({m.get('unit', '')})" for m in metrics) + " | wall s per run (median) |",
+    lines += ["| case | seeds | " + " | ".join(m["label"] + (f" ({m['unit']})" if m.get("unit") else "") for m in metrics) + " | wall s per run (median) |",
               "|---|---|" + "---|" * len(metrics) + "---|"]
     for c in cases:
         t = table[c["name"]]
@@ -307,6 +315,9 @@ def main():
 
     folder = os.path.abspath(a.family)
     spec = load_spec(folder)
+    for m in spec["metrics"]:
+        if "from" in m:
+            DERIVED[m["key"]] = (m["from"], m["zero_when"])
     variant = spec.get("variant", "") if a.variant is None else ("" if a.variant == "full" else a.variant)
     spec["variant_used"] = variant
     cases = spec["cases"]

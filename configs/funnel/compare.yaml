@@ -10,11 +10,15 @@ title: Funnel flow, standing-time DEM (series 1-4)
 variant: quick
 metrics:
   - {key: mean_outflow_rate_kg_s, label: mean outflow rate, unit: g/s, scale: 1000}
+  # The trends' measure: a flow that stopped with mass left (no flow) ranks below every flow that
+  # ran out, whatever its rate before it stopped.
+  - {key: discharge_rate, from: mean_outflow_rate_kg_s, zero_when: no_flow, label: "discharge rate (0: no flow)", unit: g/s, scale: 1000}
   - {key: flow_time_s, label: flow time (95 % of the outflow), unit: s, scale: 1}
   - {key: outflow_mass_kg, label: outflow mass, unit: g, scale: 1000}
   - {key: initial_mass_kg, label: initial mass, unit: g, scale: 1000}
   - {key: no_flow, label: no flow, unit: '', scale: 1}
   - {key: standing_time.clumps_made, label: clumps, unit: '', scale: 1}
+  - {key: standing_time.bonds_placed, label: bonds, unit: '', scale: 1}
 plots:
   - {csv: balance.csv, x: t, y: outflow_kg, label: outflow mass (kg), group_by: group}
 # The bond values of the Table-as-SI cases (the scene's own are 45 times these).
@@ -66,13 +70,13 @@ experiments:
   - {case: s4_46_si, metric: no_flow, value: false, source: ch. 4.5}
   - {case: s1_46_si, metric: no_flow, value: false, source: "ch. 3.4, 4.5"}
 trends:
-  - {name: outflow rate falls with standing time (series 1), metric: mean_outflow_rate_kg_s, order: decreasing, cases: [s1_06, s1_26, s1_46], source: "ch. 3.4, 4.5"}
-  - {name: outflow rate falls with standing time (series 2), metric: mean_outflow_rate_kg_s, order: decreasing, cases: [s2_06, s2_11, s2_16], source: "ch. 3.4, 4.5"}
-  - {name: outflow rate falls with standing time (series 3), metric: mean_outflow_rate_kg_s, order: decreasing, cases: [s3_06, s3_11, s3_16, s3_21], source: "ch. 3.4, 4.5"}
-  - {name: outflow rate falls with standing time (series 4), metric: mean_outflow_rate_kg_s, order: decreasing, cases: [s4_06, s4_16, s4_26, s4_36, s4_46], source: "ch. 3.4, 4.5"}
-  - {name: series 4 fastest at 6 min, metric: mean_outflow_rate_kg_s, order: decreasing, cases: [s4_06, s2_06], source: ch. 3.4}
-  - {name: outflow rate falls with standing time (series 1, Table SI), metric: mean_outflow_rate_kg_s, order: decreasing, cases: [s1_06_si, s1_26_si, s1_46_si], source: "ch. 3.4, 4.5"}
-  - {name: outflow rate falls with standing time (series 2, Table SI), metric: mean_outflow_rate_kg_s, order: decreasing, cases: [s2_06_si, s2_11_si, s2_16_si], source: "ch. 3.4, 4.5"}
-  - {name: outflow rate falls with standing time (series 3, Table SI), metric: mean_outflow_rate_kg_s, order: decreasing, cases: [s3_06_si, s3_11_si, s3_16_si, s3_21_si], source: "ch. 3.4, 4.5"}
-  - {name: outflow rate falls with standing time (series 4, Table SI), metric: mean_outflow_rate_kg_s, order: decreasing, cases: [s4_06_si, s4_16_si, s4_26_si, s4_36_si, s4_46_si], source: "ch. 3.4, 4.5"}
-  - {name: series 4 fastest at 6 min (Table SI), metric: mean_outflow_rate_kg_s, order: decreasing, cases: [s4_06_si, s2_06_si], source: ch. 3.4}
+  - {name: outflow rate falls with standing time (series 1), metric: discharge_rate, order: decreasing, cases: [s1_06, s1_26, s1_46], source: "ch. 3.4, 4.5"}
+  - {name: outflow rate falls with standing time (series 2), metric: discharge_rate, order: decreasing, cases: [s2_06, s2_11, s2_16], source: "ch. 3.4, 4.5"}
+  - {name: outflow rate falls with standing time (series 3), metric: discharge_rate, order: decreasing, cases: [s3_06, s3_11, s3_16, s3_21], source: "ch. 3.4, 4.5"}
+  - {name: outflow rate falls with standing time (series 4), metric: discharge_rate, order: decreasing, cases: [s4_06, s4_16, s4_26, s4_36, s4_46], source: "ch. 3.4, 4.5"}
+  - {name: series 4 fastest at 6 min, metric: discharge_rate, order: decreasing, cases: [s4_06, s2_06], source: ch. 3.4}
+  - {name: outflow rate falls with standing time (series 1, Table SI), metric: discharge_rate, order: decreasing, cases: [s1_06_si, s1_26_si, s1_46_si], source: "ch. 3.4, 4.5"}
+  - {name: outflow rate falls with standing time (series 2, Table SI), metric: discharge_rate, order: decreasing, cases: [s2_06_si, s2_11_si, s2_16_si], source: "ch. 3.4, 4.5"}
+  - {name: outflow rate falls with standing time (series 3, Table SI), metric: discharge_rate, order: decreasing, cases: [s3_06_si, s3_11_si, s3_16_si, s3_21_si], source: "ch. 3.4, 4.5"}
+  - {name: outflow rate falls with standing time (series 4, Table SI), metric: discharge_rate, order: decreasing, cases: [s4_06_si, s4_16_si, s4_26_si, s4_36_si, s4_46_si], source: "ch. 3.4, 4.5"}
+  - {name: series 4 fastest at 6 min (Table SI), metric: discharge_rate, order: decreasing, cases: [s4_06_si, s2_06_si], source: ch. 3.4}
