@@ -27,7 +27,7 @@ name: flow-table-dem-series-3
 description: JIS flow table, mortar series 3 at 6 min, standing-time DEM, filled by settling
 method: dem
 dimension: 3
-# Wide: a sphere that leaves the heap rolls on (no rolling resistance); the spread probe ignores it.
+# Wide: a sphere that leaves the heap rolls on (no rolling resistance) to the fence; the spread probe ignores it.
 domain: {min: [-1.0, -1.0, -0.005], max: [1.0, 1.0, 0.42]}
 gravity: [0, 0, -12.25]
 settle:
@@ -50,6 +50,10 @@ dem:
       friction: 0.4
       normal_damping: 0.3
       shear_damping: 0.1
+    # A fence far outside any spread: a grain that leaves the heap rolls on (no rolling resistance)
+    # and would otherwise leave the domain, which ends the run; the spread probe ignores it anyway.
+    fence: {cylinder: {base: [0, 0, 0], axis: [0, 0, 1], height: 0.05, radius: 0.95, open: true}, law: linear,
+            normal_stiffness: 2.0e6, shear_stiffness: 2.0e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
     collar:
       cylinder: {base: [0, 0, 0.06], axis: [0, 0, 1], height: 0.35, radius: 0.035, open: true}
       stage: settle
