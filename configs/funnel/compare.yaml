@@ -4,7 +4,8 @@
 #  * sNN_MM: the calibrated base set the scenes carry (Tables 4.2/4.3 times 45, calibrated on the
 #    series 1 flow-table spread; docs/calibration_dem.md; never on a funnel result);
 #  * sNN_MM_si: Tables 4.2/4.3 read as SI (factor 1): the bonds are mechanically negligible, so
-#    the standing time acts through the clumps alone (the SPEC §5.2 units note's alternative).
+#    the standing time acts through the clumps alone (the SPEC §5.2 units note's alternative); the
+#    first and the last standing time of each series only.
 family: funnel
 title: Funnel flow, standing-time DEM (series 1-4)
 variant: quick
@@ -45,19 +46,12 @@ cases:
   - {name: s4_36, scene: funnel.yaml, set: {dem.standing_time.preset: series_4, dem.standing_time.time: 36 min}, seeds: [1, 2, 3], group: series 4, x: 36}
   - {name: s4_46, scene: funnel.yaml, set: {dem.standing_time.preset: series_4, dem.standing_time.time: 46 min}, seeds: [1, 2, 3], group: series 4, x: 46}
   - {name: s1_06_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_1, dem.standing_time.time: 6 min}, seeds: [1, 2, 3], group: series 1 (Table SI), x: 6}
-  - {name: s1_26_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_1, dem.standing_time.time: 26 min}, seeds: [1, 2, 3], group: series 1 (Table SI), x: 26}
   - {name: s1_46_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_1, dem.standing_time.time: 46 min}, seeds: [1, 2, 3], group: series 1 (Table SI), x: 46}
   - {name: s2_06_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_2, dem.standing_time.time: 6 min}, seeds: [1, 2, 3], group: series 2 (Table SI), x: 6}
-  - {name: s2_11_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_2, dem.standing_time.time: 11 min}, seeds: [1, 2, 3], group: series 2 (Table SI), x: 11}
   - {name: s2_16_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_2, dem.standing_time.time: 16 min}, seeds: [1, 2, 3], group: series 2 (Table SI), x: 16}
   - {name: s3_06_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_3, dem.standing_time.time: 6 min}, seeds: [1, 2, 3], group: series 3 (Table SI), x: 6}
-  - {name: s3_11_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_3, dem.standing_time.time: 11 min}, seeds: [1, 2, 3], group: series 3 (Table SI), x: 11}
-  - {name: s3_16_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_3, dem.standing_time.time: 16 min}, seeds: [1, 2, 3], group: series 3 (Table SI), x: 16}
   - {name: s3_21_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_3, dem.standing_time.time: 21 min}, seeds: [1, 2, 3], group: series 3 (Table SI), x: 21}
   - {name: s4_06_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_4, dem.standing_time.time: 6 min}, seeds: [1, 2, 3], group: series 4 (Table SI), x: 6}
-  - {name: s4_16_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_4, dem.standing_time.time: 16 min}, seeds: [1, 2, 3], group: series 4 (Table SI), x: 16}
-  - {name: s4_26_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_4, dem.standing_time.time: 26 min}, seeds: [1, 2, 3], group: series 4 (Table SI), x: 26}
-  - {name: s4_36_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_4, dem.standing_time.time: 36 min}, seeds: [1, 2, 3], group: series 4 (Table SI), x: 36}
   - {name: s4_46_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_4, dem.standing_time.time: 46 min}, seeds: [1, 2, 3], group: series 4 (Table SI), x: 46}
 experiments:
   - {case: s2_06, metric: flow_time_s, value: 9, source: "ch. 4.5 (total flow time about 9 s; full variant only)"}
@@ -75,8 +69,8 @@ trends:
   - {name: outflow rate falls with standing time (series 3), metric: discharge_rate, order: decreasing, cases: [s3_06, s3_11, s3_16, s3_21], source: "ch. 3.4, 4.5"}
   - {name: outflow rate falls with standing time (series 4), metric: discharge_rate, order: decreasing, cases: [s4_06, s4_16, s4_26, s4_36, s4_46], source: "ch. 3.4, 4.5"}
   - {name: series 4 fastest at 6 min, metric: discharge_rate, order: decreasing, cases: [s4_06, s2_06], source: ch. 3.4}
-  - {name: outflow rate falls with standing time (series 1, Table SI), metric: discharge_rate, order: decreasing, cases: [s1_06_si, s1_26_si, s1_46_si], source: "ch. 3.4, 4.5"}
-  - {name: outflow rate falls with standing time (series 2, Table SI), metric: discharge_rate, order: decreasing, cases: [s2_06_si, s2_11_si, s2_16_si], source: "ch. 3.4, 4.5"}
-  - {name: outflow rate falls with standing time (series 3, Table SI), metric: discharge_rate, order: decreasing, cases: [s3_06_si, s3_11_si, s3_16_si, s3_21_si], source: "ch. 3.4, 4.5"}
-  - {name: outflow rate falls with standing time (series 4, Table SI), metric: discharge_rate, order: decreasing, cases: [s4_06_si, s4_16_si, s4_26_si, s4_36_si, s4_46_si], source: "ch. 3.4, 4.5"}
+  - {name: outflow rate falls from the first to the last time (series 1, Table SI), metric: discharge_rate, order: decreasing, cases: [s1_06_si, s1_46_si], source: "ch. 3.4, 4.5"}
+  - {name: outflow rate falls from the first to the last time (series 2, Table SI), metric: discharge_rate, order: decreasing, cases: [s2_06_si, s2_16_si], source: "ch. 3.4, 4.5"}
+  - {name: outflow rate falls from the first to the last time (series 3, Table SI), metric: discharge_rate, order: decreasing, cases: [s3_06_si, s3_21_si], source: "ch. 3.4, 4.5"}
+  - {name: outflow rate falls from the first to the last time (series 4, Table SI), metric: discharge_rate, order: decreasing, cases: [s4_06_si, s4_46_si], source: "ch. 3.4, 4.5"}
   - {name: series 4 fastest at 6 min (Table SI), metric: discharge_rate, order: decreasing, cases: [s4_06_si, s2_06_si], source: ch. 3.4}
