@@ -115,7 +115,9 @@ def metric(summary, key):
     if key in DERIVED:
         source, zero_when = DERIVED[key]
         return 0.0 if metric(summary, zero_when) is True else metric(summary, source)
-    if key in ("wall_s", "steps", "particles", "simulated_time_s", "particle_steps_per_second"):
+    if key == "particles":
+        return (summary.get("particles") or {}).get("total")
+    if key in ("wall_s", "steps", "simulated_time_s", "particle_steps_per_second"):
         return summary.get(key)
     return summary.get("metrics", {}).get(key)
 

@@ -10,11 +10,10 @@
 # (regions.0 and regions.1.minus), the shell's outer radii (regions.1), the lift (boundaries.cone.motion).
 # The table (the source's is 500 mm across) is only as large as the spread needs: a square of
 # 2 x 0.15 m (boundary particles cost); a mortar particle that left it would stop the run (domain).
-# Spread: four front probes along +x, -x, +y, -y from the centre (the spread probe of the DEM flow table
-# was not in main when this scene was written). Spread diameter = the mean of the two diameters,
-# (front_px + front_mx + front_py + front_my) / 2 plus one spacing (each front is a particle centre,
-# half a spacing inside the edge). The run ends when the +x front moves slower than 5 mm/s over 0.5 s,
-# looked at after the cone has cleared (t >= 3 s); a quarter-symmetric flow stops together.
+# Spread: the spread probe (as in the DEM scenes: the mean of 4 diameters through the centre over
+# the mortar particles on the table), which ends the run when the radius changes by less than
+# 5 mm/s over 0.5 s, looked at after the cone has cleared (t >= 3 s); four front probes along +x,
+# -x, +y, -y record the edge against time.
 # c0 = 16 m/s as in the L-flow scenes (g L / c0^2 = 0.2 %).
 # The cone is a wall without adhesion (`adhesion: false`): where the mortar would part from it, the
 # WCSPH tension is not felt across the pair, so the lifted cone no longer carries mortar up with it
@@ -47,7 +46,10 @@ regions:
 time: {end: 10}
 output: {vtk_interval: 0.25, probe_interval: 0.05, checkpoint_interval: "10 min"}
 probes:
-  - {type: front, name: front_px, axis: x, origin: 0, stop_speed: 0.005, stop_window: 0.5, stop_after: 3, print_interval: 0.25}
+  # The spread (the DEM flow table's probe: 4 diameters through the centre, cut at the first gap of
+  # 10 mm, 20 mm in quick) ends the run when its radius changes by < 5 mm/s over 0.5 s, from 3 s on.
+  - {type: spread, name: spread, table: 0, centre: [0, 0], after: 3}
+  - {type: front, name: front_px, axis: x, origin: 0, print_interval: 0.25}
   - {type: front, name: front_mx, axis: -x, origin: 0}
   - {type: front, name: front_py, axis: y, origin: 0}
   - {type: front, name: front_my, axis: -y, origin: 0}
@@ -56,4 +58,5 @@ probes:
 variants:
   # dx = 10 mm (344 mortar particles); the cone wall kept three spacings thick (30 mm).
   quick: {"sph.spacing": 0.01, "regions.1.cone.base_radius": 0.08, "regions.1.cone.top_radius": 0.065,
-          "domain.min": [-0.2, -0.2, -0.05], "domain.max": [0.2, 0.2, 0.2], "output.vtk_interval": 0.5}
+          "domain.min": [-0.2, -0.2, -0.05], "domain.max": [0.2, 0.2, 0.2], "output.vtk_interval": 0.5,
+          "probes.0.gap": 0.02}

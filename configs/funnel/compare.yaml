@@ -69,8 +69,8 @@ trends:
   - {name: outflow rate falls with standing time (series 3), metric: discharge_rate, order: decreasing, cases: [s3_06, s3_11, s3_16, s3_21], source: "ch. 3.4, 4.5"}
   - {name: outflow rate falls with standing time (series 4), metric: discharge_rate, order: decreasing, cases: [s4_06, s4_16, s4_26, s4_36, s4_46], source: "ch. 3.4, 4.5"}
   - {name: series 4 fastest at 6 min, metric: discharge_rate, order: decreasing, cases: [s4_06, s2_06], source: ch. 3.4}
-  - {name: outflow rate falls from the first to the last time (series 1, Table SI), metric: discharge_rate, order: decreasing, cases: [s1_06_si, s1_46_si], source: "ch. 3.4, 4.5"}
-  - {name: outflow rate falls from the first to the last time (series 2, Table SI), metric: discharge_rate, order: decreasing, cases: [s2_06_si, s2_16_si], source: "ch. 3.4, 4.5"}
-  - {name: outflow rate falls from the first to the last time (series 3, Table SI), metric: discharge_rate, order: decreasing, cases: [s3_06_si, s3_21_si], source: "ch. 3.4, 4.5"}
-  - {name: outflow rate falls from the first to the last time (series 4, Table SI), metric: discharge_rate, order: decreasing, cases: [s4_06_si, s4_46_si], source: "ch. 3.4, 4.5"}
+  - {name: "outflow rate falls from the first to the last time (series 1, Table SI)", metric: discharge_rate, order: decreasing, cases: [s1_06_si, s1_46_si], source: "ch. 3.4, 4.5"}
+  - {name: "outflow rate falls from the first to the last time (series 2, Table SI)", metric: discharge_rate, order: decreasing, cases: [s2_06_si, s2_16_si], source: "ch. 3.4, 4.5"}
+  - {name: "outflow rate falls from the first to the last time (series 3, Table SI)", metric: discharge_rate, order: decreasing, cases: [s3_06_si, s3_21_si], source: "ch. 3.4, 4.5"}
+  - {name: "outflow rate falls from the first to the last time (series 4, Table SI)", metric: discharge_rate, order: decreasing, cases: [s4_06_si, s4_46_si], source: "ch. 3.4, 4.5"}
   - {name: series 4 fastest at 6 min (Table SI), metric: discharge_rate, order: decreasing, cases: [s4_06_si, s2_06_si], source: ch. 3.4}
