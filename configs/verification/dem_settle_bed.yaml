@@ -1,7 +1,10 @@
 # Verification (6): a settling bed. 2000 spheres (radius uniform in 1.4-1.6 mm; the benchmark's
 # density, stiffness, friction and restitution) start on a jittered 10 x 10 x 20 lattice in an open
-# box 38.5 x 38.5 mm and fall to its floor. The test checks that the bed comes to rest, that no
-# particle leaves the box and that the packing fraction is that of a random packing.
+# box 38.5 x 38.5 mm and fall to its floor. The bed probe checks that the bed comes to rest (the
+# kinetic energy left is a millionth of the potential energy the fall released, at most), that no
+# particle leaves the box and that the packing fraction is that of a random packing of spheres,
+# between random loose (0.55) and random close packing (0.64), sampled on 40^3 points at least two
+# diameters (6 mm) from the walls, the floor and the bed's top.
 name: dem-settle-bed
 method: dem
 dimension: 3
@@ -27,5 +30,7 @@ regions:
     jitter: 0.1 mm
     box: {min: [0.003, 0.003, 0.003], max: [0.0352, 0.0352, 0.0702]}
 time: {end: 0.4}
-output: {vtk: false}
+output: {vtk: false, probe_interval: 0.05}
 run: {seed: 7}
+probes:
+  - {type: bed, name: bed, min: [0, 0, 0], max: [0.0385, 0.0385, 0.1], margin: 0.006, grid: 40, packing_min: 0.55, packing_max: 0.64}

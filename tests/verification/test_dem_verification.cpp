@@ -1,129 +1,85 @@
-// DEM verification (issue 5): the method and the `linear` contact against analytic results.
-//  (1) normal impact, sphere–sphere and sphere–wall: restitution e = exp(−πζ/sqrt(1−ζ²)) and
-//      contact duration t_c = π / sqrt(k/m_eff − (c/2m_eff)²), for several damping ratios, with
-//      errors that fall as the steps per contact grow (tolerance C / steps per contact);
-//  (2) a sphere on an incline rolls without slipping (a = 5/7 g sin α) up to tan α = 3.5 f and
-//      slips beyond (a = g (sin α − f cos α));
-//  (2) a clump block on an incline sticks below tan α = f and slides above it;
-//  (4) the inertia tensor of known clumps; a torque-free clump keeps its angular momentum and
-//      energy over 10⁴ steps;
-//  (6) a settling bed of 2000 spheres comes to rest inside its box at a random packing fraction.
-// The scenes run in-process, one thread, through the same parse/resolve/method path as cfsim.
+// DEM verification (issue 5): the method and the `linear` contact against analytic results. Each
+// case is a scene under configs/verification/ that cfsim runs; its probe puts the error against the
+// analytic value (written in the scene, which derives it) into summary.json beside wall_s, and the
+// test reads it from there:
+//  (1) normal impact, sphere–sphere (dem_impact.yaml) and sphere–wall (dem_impact_wall.yaml):
+//      restitution e = exp(−πζ/sqrt(1−ζ²)) and contact duration t_c = π / sqrt(k/m_eff − (c/2m_eff)²),
+//      for several damping ratios, with errors that fall as the steps per contact grow (tolerance
+//      C / steps per contact);
+//  (2) a sphere on an incline (dem_incline.yaml) rolls without slipping (a = 5/7 g sin α) up to
+//      tan α = 3.5 f and slips beyond (a = g (sin α − f cos α)); a clump block
+//      (dem_incline_block.yaml) sticks below tan α = f and slides above it;
+//  (4) the inertia tensor of known clumps (in-process: a function, no scene); a torque-free clump
+//      (dem_clump_rotor.yaml) keeps its angular momentum and energy over 10⁴ steps;
+//  (6) a settling bed of 2000 spheres (dem_settle_bed.yaml) comes to rest inside its box at a random
+//      packing fraction.
+// The scenes run with one thread; the tests vary them with --set, and compute the analytic values
+// they pass to the probes for the linear law the scenes use.
 #include <gtest/gtest.h>
-#include <omp.h>
 
-#include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <memory>
 #include <string>
-#include <vector>
 
 #include <fmt/format.h>
 
-#include "core/particle_store.hpp"
 #include "methods/dem/dem.hpp"
-#include "plugin/registry.hpp"
-#include "scene/scene.hpp"
 #include "support/support.hpp"
 
+namespace cf::test {
 namespace {
 
-struct DemRun {
-  std::unique_ptr<cf::Scene> scene;
-  std::unique_ptr<cf::PluginLoader> loader;
-  std::unique_ptr<cf::Method> method;
-  cf::ParticleStore store;
+nlohmann::json run_scene(const std::string& scene, const std::string& out_name, const std::string& sets = "") {
+  const std::string out = scratch_dir("dem_verification_" + out_name);
+  Result r = run_cfsim("run " + source_path("configs/verification/" + scene) + " -o " + out + " -q --threads 1 " + sets);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  nlohmann::json s = read_json(out + "/summary.json");
+  EXPECT_EQ(s["status"], "completed");
+  EXPECT_GT(s["wall_s"].get<double>(), 0);
+  return s;
+}
 
-  explicit DemRun(const cf::Scene& parsed) {
-    omp_set_num_threads(1);
-    scene = std::make_unique<cf::Scene>(parsed);
-    loader = std::make_unique<cf::PluginLoader>(std::vector<std::string>{CFSIM_PLUGIN_DIR});
-    cf::resolve_plugins(*scene, *loader);
-    method = cf::make_dem(*scene);
-    method->setup(store);
+// The value of summary.json's error `name`: NaN, and a failure, when it is missing or null.
+double error(const nlohmann::json& s, const std::string& name) {
+  for (const auto& e : s["errors"]) {
+    if (e["name"] != name) continue;
+    EXPECT_TRUE(e.contains("norm") && e.contains("reference")) << e.dump();
+    if (e["value"].is_number()) return e["value"].get<double>();
+    ADD_FAILURE() << name << " is null: " << e["norm"];
+    return NAN;
   }
-  void step() {
-    method->prepare(store);
-    method->advance(store);
-  }
-  double time() { return method->clock().time; }
-  bool done() { return time() >= scene->time.end; }
-  // Index of the particle with persistent id `id` (the store reorders).
-  std::size_t at(std::int64_t id) const {
-    for (std::size_t i = 0; i < store.size(); ++i)
-      if (store.ids()[i] == id) return i;
-    throw std::runtime_error("no particle " + std::to_string(id));
-  }
-  const double* f(const char* name, std::int64_t id, int comps) const { return store.f64(name) + at(id) * comps; }
-};
+  ADD_FAILURE() << "no error '" << name << "' in " << s["errors"].dump();
+  return NAN;
+}
 
-const double kR = 1.5e-3, kRho = 2088, kK = 2000, kV0 = 0.05;
+std::string set(const std::string& key, double value) { return fmt::format(" --set {}={:.17g}", key, value); }
+
+const double kR = 1.5e-3, kRho = 2088, kK = 2000, kV0 = 0.05, kG = 9.81;
 const double kMass = kRho * 4.0 / 3.0 * M_PI * kR * kR * kR;
 
 struct Impact {
-  double e = 0, tc = 0, e_exact = 0, tc_exact = 0, wall_s = 0, steps_per_contact = 0;
+  double e = 0, e_exact = 0, e_err = 0, tc_err = 0, wall_s = 0;
 };
 
-// Two spheres approaching head on at ±v0 along x (or one sphere falling onto a floor at v0), no
-// gravity, a gap of 0.02 mm plus `phase` of the distance closed in one step (where in a step the
-// contact starts changes the error's sign); runs until the contact is over.
+// The impact scene at damping ratio ζ and `steps_per_contact`, its second sphere (or the falling
+// one) moved by `phase` of the distance closed in one step beyond the 0.02 mm gap, so that the
+// contact starts at that point of a step (it changes the error's sign).
 Impact impact(double zeta, double steps_per_contact, bool wall, double phase) {
   const double meff = wall ? kMass : kMass / 2;
-  Impact r;
   const double wn = std::sqrt(kK / meff);
-  r.tc_exact = M_PI / (wn * std::sqrt(1 - zeta * zeta));
+  const double tc = M_PI / (wn * std::sqrt(1 - zeta * zeta));
+  Impact r;
   r.e_exact = std::exp(-M_PI * zeta / std::sqrt(1 - zeta * zeta));
-  const double dt = r.tc_exact / steps_per_contact;
-  r.steps_per_contact = steps_per_contact;
+  const double dt = tc / steps_per_contact;
   const double gap = 2e-5 + phase * (wall ? 1 : 2) * kV0 * dt;
-  const double t_hit = wall ? gap / kV0 : gap / (2 * kV0);
-  const std::string law = fmt::format(
-      "law: linear, normal_stiffness: {}, shear_stiffness: 0, friction: 0, normal_damping: {}", kK, zeta);
-  std::string yaml = fmt::format(
-      "name: impact\nmethod: dem\ndimension: 3\ndomain: {{min: [-0.01, -0.01, -0.01], max: [0.01, 0.01, 0.01]}}\n"
-      "dem:\n  safety_factor: 1\n  combine: per_pair\n",
-      0);
-  if (wall) {
-    yaml += "  walls:\n    floor: {plane: {point: [0, 0, 0], normal: [0, 0, 1]}}\n";
-    yaml += "  contacts:\n    - {between: [grains, grains], " + law + "}\n    - {between: [grains, floor], " + law + "}\n";
-    yaml += fmt::format("materials: {{grains: {{density: {}}}}}\nregions:\n"
-                        "  - {{material: grains, radius: {}, points: [[0, 0, {}]], velocity: [0, 0, {}]}}\n",
-                        kRho, kR, kR + gap, -kV0);
-  } else {
-    yaml += "  contacts:\n    - {between: [grains, grains], " + law + "}\n";
-    yaml += fmt::format("materials: {{grains: {{density: {}}}}}\nregions:\n"
-                        "  - {{material: grains, radius: {}, points: [[0, 0, 0]], velocity: [{}, 0, 0]}}\n"
-                        "  - {{material: grains, radius: {}, points: [[{}, 0, 0]], velocity: [{}, 0, 0]}}\n",
-                        kRho, kR, kV0, kR, 2 * kR + gap, -kV0);
-  }
-  yaml += fmt::format("time: {{end: {}, dt_max: {}}}\n", t_hit + 1.5 * r.tc_exact, dt);
-  DemRun run(cf::parse_scene_text(yaml, "impact.yaml"));
-  const int axis = wall ? 2 : 0;
-  auto overlap = [&] {
-    if (wall) return kR - run.f("position", 0, 3)[2];
-    return 2 * kR - (run.f("position", 1, 3)[0] - run.f("position", 0, 3)[0]);
-  };
-  auto approach = [&] {
-    if (wall) return -run.f("velocity", 0, 3)[2];
-    return run.f("velocity", 0, 3)[axis] - run.f("velocity", 1, 3)[axis];
-  };
-  const double u0 = approach();
-  double t_start = -1, t_end = -1, prev_d = overlap(), prev_t = 0;
-  auto t0 = std::chrono::steady_clock::now();
-  while (!run.done()) {
-    run.step();
-    const double d = overlap(), t = run.time();
-    // Contact start and end where the overlap changes sign, interpolated within the step.
-    if (t_start < 0 && prev_d <= 0 && d > 0) t_start = prev_t + (t - prev_t) * (-prev_d) / (d - prev_d);
-    if (t_start >= 0 && t_end < 0 && prev_d > 0 && d <= 0) t_end = prev_t + (t - prev_t) * prev_d / (prev_d - d);
-    prev_d = d, prev_t = t;
-  }
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_GT(t_end, t_start) << "the contact did not end";
-  r.tc = t_end - t_start;
-  r.e = -approach() / u0;
+  std::string sets = set("time.dt_max", dt) + set("probes.0.reference_restitution", r.e_exact) + set("probes.0.reference_duration", tc) +
+                     set("dem.contacts.0.normal_damping", zeta);
+  sets += wall ? set("dem.contacts.1.normal_damping", zeta) + set("regions.0.points.0.2", kR + gap) : set("regions.1.points.0.0", 2 * kR + gap);
+  const auto s = run_scene(wall ? "dem_impact_wall.yaml" : "dem_impact.yaml", wall ? "impact_wall" : "impact", sets);
+  r.e = s["metrics"]["impact_restitution"].get<double>();
+  r.e_err = error(s, "impact_restitution");
+  r.tc_err = error(s, "impact_duration");
+  r.wall_s = s["wall_s"].get<double>();
   return r;
 }
 
@@ -140,7 +96,7 @@ TEST_P(ImpactTest, RestitutionAndDurationConvergeToTheDampedSpring) {
       Impact r;
       for (double phase : {0.0, 0.25, 0.5, 0.75}) {
         r = impact(zeta, n, wall, phase);
-        e_err = std::max(e_err, std::abs(r.e - r.e_exact)), tc_err = std::max(tc_err, std::abs(r.tc / r.tc_exact - 1));
+        e_err = std::max(e_err, r.e_err), tc_err = std::max(tc_err, r.tc_err);
       }
       std::printf("  %.1f %5.0f %.6f %.6f %.2e %.2e %.4f\n", zeta, n, r.e, r.e_exact, e_err, tc_err, r.wall_s);
       // First order in the step (the dashpot sees the half-step velocity): C / steps per contact,
@@ -159,121 +115,93 @@ TEST_P(ImpactTest, RestitutionAndDurationConvergeToTheDampedSpring) {
 INSTANTIATE_TEST_SUITE_P(Dem, ImpactTest, ::testing::Values(false, true),
                          [](const ::testing::TestParamInfo<bool>& p) { return p.param ? "SphereWall" : "SphereSphere"; });
 
-// A sphere released on an incline of angle α (gravity tilted in the x–z plane, floor z = 0).
-struct Incline {
-  double accel = 0, spin_accel = 0, slip = 0, speed = 0;
-};
-
-Incline incline(double tan_alpha, double friction) {
-  const double a = std::atan(tan_alpha), g = 9.81;
-  const std::string law = fmt::format(
-      "law: linear, normal_stiffness: {}, shear_stiffness: {}, friction: {}, normal_damping: 0.7, shear_damping: 0.3", kK,
-      2.0 / 7.0 * kK, friction);
-  const std::string yaml = fmt::format(
-      "name: incline\nmethod: dem\ndimension: 3\ndomain: {{min: [-0.5, -0.01, -0.01], max: [0.5, 0.01, 0.01]}}\n"
-      "gravity: [{}, 0, {}]\n"
-      "dem:\n  walls:\n    floor: {{plane: {{point: [0, 0, 0], normal: [0, 0, 1]}}, {}}}\n"
-      "materials: {{grains: {{density: {}, {}}}}}\n"
-      "regions:\n  - {{material: grains, radius: {}, points: [[0, 0, {}]]}}\n"
-      "time: {{end: 0.06}}\n",
-      g * std::sin(a), -g * std::cos(a), law, kRho, law, kR, kR + 1e-7);
-  DemRun run(cf::parse_scene_text(yaml, "incline.yaml"));
-  double v1 = 0, w1 = 0, t1 = 0;
-  while (!run.done()) {
-    run.step();
-    if (t1 == 0 && run.time() >= 0.03) t1 = run.time(), v1 = run.f("velocity", 0, 3)[0], w1 = run.f("angular_velocity", 0, 3)[1];
-  }
-  Incline r;
-  const double v2 = run.f("velocity", 0, 3)[0], w2 = run.f("angular_velocity", 0, 3)[1];
-  r.accel = (v2 - v1) / (run.time() - t1);
-  r.spin_accel = (w2 - w1) / (run.time() - t1);
-  const double z = run.f("position", 0, 3)[2];
-  r.slip = v2 - w2 * z;  // velocity of the contact point (ω_y > 0 rolls towards +x)
-  r.speed = v2;
-  return r;
+// An incline scene at tan α (gravity tilted in the x–z plane), its probe's references set.
+nlohmann::json incline(const std::string& scene, const std::string& out, double tan_alpha, double reference, const std::string& more = "") {
+  const double a = std::atan(tan_alpha);
+  return run_scene(scene, out, set("gravity.0", kG * std::sin(a)) + set("gravity.2", -kG * std::cos(a)) + set("probes.0.reference", reference) + more);
 }
 
 TEST(DemVerification, SphereRollsWithoutSlippingUpToTanAlphaOf3Point5TimesFriction) {
-  const double f = 0.2, g = 9.81;
+  const double f = 0.2;
   for (double ratio : {0.5, 0.9}) {  // tan α / (3.5 f)
     const double t = ratio * 3.5 * f, a = std::atan(t);
-    Incline r = incline(t, f);
-    const double rolling = 5.0 / 7.0 * g * std::sin(a);
-    std::printf("roll: tan a = %.3f: accel %.5f (rolling %.5f), slip %.2e of speed %.3f\n", t, r.accel, rolling, r.slip, r.speed);
-    EXPECT_NEAR(r.accel / rolling, 1, 0.01) << "tan a = " << t;
-    EXPECT_LT(std::abs(r.slip), 1e-3 * r.speed) << "tan a = " << t;
+    const double rolling = 5.0 / 7.0 * kG * std::sin(a);
+    // Rolling: the spin follows the speed, ω = v / r.
+    const auto s = incline("dem_incline.yaml", "roll", t, rolling, set("probes.0.reference_spin", rolling / kR));
+    const auto& m = s["metrics"];
+    std::printf("roll: tan a = %.3f: accel %.5f (rolling %.5f), spin accel %.2f, slip %.2e of the speed, %.3f s\n", t,
+                m["sphere_acceleration_m_per_s2"].get<double>(), rolling, m["sphere_spin_acceleration_rad_per_s2"].get<double>(),
+                m["sphere_slip_fraction"].get<double>(), s["wall_s"].get<double>());
+    EXPECT_LT(error(s, "sphere_acceleration"), 0.01) << "tan a = " << t;
+    EXPECT_LT(error(s, "sphere_spin_acceleration"), 0.01) << "tan a = " << t;
+    EXPECT_LT(m["sphere_slip_fraction"].get<double>(), 1e-3) << "tan a = " << t;
   }
   for (double ratio : {1.2, 2.0}) {
     const double t = ratio * 3.5 * f, a = std::atan(t);
-    Incline r = incline(t, f);
-    const double sliding = g * (std::sin(a) - f * std::cos(a));
-    const double spin = 2.5 * f * g * std::cos(a) / kR;  // torque f N r over I = 0.4 m r²
-    std::printf("slip: tan a = %.3f: accel %.5f (sliding %.5f), spin accel %.2f (%.2f)\n", t, r.accel, sliding, r.spin_accel, spin);
-    EXPECT_NEAR(r.accel / sliding, 1, 0.01) << "tan a = " << t;
-    EXPECT_NEAR(r.spin_accel / spin, 1, 0.01) << "tan a = " << t;
-    EXPECT_GT(r.slip, 0.05 * r.speed) << "tan a = " << t;
+    const double sliding = kG * (std::sin(a) - f * std::cos(a));
+    const double spin = 2.5 * f * kG * std::cos(a) / kR;  // torque f N r over I = 0.4 m r²
+    const auto s = incline("dem_incline.yaml", "slip", t, sliding, set("probes.0.reference_spin", spin));
+    const auto& m = s["metrics"];
+    std::printf("slip: tan a = %.3f: accel %.5f (sliding %.5f), spin accel %.2f (%.2f), slip %.3f of the speed, %.3f s\n", t,
+                m["sphere_acceleration_m_per_s2"].get<double>(), sliding, m["sphere_spin_acceleration_rad_per_s2"].get<double>(), spin,
+                m["sphere_slip_fraction"].get<double>(), s["wall_s"].get<double>());
+    EXPECT_LT(error(s, "sphere_acceleration"), 0.01) << "tan a = " << t;
+    EXPECT_LT(error(s, "sphere_spin_acceleration"), 0.01) << "tan a = " << t;
+    EXPECT_GT(m["sphere_slip_fraction"].get<double>(), 0.05) << "tan a = " << t;
   }
+}
+
+TEST(DemVerification, ClumpBlockOnAnInclineSlipsAtTanAlphaEqualToFriction) {
+  const double f = 0.3;
+  const double t_stick = 0.8 * f, a_stick = std::atan(t_stick);
+  const auto s = incline("dem_incline_block.yaml", "block_stick", t_stick, 0);
+  const double speed = s["metrics"]["block_speed_m_per_s"].get<double>();
+  std::printf("block: tan a = %.3f: |a|/g %.3g, speed %.3g m/s, %.3f s\n", t_stick, error(s, "block_acceleration"), speed, s["wall_s"].get<double>());
+  // Sticking: after the landing the block creeps only elastically, far below free sliding.
+  EXPECT_LT(speed, 1e-3 * kG * std::sin(a_stick) * 0.06);
+  EXPECT_LT(error(s, "block_acceleration"), 1e-3 * std::sin(a_stick));
+  for (double ratio : {1.2, 2.0}) {
+    const double t = ratio * f, a = std::atan(t);
+    const double sliding = kG * (std::sin(a) - f * std::cos(a));
+    const auto r = incline("dem_incline_block.yaml", "block_slide", t, sliding);
+    std::printf("block: tan a = %.3f: accel %.5f (sliding %.5f), %.3f s\n", t, r["metrics"]["block_acceleration_m_per_s2"].get<double>(), sliding,
+                r["wall_s"].get<double>());
+    EXPECT_LT(error(r, "block_acceleration"), 0.01) << "tan a = " << t;
+  }
+}
+
+TEST(DemVerification, TorqueFreeClumpKeepsAngularMomentumAndEnergyOver10000Steps) {
+  const auto s = run_scene("dem_clump_rotor.yaml", "rotor");
+  const double turns = 300.0 * s["simulated_time_s"].get<double>() / (2 * M_PI);
+  const double dL = error(s, "clump_angular_momentum_drift"), dE = error(s, "clump_energy_drift"), dJ = error(s, "clump_rigidity");
+  std::printf("torque-free clump: %lld steps (dt %.3g s, %.1f turns): |dL|/|L| %.2e, |dE|/E %.2e, |dJ|/J %.2e, %.3f s\n",
+              s["steps"].get<long long>(), s["dt_max_s"].get<double>(), turns, dL, dE, dJ, s["wall_s"].get<double>());
+  EXPECT_EQ(s["steps"], 10000);
+  EXPECT_GT(turns, 1);
+  EXPECT_LT(dL, 1e-10);
+  EXPECT_LT(dE, 1e-5);  // bounded, O(dt²): measured 1e-6
+  EXPECT_LT(dJ, 1e-12);
 }
 
 TEST(DemVerification, SettlingBedComesToRestInsideItsBoxAtARandomPacking) {
-  DemRun run(cf::parse_scene_file(cf::test::source_path("configs/verification/dem_settle_bed.yaml")));
-  const std::size_t n = run.store.size();
-  ASSERT_EQ(n, 2000u);
-  double pe0 = 0;
-  const double* x0 = run.store.f64("position");
-  const double* m = run.store.f64("mass");
-  for (std::size_t i = 0; i < n; ++i) pe0 += m[i] * 9.81 * x0[i * 3 + 2];
-  auto t0 = std::chrono::steady_clock::now();
-  while (!run.done()) run.step();
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  // The store reorders its particles while running: every field is looked up again.
-  const double* x = run.store.f64("position");
-  const double* r = run.store.f64("radius");
-  m = run.store.f64("mass");
-  double pe1 = 0, zsum = 0;
-  const double L = 0.0385;
-  std::size_t outside = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    pe1 += m[i] * 9.81 * x[i * 3 + 2];
-    zsum += x[i * 3 + 2];
-    for (int a = 0; a < 2; ++a) outside += x[i * 3 + a] < r[i] * 0.9 || x[i * 3 + a] > L - r[i] * 0.9;
-    outside += x[i * 3 + 2] < r[i] * 0.9;
-  }
-  auto metrics = run.method->metrics();
-  const double ke = metrics["kinetic_energy_J"] + metrics["rotational_energy_J"];
+  const auto s = run_scene("dem_settle_bed.yaml", "settle_bed");
+  const auto& m = s["metrics"];
+  ASSERT_EQ(s["particles"]["total"], 2000);
+  std::printf("settling bed: released %.4g J, kinetic left %.3g J (%.2e of it), packing %.4f over %.4f m of height, %g outside, %.1f s\n",
+              m["bed_released_energy_J"].get<double>(), m["bed_kinetic_energy_J"].get<double>(), error(s, "bed_kinetic_energy"),
+              m["bed_packing_fraction"].get<double>(), m["bed_sampled_height_m"].get<double>(), m["bed_outside"].get<double>(),
+              s["wall_s"].get<double>());
+  EXPECT_GT(m["bed_released_energy_J"].get<double>(), 0);
   // At rest: the kinetic energy left is a millionth of the potential energy the fall released.
-  const double released = pe0 - pe1;
-  // Packing fraction sampled on a grid in the bed's interior, 2 diameters from walls, floor and top.
-  const double d = 3e-3, top = 2 * zsum / n;
-  const double lo = 2 * d, hi = L - 2 * d, zlo = 2 * d, zhi = top - 2 * d;
-  const int g = 40;
-  std::size_t in = 0, total = 0;
-  for (int a = 0; a < g; ++a)
-    for (int b = 0; b < g; ++b)
-      for (int c = 0; c < g; ++c) {
-        const double p[3] = {lo + (a + 0.5) * (hi - lo) / g, lo + (b + 0.5) * (hi - lo) / g, zlo + (c + 0.5) * (zhi - zlo) / g};
-        ++total;
-        for (std::size_t i = 0; i < n; ++i) {
-          const double dx = p[0] - x[i * 3], dy = p[1] - x[i * 3 + 1], dz = p[2] - x[i * 3 + 2];
-          if (dx * dx + dy * dy + dz * dz < r[i] * r[i]) {
-            ++in;
-            break;
-          }
-        }
-      }
-  const double phi = double(in) / double(total);
-  std::printf("settling bed: released %.4g J, kinetic left %.3g J (%.2e of it), packing %.4f in z [%.4f, %.4f] m, "
-              "%zu outside, %.1f s\n",
-              released, ke, ke / released, phi, zlo, zhi, outside, wall_s);
-  EXPECT_GT(released, 0);
-  EXPECT_LT(ke, 1e-6 * released);
-  EXPECT_EQ(outside, 0u);
-  EXPECT_GT(zhi - zlo, 4 * d) << "the bed is too shallow to measure";
-  EXPECT_GE(phi, 0.55);
-  EXPECT_LE(phi, 0.64);
+  EXPECT_LT(error(s, "bed_kinetic_energy"), 1e-6);
+  EXPECT_EQ(error(s, "bed_outside"), 0);
+  EXPECT_GT(m["bed_sampled_height_m"].get<double>(), 4 * 3e-3) << "the bed is too shallow to measure";
+  // Inside [0.55, 0.64].
+  EXPECT_EQ(error(s, "bed_packing"), 0) << m["bed_packing_fraction"];
 }
 
 }  // namespace
+}  // namespace cf::test
 
 TEST(DemVerification, InertiaTensorOfKnownClumps) {
   const double m = 2.0, r = 0.5;
@@ -297,119 +225,4 @@ TEST(DemVerification, InertiaTensorOfKnownClumps) {
   EXPECT_NEAR(ell.principal[0], ixx - ixy, 1e-13);
   EXPECT_NEAR(ell.principal[1], ixx + ixy, 1e-13);
   EXPECT_NEAR(ell.principal[2], izz, 1e-13);
-}
-
-// Angular momentum about the centre of mass and kinetic energy of the particles, from the store.
-struct Rotor {
-  double L[3] = {0, 0, 0};
-  double energy = 0;
-  double d01 = 0, d02 = 0;  // member distances: rigidity
-};
-
-Rotor rotor_state(const DemRun& run) {
-  Rotor s;
-  const std::size_t n = run.store.size();
-  const double* x = run.store.f64("position");
-  const double* v = run.store.f64("velocity");
-  const double* w = run.store.f64("angular_velocity");
-  const double* m = run.store.f64("mass");
-  const double* r = run.store.f64("radius");
-  double X[3] = {0, 0, 0}, M = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    for (int a = 0; a < 3; ++a) X[a] += m[i] * x[i * 3 + a], M += a == 0 ? m[i] : 0;
-  for (double& c : X) c /= M;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double d[3] = {x[i * 3] - X[0], x[i * 3 + 1] - X[1], x[i * 3 + 2] - X[2]};
-    const double* vi = v + i * 3;
-    const double I = 0.4 * m[i] * r[i] * r[i];
-    s.L[0] += m[i] * (d[1] * vi[2] - d[2] * vi[1]) + I * w[i * 3];
-    s.L[1] += m[i] * (d[2] * vi[0] - d[0] * vi[2]) + I * w[i * 3 + 1];
-    s.L[2] += m[i] * (d[0] * vi[1] - d[1] * vi[0]) + I * w[i * 3 + 2];
-    for (int a = 0; a < 3; ++a) s.energy += 0.5 * m[i] * vi[a] * vi[a] + 0.5 * I * w[i * 3 + a] * w[i * 3 + a];
-  }
-  auto dist = [&](std::int64_t a, std::int64_t b) {
-    const double* xa = run.f("position", a, 3);
-    const double* xb = run.f("position", b, 3);
-    return std::sqrt((xa[0] - xb[0]) * (xa[0] - xb[0]) + (xa[1] - xb[1]) * (xa[1] - xb[1]) + (xa[2] - xb[2]) * (xa[2] - xb[2]));
-  };
-  s.d01 = dist(0, 1), s.d02 = dist(0, 2);
-  return s;
-}
-
-TEST(DemVerification, TorqueFreeClumpKeepsAngularMomentumAndEnergyOver10000Steps) {
-  // Three unequal spheres in an L: three distinct principal moments, spun about no principal axis.
-  const std::string yaml =
-      "name: rotor\nmethod: dem\ndimension: 3\ndomain: {min: [-1, -1, -1], max: [1, 1, 1]}\n"
-      "dem:\n  clumps: {law: clump, members: [[0, 1, 2]]}\n"
-      "materials: {grains: {density: 2088, law: linear, normal_stiffness: 2000, shear_stiffness: 571, friction: 0.2}}\n"
-      "regions:\n"
-      "  - {material: grains, radius: 1.5 mm, points: [[0, 0, 0]], angular_velocity: [300, 200, 100], velocity: [0.1, 0, 0]}\n"
-      "  - {material: grains, radius: 1.0 mm, points: [[0.0025, 0, 0]], angular_velocity: [300, 200, 100], velocity: [0.1, 0, 0]}\n"
-      "  - {material: grains, radius: 1.2 mm, points: [[0, 0.0027, 0.0004]], angular_velocity: [300, 200, 100], "
-      "velocity: [0.1, 0, 0]}\n"
-      "time: {end: 1, max_steps: 10000}\n";
-  DemRun run(cf::parse_scene_text(yaml, "rotor.yaml"));
-  const Rotor s0 = rotor_state(run);
-  double worst_L = 0, worst_E = 0, worst_d = 0;
-  const double L0 = std::sqrt(s0.L[0] * s0.L[0] + s0.L[1] * s0.L[1] + s0.L[2] * s0.L[2]);
-  for (int k = 0; k < 10000; ++k) {
-    run.step();
-    if (k % 100 != 99) continue;
-    const Rotor s = rotor_state(run);
-    double dL = 0;
-    for (int a = 0; a < 3; ++a) dL += (s.L[a] - s0.L[a]) * (s.L[a] - s0.L[a]);
-    worst_L = std::max(worst_L, std::sqrt(dL) / L0);
-    worst_E = std::max(worst_E, std::abs(s.energy / s0.energy - 1));
-    worst_d = std::max({worst_d, std::abs(s.d01 / s0.d01 - 1), std::abs(s.d02 / s0.d02 - 1)});
-  }
-  const double turns = 300.0 * run.time() / (2 * M_PI);
-  std::printf("torque-free clump: %lld steps (dt %.3g s, %.1f turns): |dL|/|L| %.2e, |dE|/E %.2e, distances %.2e\n",
-              static_cast<long long>(run.method->clock().step), run.method->clock().dt, turns, worst_L, worst_E, worst_d);
-  EXPECT_EQ(run.method->clock().step, 10000);
-  EXPECT_GT(turns, 1);
-  EXPECT_LT(worst_L, 1e-10);
-  EXPECT_LT(worst_E, 1e-5);  // bounded, O(dt²): measured 1e-6
-  EXPECT_LT(worst_d, 1e-12);
-}
-
-// A flat clump of 2 x 2 spheres on an incline (gravity tilted), friction f with the floor.
-double block_accel(double tan_alpha, double friction, double* speed) {
-  const double a = std::atan(tan_alpha), g = 9.81, z = kR + 1e-7, s = 2 * kR;
-  const std::string law = fmt::format(
-      "law: linear, normal_stiffness: {}, shear_stiffness: {}, friction: {}, normal_damping: 0.7, shear_damping: 0.3", kK,
-      2.0 / 7.0 * kK, friction);
-  const std::string yaml = fmt::format(
-      "name: block\nmethod: dem\ndimension: 3\ndomain: {{min: [-0.5, -0.02, -0.01], max: [0.5, 0.02, 0.02]}}\n"
-      "gravity: [{}, 0, {}]\n"
-      "dem:\n  clumps: {{law: clump, members: [[0, 1, 2, 3]]}}\n"
-      "  walls:\n    floor: {{plane: {{point: [0, 0, 0], normal: [0, 0, 1]}}, {}}}\n"
-      "materials: {{grains: {{density: {}, {}}}}}\n"
-      "regions:\n  - {{material: grains, radius: {}, points: [[0, 0, {}], [{}, 0, {}], [0, {}, {}], [{}, {}, {}]]}}\n"
-      "time: {{end: 0.06}}\n",
-      g * std::sin(a), -g * std::cos(a), law, kRho, law, kR, z, s, z, s, z, s, s, z);
-  DemRun run(cf::parse_scene_text(yaml, "block.yaml"));
-  double v1 = 0, t1 = 0;
-  while (!run.done()) {
-    run.step();
-    if (t1 == 0 && run.time() >= 0.03) t1 = run.time(), v1 = run.f("velocity", 0, 3)[0];
-  }
-  *speed = run.f("velocity", 0, 3)[0];
-  return (*speed - v1) / (run.time() - t1);
-}
-
-TEST(DemVerification, ClumpBlockOnAnInclineSlipsAtTanAlphaEqualToFriction) {
-  const double f = 0.3, g = 9.81;
-  double speed = 0;
-  const double t_stick = 0.8 * f, a_stick = std::atan(t_stick);
-  const double acc_stick = block_accel(t_stick, f, &speed);
-  std::printf("block: tan a = %.3f: accel %.3g, speed %.3g m/s\n", t_stick, acc_stick, speed);
-  // Sticking: after the landing the block creeps only elastically, far below free sliding.
-  EXPECT_LT(std::abs(speed), 1e-3 * g * std::sin(a_stick) * 0.06);
-  for (double ratio : {1.2, 2.0}) {
-    const double t = ratio * f, a = std::atan(t);
-    const double acc = block_accel(t, f, &speed);
-    const double sliding = g * (std::sin(a) - f * std::cos(a));
-    std::printf("block: tan a = %.3f: accel %.5f (sliding %.5f)\n", t, acc, sliding);
-    EXPECT_NEAR(acc / sliding, 1, 0.01) << "tan a = " << t;
-  }
 }
