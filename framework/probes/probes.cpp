@@ -1097,6 +1097,14 @@ struct WallFrame {
 };
 WallFrame wall_frame(const WallSpec& w) { return {w.shape, w.motion, w.inside}; }
 
+// Surface gap of two spheres (negative: overlap) and the rate at which it opens.
+std::pair<double, double> pair_gap(const Kinematics& p, const Kinematics& q) {
+  const Vec3 d{q.x[0] - p.x[0], q.x[1] - p.x[1], q.x[2] - p.x[2]};
+  const double dist = std::sqrt(dot(d, d));
+  const Vec3 dv{q.v[0] - p.v[0], q.v[1] - p.v[1], q.v[2] - p.v[2]};
+  return {dist - p.r - q.r, dot(dv, d) / dist};
+}
+
 // The first impact of particle `particle` on particle `other`, or on wall `wall`: per step the
 // surface gap (negative: overlap) and the rate at which it opens (along the line of centres, or
 // the wall's normal, relative to the wall). The contact lasts while the gap is negative; its
@@ -1147,11 +1155,8 @@ class ImpactProbe final : public Probe {
       rows_.push_back({t, gap, rate});
       return;
     }
-    const Kinematics q = kinematics(store, index_of(store, other_), dim_);
-    const Vec3 d{q.x[0] - p.x[0], q.x[1] - p.x[1], q.x[2] - p.x[2]};
-    const double dist = std::sqrt(dot(d, d));
-    const Vec3 dv{q.v[0] - p.v[0], q.v[1] - p.v[1], q.v[2] - p.v[2]};
-    rows_.push_back({t, dist - p.r - q.r, dot(dv, d) / dist});
+    const auto [gap, rate] = pair_gap(p, kinematics(store, index_of(store, other_), dim_));
+    rows_.push_back({t, gap, rate});
   }
   void finish(nlohmann::json& metrics, nlohmann::json& errors) const override {
     const Hit h = first_contact();
@@ -1203,6 +1208,53 @@ class ImpactProbe final : public Probe {
   std::int64_t particle_ = 0, other_ = -1;
   WallFrame wall_;
   std::optional<double> e_ref_, tc_ref_;
+};
+
+// Two particles `particle` and `other` moving apart (a bonded pair pulled open): per sample the
+// surface gap and its opening rate, as for `impact`. The speed ratio is the opening rate at the
+// last sample over that at the first: what is left of the relative motion once whatever held the
+// pair together (a bond that broke) has taken its energy. Error against reference_speed_ratio,
+// absolute.
+class SeparationProbe final : public Probe {
+ public:
+  SeparationProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), where_(spec.where) {
+    ProbeArgs a(spec, {"particle", "other", "reference_speed_ratio"}, {}, {});
+    require_dem(s, spec);
+    name_ = spec.name;
+    particle_ = particle_id(a, "particle");
+    other_ = particle_id(a, "other");
+    if (other_ == particle_) throw InputError(a.where("other"), fmt::format("other is the particle itself ({})", other_));
+    if (spec.numbers.count("reference_speed_ratio")) {
+      ref_ = a.number("reference_speed_ratio");
+      if (!(*ref_ >= 0)) throw InputError(a.where("reference_speed_ratio"), fmt::format("reference_speed_ratio must be >= 0, got {:g}", *ref_));
+    }
+  }
+  void check_fields(const ParticleStore& store) const override { check_ids(store, {particle_, other_}, where_); }
+  std::vector<std::string> columns() const override { return {"t", "gap", "opening_rate"}; }
+  void sample(const ParticleStore& store, std::size_t, double t) override {
+    const auto [gap, rate] = pair_gap(kinematics(store, index_of(store, particle_), dim_), kinematics(store, index_of(store, other_), dim_));
+    rows_.push_back({t, gap, rate});
+  }
+  void finish(nlohmann::json& metrics, nlohmann::json& errors) const override {
+    if (rows_.empty()) return;
+    const double u0 = rows_.front()[2], u1 = rows_.back()[2], ratio = u0 != 0 ? u1 / u0 : NAN;
+    metrics[name_ + "_initial_opening_rate_m_per_s"] = u0;
+    metrics[name_ + "_final_opening_rate_m_per_s"] = u1;
+    metrics[name_ + "_speed_ratio"] = ratio;
+    metrics[name_ + "_final_gap_m"] = rows_.back()[1];
+    if (ref_)
+      errors.push_back({{"name", name_ + "_speed_ratio"},
+                        {"norm", std::string("|u_end / u_0 - ratio_ref|, u the opening rate along the line of centres at the last and the first sample") +
+                                     (u0 != 0 ? "" : " (the pair was not opening at the start: null)")},
+                        {"value", u0 != 0 ? nlohmann::json(std::abs(ratio - *ref_)) : nlohmann::json(nullptr)},
+                        {"reference", fmt::format("reference_speed_ratio = {:.6g}, the scene's analytic value", *ref_)}});
+  }
+
+ private:
+  int dim_;
+  SourceLocation where_;
+  std::int64_t particle_ = 0, other_ = 1;
+  std::optional<double> ref_;
 };
 
 // The mean acceleration of a body along `axis` over the window [from, to]: the change of the
@@ -1512,6 +1564,7 @@ std::vector<std::unique_ptr<Probe>> make_probes(const Scene& scene) {
     }
     else if (spec.type == "spread") probes.push_back(std::make_unique<SpreadProbe>(scene, spec));
     else if (spec.type == "impact") probes.push_back(std::make_unique<ImpactProbe>(scene, spec));
+    else if (spec.type == "separation") probes.push_back(std::make_unique<SeparationProbe>(scene, spec));
     else if (spec.type == "acceleration") probes.push_back(std::make_unique<AccelerationProbe>(scene, spec));
     else if (spec.type == "conservation") probes.push_back(std::make_unique<ConservationProbe>(scene, spec));
     else if (spec.type == "bed") probes.push_back(std::make_unique<BedProbe>(scene, spec));

@@ -208,7 +208,7 @@ ProbeSpec parse_probe(const YamlCursor& c) {
   ProbeSpec p;
   p.where = c.loc();
   p.type = c.word("type", {"front", "hydrostatic", "velocity_profile", "field_means", "motion", "balance", "spread",
-                               "impact", "acceleration", "conservation", "bed"});
+                               "impact", "separation", "acceleration", "conservation", "bed"});
   p.name = c.text("name", p.type);
   for (const auto& k : c.keys()) {
     if (k == "type" || k == "name") continue;

@@ -1,4 +1,4 @@
-// The DEM verification probes (impact, acceleration, conservation, bed; framework/probes/probes.cpp)
+// The DEM verification probes (impact, separation, acceleration, conservation, bed; framework/probes/probes.cpp)
 // refuse bad inputs where they are written: file:line, the key and its valid range. What they
 // measure is checked against analytic values by tests/verification/test_dem_verification.cpp.
 #include <gtest/gtest.h>
@@ -33,7 +33,7 @@ void expect_refused(const std::string& scene, const std::string& from, const std
 
 TEST(DemProbes, TheVerificationScenesValidate) {
   for (const char* scene : {"dem_impact.yaml", "dem_impact_wall.yaml", "dem_incline.yaml", "dem_incline_block.yaml", "dem_clump_rotor.yaml",
-                            "dem_settle_bed.yaml"}) {
+                            "dem_settle_bed.yaml", "dem_bond.yaml"}) {
     Result r = run_cfsim("validate " + source_path("configs/verification/") + scene);
     EXPECT_EQ(r.exit_code, 0) << scene << ": " << r.output;
   }
@@ -54,7 +54,7 @@ TEST(DemProbes, ImpactInputsAreCheckedWhereTheyAreWritten) {
   expect_refused("dem_impact.yaml", "reference_duration:", "reference_duratoin:", "unknown key 'reference_duratoin'");
 }
 
-TEST(DemProbes, AccelerationConservationAndBedInputsAreChecked) {
+TEST(DemProbes, SeparationAccelerationConservationAndBedInputsAreChecked) {
   expect_refused("dem_incline.yaml", "to: 0.06,", "to: 0.02,", "to must be after from = 0.03 s, got 0.02");
   expect_refused("dem_incline.yaml", "particles: [0],", "particles: [3],", "no particle with id 3: this scene has ids 0..0");
   expect_refused("dem_incline_block.yaml", "from: 0.03,", "from: 0.03, wall: floor,", "the slip on a wall is of one particle");
@@ -62,6 +62,9 @@ TEST(DemProbes, AccelerationConservationAndBedInputsAreChecked) {
                  "reference_spin needs spin_axis");
   expect_refused("dem_clump_rotor.yaml", "{type: conservation, name: clump}", "{type: conservation, name: clump, particles: [-1]}",
                  "particles lists particle ids, whole numbers >= 0, got -1");
+  expect_refused("dem_bond.yaml", "reference_speed_ratio: 0.7288689869", "reference_speed_ratio: -1",
+                 "reference_speed_ratio must be >= 0, got -1");
+  expect_refused("dem_bond.yaml", "other: 1,", "other: 2,", "no particle with id 2: this scene has ids 0..1");
   expect_refused("dem_settle_bed.yaml", "packing_max: 0.64", "packing_max: 0.5",
                  "the packing bounds need 0 < packing_min < packing_max <= 1, got 0.55 and 0.5");
   expect_refused("dem_settle_bed.yaml", "grid: 40", "grid: 1", "grid is a whole number of points per side in 2..200, got 1");

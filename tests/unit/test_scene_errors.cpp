@@ -130,7 +130,7 @@ const std::vector<BadScene>& bad_scenes() {
       {"bad_wall_side", "sides: [x-, x+, y-]", "sides: [x-, x+, w-]", {},
        "{file}:15:88: regions.1.walls.sides.2: 'w-' is not a side; use x-, x+, y-, y+"},
       {"unknown_probe_type", "time:", "probes:\n  - {type: fornt, name: f}\ntime:", {},
-       "{file}:17:12: probes.0.type: 'fornt' is not one of front, hydrostatic, velocity_profile, field_means, motion, balance, spread, impact, acceleration, conservation, bed (did you mean 'front'?)"},
+       "{file}:17:12: probes.0.type: 'fornt' is not one of front, hydrostatic, velocity_profile, field_means, motion, balance, spread, impact, separation, acceleration, conservation, bed (did you mean 'front'?)"},
       // A probe's own keys (make_probes) are reported where the key is, not where the probe starts.
       {"unknown_probe_key", "time:", "probes:\n  - {type: front, name: f, axiss: x}\ntime:", {},
        "{file}:17:28: probes.0.axiss: unknown key 'axiss' of a front probe (did you mean 'axis'?); valid keys: type, name, "

@@ -12,7 +12,9 @@
 //  (4) the inertia tensor of known clumps (in-process: a function, no scene); a torque-free clump
 //      (dem_clump_rotor.yaml) keeps its angular momentum and energy over 10⁴ steps;
 //  (6) a settling bed of 2000 spheres (dem_settle_bed.yaml) comes to rest inside its box at a random
-//      packing fraction.
+//      packing fraction;
+//  a parallel bond in tension (dem_bond.yaml) breaks at its strength, taking the energy of its
+//      spring stretched to the breaking opening.
 // The scenes run with one thread; the tests vary them with --set, and compute the analytic values
 // they pass to the probes for the linear law the scenes use.
 #include <gtest/gtest.h>
@@ -198,6 +200,26 @@ TEST(DemVerification, SettlingBedComesToRestInsideItsBoxAtARandomPacking) {
   EXPECT_GT(m["bed_sampled_height_m"].get<double>(), 4 * 3e-3) << "the bed is too shallow to measure";
   // Inside [0.55, 0.64].
   EXPECT_EQ(error(s, "bed_packing"), 0) << m["bed_packing_fraction"];
+}
+
+// A parallel bond pulled apart (dem_bond.yaml) breaks at δ_b = σ_c / k_n, where it has taken
+// k_n A δ_b² / 2 of the relative motion's energy: the pair separates at sqrt(u0² − k_n A δ_b² / m_eff).
+// The bond breaks within a step of δ_b, so the error is first order: C / (steps to the break), C
+// from the measured 0.26 plus a margin, and it must fall as the step shrinks.
+TEST(DemVerification, BondInTensionBreaksAtItsStrength) {
+  const double t_break = 2.7536853181077523e-05;  // asin(δ_b ω / u0) / ω, ω = sqrt(k_n A / m_eff)
+  double prev = 1;
+  for (double n : {100.0, 200.0, 400.0}) {
+    const auto s = run_scene("dem_bond.yaml", "bond", set("time.dt_max", t_break / n));
+    const double err = error(s, "bond_speed_ratio");
+    std::printf("bond: %.0f steps to the break: speed ratio %.6f (0.728869), error %.2e, %.3f s\n", n,
+                s["metrics"]["bond_speed_ratio"].get<double>(), err, s["wall_s"].get<double>());
+    EXPECT_LT(err, 0.35 / n) << n << " steps to the break";
+    if (n > 100) {
+      EXPECT_LT(err, 0.7 * prev) << "the error must fall as the step shrinks";
+    }
+    prev = err;
+  }
 }
 
 }  // namespace
