@@ -1026,7 +1026,9 @@ void check_ids(const ParticleStore& store, const std::vector<std::int64_t>& ids,
   std::set<std::int64_t> have(store.ids(), store.ids() + store.size());
   for (auto id : ids)
     if (!have.count(id))
-      throw InputError(where, fmt::format("no particle with id {}: this scene has ids 0..{}", id, static_cast<long long>(store.size()) - 1));
+      throw InputError(where, have.empty() ? fmt::format("no particle with id {}: the run has no particles", id)
+                                           : fmt::format("no particle with id {} in this run (its ids run from {} to {})", id, *have.begin(),
+                                                         *have.rbegin()));
 }
 std::size_t index_of(const ParticleStore& store, std::int64_t id) {
   const std::int64_t* ids = store.ids();

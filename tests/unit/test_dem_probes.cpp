@@ -44,7 +44,7 @@ TEST(DemProbes, ImpactInputsAreCheckedWhereTheyAreWritten) {
                  "reference_restitution must be in [0, 1], got 1.5");
   expect_refused("dem_impact.yaml", "reference_duration: 2.829082559e-4", "reference_duration: 0",
                  "reference_duration must be > 0 s, got 0");
-  expect_refused("dem_impact.yaml", "other: 1,", "other: 7,", "no particle with id 7: this scene has ids 0..1");
+  expect_refused("dem_impact.yaml", "other: 1,", "other: 7,", "no particle with id 7 in this run (its ids run from 0 to 1)");
   expect_refused("dem_impact.yaml", "other: 1,", "other: 0,", "other is the particle itself (0)");
   expect_refused("dem_impact.yaml", "particle: 0,", "particle: 0.5,", "particle is a particle id, a whole number >= 0, got 0.5");
   expect_refused("dem_impact.yaml", "other: 1,", "other: 1, wall: floor,", "an impact probe needs one partner for 'particle'");
@@ -56,7 +56,7 @@ TEST(DemProbes, ImpactInputsAreCheckedWhereTheyAreWritten) {
 
 TEST(DemProbes, SeparationAccelerationConservationAndBedInputsAreChecked) {
   expect_refused("dem_incline.yaml", "to: 0.06,", "to: 0.02,", "to must be after from = 0.03 s, got 0.02");
-  expect_refused("dem_incline.yaml", "particles: [0],", "particles: [3],", "no particle with id 3: this scene has ids 0..0");
+  expect_refused("dem_incline.yaml", "particles: [0],", "particles: [3],", "no particle with id 3 in this run (its ids run from 0 to 0)");
   expect_refused("dem_incline_block.yaml", "from: 0.03,", "from: 0.03, wall: floor,", "the slip on a wall is of one particle");
   expect_refused("dem_incline_block.yaml", "reference: 0.5538063306", "reference: 0.5538063306, reference_spin: 1",
                  "reference_spin needs spin_axis");
@@ -64,7 +64,7 @@ TEST(DemProbes, SeparationAccelerationConservationAndBedInputsAreChecked) {
                  "particles lists particle ids, whole numbers >= 0, got -1");
   expect_refused("dem_bond.yaml", "reference_speed_ratio: 0.7288689869", "reference_speed_ratio: -1",
                  "reference_speed_ratio must be >= 0, got -1");
-  expect_refused("dem_bond.yaml", "other: 1,", "other: 2,", "no particle with id 2: this scene has ids 0..1");
+  expect_refused("dem_bond.yaml", "other: 1,", "other: 2,", "no particle with id 2 in this run (its ids run from 0 to 1)");
   expect_refused("dem_settle_bed.yaml", "packing_max: 0.64", "packing_max: 0.5",
                  "the packing bounds need 0 < packing_min < packing_max <= 1, got 0.55 and 0.5");
   expect_refused("dem_settle_bed.yaml", "grid: 40", "grid: 1", "grid is a whole number of points per side in 2..200, got 1");
