@@ -11,7 +11,8 @@
 # The table (the source's is 500 mm across) is only as large as the spread needs: a square of
 # 2 x 0.15 m (boundary particles cost); a mortar particle that left it would stop the run (domain).
 # Spread: the spread probe (as in the DEM scenes: the mean of 4 diameters through the centre over
-# the mortar particles on the table), which ends the run when the radius changes by less than
+# the mortar particles on the table, in a band of one spacing either side; quick: band and gap
+# 10 and 20 mm), which ends the run when the radius changes by less than
 # 5 mm/s over 0.5 s, looked at after the cone has cleared (t >= 3 s); four front probes along +x,
 # -x, +y, -y record the edge against time.
 # c0 = 16 m/s as in the L-flow scenes (g L / c0^2 = 0.2 %).
@@ -59,4 +60,4 @@ variants:
   # dx = 10 mm (344 mortar particles); the cone wall kept three spacings thick (30 mm).
   quick: {"sph.spacing": 0.01, "regions.1.cone.base_radius": 0.08, "regions.1.cone.top_radius": 0.065,
           "domain.min": [-0.2, -0.2, -0.05], "domain.max": [0.2, 0.2, 0.2], "output.vtk_interval": 0.5,
-          "probes.0.gap": 0.02}
+          "probes.0.gap": 0.02, "probes.0.band": 0.01}
