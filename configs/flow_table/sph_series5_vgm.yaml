@@ -19,9 +19,8 @@
 # The cone is a wall without adhesion (`adhesion: false`): where the mortar would part from it, the
 # WCSPH tension is not felt across the pair, so the lifted cone no longer carries mortar up with it
 # (before, it did). Quick variant (dx = 10 mm, 2026-12-15): the mortar's top falls from 55 to 42 mm
-# while the cone rises, but the vgm mortar hardly spreads (front 47.8 mm from the centre, spread
-# about 106 mm against 168 mm) and creeps at about 1 mm/s when the front criterion ends the run at
-# 3.5 s. Not run to its end at full size: about 5e4 steps of 15848 particles.
+# while the cone rises, but the vgm mortar hardly spreads: the spread probe stops it at 102.5 mm
+# (against 168 mm) at 4.35 s, creeping at about 1 mm/s (tools/compare.py configs/flow_table). Not run to its end at full size: about 5e4 steps of 15848 particles.
 name: flow_table_sph_series5_vgm
 description: flow table, mortar No.5, vgm, SPH 3D, cone lifted in 3 s
 method: sph
