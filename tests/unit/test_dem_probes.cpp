@@ -20,7 +20,9 @@ void expect_refused(const std::string& scene, const std::string& from, const std
   const std::size_t at = text.find(from);
   ASSERT_NE(at, std::string::npos) << from;
   text.replace(at, from.size(), to);
-  const std::string dir = scratch_dir("dem_probes_errors"), file = dir + "/bad.yaml";
+  // One folder per test: ctest runs the tests of this file at the same time.
+  const std::string dir = scratch_dir(std::string("dem_probes_errors_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  const std::string file = dir + "/bad.yaml";
   write_text(file, text);
   const std::size_t where = line_of.empty() ? at : text.find(line_of);
   ASSERT_NE(where, std::string::npos) << line_of;
