@@ -45,6 +45,10 @@ class Plane final : public Shape {
     normal_ = normal;
   }
   double signed_distance(const Vec3& p) const override { return dot(sub(p, point_), normal_); }
+  bool half_space(Vec3& point, Vec3& normal) const override {
+    point = point_, normal = normal_;
+    return true;
+  }
   void bounds(Vec3& lo, Vec3& hi) const override {
     for (int a = 0; a < 3; ++a) lo[a] = point_[a] - extent_, hi[a] = point_[a] + extent_;
     for (int a = 0; a < 3; ++a) {

@@ -21,6 +21,9 @@ class Shape {
   // Nearest point on the surface and the outward unit normal there (by central differences of the
   // signed distance, which is exact enough for walls and keeps every shape's code to one function).
   void closest_point(const Vec3& p, Vec3& on_surface, Vec3& normal) const;
+  // A half-space gives its point and unit outward normal (true): the distance and normal are then
+  // one dot product, without the differences closest_point() takes.
+  virtual bool half_space(Vec3& /*point*/, Vec3& /*normal*/) const { return false; }
   int dim = 3;
 };
 

@@ -31,6 +31,8 @@ class NeighborSearch {
   std::size_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   const std::uint32_t* begin(std::size_t i) const { return neighbors_.data() + offsets_[i]; }
   const std::uint32_t* end(std::size_t i) const { return neighbors_.data() + offsets_[i + 1]; }
+  // Position of i's first pair in the list: a pair's index, for data kept per listed pair.
+  std::size_t first(std::size_t i) const { return offsets_[i]; }
   std::size_t pair_count() const { return neighbors_.size(); }
   std::size_t builds() const { return builds_; }
   double radius() const { return cutoff_ + skin_; }

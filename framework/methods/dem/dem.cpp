@@ -24,7 +24,7 @@
 namespace cf {
 namespace {
 
-constexpr std::size_t kBlock = 128;              // particles per block; a block's contacts make the batches
+constexpr std::size_t kBlock = 32;  // particles per block; a block's contacts make the batches (in L1)
 constexpr std::int32_t kEmpty = -1;              // a free contact slot
 constexpr std::uint32_t kWall = UINT32_MAX;      // batch partner index of a wall contact
 inline std::int32_t wall_partner(int w) { return -2 - w; }  // slot partner code of wall w
@@ -131,7 +131,7 @@ class Dem final : public Method {
   MethodClock& clock() override { return clock_; }
   void explain(std::ostream& out) const override;
   std::size_t auxiliary_bytes() const override {
-    std::size_t b = search_.allocated_bytes() + slabs_.bytes() + 8 * near_.capacity();
+    std::size_t b = search_.allocated_bytes() + slabs_.bytes() + 8 * near_.capacity() + entry_slot_.capacity();
     for (const auto& tb : tbuf_)
       for (const auto& buf : tb) b += buf.bytes();
     return b;
@@ -144,6 +144,7 @@ class Dem final : public Method {
   void declare(ParticleStore& store);
   void bind(ParticleStore& store);
   void migrate_slots();
+  void index_entries();
   void contact_forces(double t, double dt, bool bond_pass);
   void flush(Buffer& b, const PairType& pt, double* slab, double dt) const;
   void wall_state(int w, double t, Vec3& shift, Vec3& vel) const;
@@ -189,6 +190,18 @@ class Dem final : public Method {
   std::vector<std::uint64_t> near_;
   std::vector<Vec3> wall_shift_built_;
   bool near_valid_ = false;
+  // The slot of each listed pair's contact as last seen (−1: none), so that a step finds a pair's
+  // history without searching the slots; a hint, checked against the slot's partner before use
+  // (a slot freed since then may hold another partner). Found again after each rebuild.
+  std::vector<std::int8_t> entry_slot_;
+  // Walls that are half-spaces: their point and the solid's unit outward normal, taken once.
+  struct HalfSpace {
+    bool flat = false;
+    Vec3 point{0, 0, 0}, normal{0, 0, 0};
+  };
+  std::vector<HalfSpace> half_spaces_;
+  std::vector<Vec3> wshift_, wvel_;  // the walls' state at the step's time (kept: no allocation per step)
+  std::vector<char> wactive_;
   std::vector<Body> bodies_;
   std::vector<std::uint32_t> index_of_;  // particle id → index, refreshed after every reorder
   std::int32_t* clump_ = nullptr;        // clump of each particle, −1: none
@@ -267,6 +280,9 @@ Dem<D>::Dem(Scene& scene)
     if (!dp.wall) pair_of_[b * (nm_ + nw_) + a] = idx;
   }
   if (gap > 0) search_ = NeighborSearch(scene.domain, 2 * r_max_ + gap, search_.radius() - 2 * r_max_, NeighborSearch::Pairs::half);
+  half_spaces_.resize(nw_);
+  for (int w = 0; w < nw_; ++w)
+    half_spaces_[w].flat = scene.dem.walls[w].shape->half_space(half_spaces_[w].point, half_spaces_[w].normal);
 }
 
 template <int D>
@@ -468,6 +484,13 @@ double Dem<D>::wall_distance(int w, const Vec3& shift, const double* x, double* 
   const WallSpec& ws = scene_.dem.walls[w];
   Vec3 p{0, 0, 0};
   for (int a = 0; a < D; ++a) p[a] = x[a] - shift[a];
+  if (const HalfSpace& h = half_spaces_[w]; h.flat) {
+    const double sd = (p[0] - h.point[0]) * h.normal[0] + (p[1] - h.point[1]) * h.normal[1] + (p[2] - h.point[2]) * h.normal[2];
+    const double dist = ws.inside ? -sd : sd;
+    if (normal && dist < r_max_)
+      for (int a = 0; a < D; ++a) normal[a] = ws.inside ? h.normal[a] : -h.normal[a];
+    return dist;
+  }
   const double sd = ws.shape->signed_distance(p);
   const double dist = ws.inside ? -sd : sd;
   if (normal && dist < r_max_) {
@@ -609,6 +632,7 @@ void Dem<D>::sort_and_build(ParticleStore& store) {
   search_.build(x_build_, n_);
   near_valid_ = false;
   refresh_index();
+  index_entries();
 }
 
 // The forces of the current positions, which the first step of velocity Verlet starts from.
@@ -762,6 +786,20 @@ void Dem<D>::migrate_slots() {
 }
 
 template <int D>
+void Dem<D>::index_entries() {
+  entry_slot_.assign(search_.pair_count(), -1);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n_; ++i) {
+    const std::int32_t* part = partner_ + i * K_;
+    const std::uint32_t* list = search_.begin(i);
+    std::int8_t* hints = entry_slot_.data() + search_.first(i);
+    for (std::size_t e = 0, count = search_.end(i) - list; e < count; ++e)
+      for (int s = 0; s < K_; ++s)
+        if (part[s] == static_cast<std::int32_t>(id_[list[e]])) hints[e] = static_cast<std::int8_t>(s);
+  }
+}
+
+template <int D>
 bool Dem<D>::prepare(ParticleStore& store) {
   if (!search_.needs_rebuild(x_, n_)) return false;
   auto order = search_.sorted_order(x_, n_);
@@ -772,6 +810,7 @@ bool Dem<D>::prepare(ParticleStore& store) {
   std::copy(x_, x_ + n_ * D, x_build_);
   search_.build(x_build_, n_);
   near_valid_ = false;
+  index_entries();
   return true;
 }
 
@@ -783,6 +822,7 @@ void Dem<D>::resume(ParticleStore& store) {
   migrate_slots();  // a no-op for a store in the order it was saved in
   search_.build(x_build_, n_);
   near_valid_ = false;
+  index_entries();
   // The clumps' state as their members carry it.
   // After a settle stage the clumps were made from the settled bed, which this set-up skipped: their
   // members are the checkpoint's clump field.
@@ -817,26 +857,27 @@ void Dem<D>::resume(ParticleStore& store) {
 template <int D>
 void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
   slabs_.prepare(n_, W);
-  std::vector<Vec3> wshift(nw_), wvel(nw_);
-  for (int w = 0; w < nw_; ++w) wall_state(w, t, wshift[w], wvel[w]);
+  wshift_.resize(nw_), wvel_.resize(nw_), wactive_.resize(nw_);
+  for (int w = 0; w < nw_; ++w) wall_state(w, t, wshift_[w], wvel_[w]);
   // A wall past its active_until touches nothing; its contacts end (their slots are freed below).
-  std::vector<char> wactive(nw_);
-  for (int w = 0; w < nw_; ++w) wactive[w] = t < scene_.dem.walls[w].active_until;
+  for (int w = 0; w < nw_; ++w) wactive_[w] = t < scene_.dem.walls[w].active_until && wall_on_[w];
   for (int w = 0; w < nw_ && near_valid_; ++w) {
     double moved2 = 0;
-    for (int a = 0; a < D; ++a) moved2 += (wshift[w][a] - wall_shift_built_[w][a]) * (wshift[w][a] - wall_shift_built_[w][a]);
+    for (int a = 0; a < D; ++a) moved2 += (wshift_[w][a] - wall_shift_built_[w][a]) * (wshift_[w][a] - wall_shift_built_[w][a]);
     near_valid_ = moved2 <= 0.0625 * skin_ * skin_;
   }
-  if (!near_valid_) near_walls(wshift);
+  if (!near_valid_) near_walls(wshift_);
   const std::size_t blocks = (n_ + kBlock - 1) / kBlock;
   // Batch buffers kept from step to step, sized once.
-  tbuf_.resize(omp_get_max_threads());
-  for (auto& buf : tbuf_) {
-    buf.resize(pairs_.size());
-    for (std::size_t p = 0; p < pairs_.size(); ++p) {
-      std::vector<int> comps;
-      for (int f : pairs_[p].fields) comps.push_back(fields_[f].comps);
-      buf[p].size(D, S, comps);
+  if (tbuf_.size() != static_cast<std::size_t>(omp_get_max_threads())) {
+    tbuf_.resize(omp_get_max_threads());
+    for (auto& buf : tbuf_) {
+      buf.resize(pairs_.size());
+      for (std::size_t p = 0; p < pairs_.size(); ++p) {
+        std::vector<int> comps;
+        for (int f : pairs_[p].fields) comps.push_back(fields_[f].comps);
+        buf[p].size(D, S, comps);
+      }
     }
   }
   const bool periodic = scene_.domain.any_periodic();
@@ -854,46 +895,42 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
         std::uint32_t seen = 0;
         const double ri = r_[i];
         const double* xi = x_ + i * D;
-        // The slot of partner `code`, made in the first free slot when it has none (and `create`);
-        // -1 when it has none and none is free.
-        auto slot_of = [&](std::int32_t code, bool create, bool& fresh) {
-          fresh = false;
-          int free_slot = -1;
-          for (int s = 0; s < K_; ++s) {
-            if (part[s] == code) return s;
-            if (free_slot < 0 && part[s] == kEmpty) free_slot = s;
-          }
-          if (!create) return -1;
-          if (free_slot < 0) {
+        // A new contact with partner `code` in the first free slot (its state zero); -1 when none is free.
+        auto new_slot = [&](std::int32_t code) {
+          int s = 0;
+          while (s < K_ && part[s] != kEmpty) ++s;
+          if (s == K_) {
             overflow = true;
             return -1;
           }
-          part[free_slot] = code;
-          const std::size_t g = i * K_ + free_slot;
+          part[s] = code;
+          const std::size_t g = i * K_ + s;
           if (bonded_) bonded_[g] = bond_pass;
           for (auto& sf : fields_) std::fill_n(sf.data + g * sf.comps, sf.comps, 0.0);
-          fresh = true;
-          return free_slot;
+          return s;
         };
         auto push = [&](int pi, int s, std::uint32_t j, bool fresh, const double* nrm, double delta, const double* ai,
                         const double* aj, const double* vrel, const double* wrel, double meff, double reff, double rmin) {
           Buffer& b = buf[pi];
-          const std::size_t g = i * K_ + s, k = b.n++;
-          for (int a = 0; a < D; ++a)
-            b.normal[k * D + a] = nrm[a], b.rv[k * D + a] = vrel[a], b.ai[k * D + a] = ai[a], b.aj[k * D + a] = aj[a];
-          for (int a = 0; a < S; ++a) b.rw[k * S + a] = wrel[a];
+          const std::size_t g = i * K_ + s, k = b.n;
+          double *bn = b.normal.data() + k * D, *bv = b.rv.data() + k * D, *bai = b.ai.data() + k * D, *baj = b.aj.data() + k * D;
+          double* bw = b.rw.data() + k * S;
+          for (int a = 0; a < D; ++a) bn[a] = nrm[a], bv[a] = vrel[a], bai[a] = ai[a], baj[a] = aj[a];
+          for (int a = 0; a < S; ++a) bw[a] = wrel[a];
           b.overlap[k] = delta, b.meff[k] = meff, b.reff[k] = reff, b.rmin[k] = rmin;
-          b.fresh[k] = fresh, b.bonded[k] = bonded_ ? bonded_[g] : 0;
-          b.i[k] = static_cast<std::uint32_t>(i), b.j[k] = j, b.slot[k] = g;
           const PairType& pt = pairs_[pi];
+          // A plain loop: a library copy of a few doubles costs more than the copy.
           for (std::size_t f = 0; f < pt.fields.size(); ++f) {
-            const StateField& sf = fields_[pt.fields[f]];
-            const double* from = sf.data + g * sf.comps;
-            double* to = b.state[f].data() + k * sf.comps;
-            for (int c = 0; c < sf.comps; ++c) to[c] = from[c];
+            const int comps = fields_[pt.fields[f]].comps;
+            const double* from = fields_[pt.fields[f]].data + g * comps;
+            double* to = b.state_ptr[f] + k * comps;
+            for (int c = 0; c < comps; ++c) to[c] = from[c];
           }
+          b.i[k] = static_cast<std::uint32_t>(i), b.j[k] = j, b.slot[k] = g;
+          // The byte stores last: they may alias everything, and would make the stores above reload.
+          b.fresh[k] = fresh, b.bonded[k] = bonded_ ? bonded_[g] : 0;
           seen |= 1u << s;
-          if (b.n == Buffer::kCap) flush(b, pt, slab, dt);
+          if (++b.n == Buffer::kCap) flush(b, pt, slab, dt);
         };
         // ω × a (3D), or ω a⊥ (2D).
         auto spin_velocity = [](const double* w, const double* a, double* out) {
@@ -903,8 +940,10 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
             out[0] = -w[0] * a[1], out[1] = w[0] * a[0];
           }
         };
-        for (const std::uint32_t* it = search_.begin(i); it != search_.end(i); ++it) {
-          const std::uint32_t j = *it;
+        const std::uint32_t* list = search_.begin(i);
+        std::int8_t* hints = entry_slot_.data() + search_.first(i);
+        for (std::size_t e = 0, count = search_.end(i) - list; e < count; ++e) {
+          const std::uint32_t j = list[e];
           double d[3] = {0, 0, 0};
           for (int a = 0; a < D; ++a) d[a] = x_[j * D + a] - xi[a];
           if (periodic) scene_.domain.min_image(d);
@@ -921,21 +960,24 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
           if (bond_pass && clump_ && (clump_[i] >= 0 || clump_[j] >= 0)) continue;
           const double reach = bond_pass ? rsum + pt.bond_gap : rsum;
           const std::int32_t code = static_cast<std::int32_t>(id_[j]);
+          int s = hints[e] >= 0 && part[hints[e]] == code ? hints[e] : -1;
           bool fresh = false;
-          int s;
           if (d2 < reach * reach) {
-            if ((s = slot_of(code, true, fresh)) < 0) continue;
-          } else if ((s = slot_of(code, false, fresh)) < 0 || !bonded_ || !bonded_[i * K_ + s]) {
+            if (s < 0) {
+              if ((s = new_slot(code)) < 0) continue;
+              hints[e] = static_cast<std::int8_t>(s), fresh = true;
+            }
+          } else if (s < 0 || !bonded_ || !bonded_[i * K_ + s]) {
             continue;  // apart and not bonded
           }
           if (bond_pass) {
             seen |= 1u << s;
             continue;
           }
-          const double dist = std::sqrt(d2);
+          const double dist = std::sqrt(d2), inv = 1 / dist;
           double n[D], ai[D], aj[D], vrel[D], wrel[S], vi[D], vj[D];
-          const double delta = rsum - dist;
-          for (int a = 0; a < D; ++a) n[a] = d[a] / dist, ai[a] = (ri - 0.5 * delta) * n[a], aj[a] = -(r_[j] - 0.5 * delta) * n[a];
+          const double delta = rsum - dist, li = ri - 0.5 * delta, lj = r_[j] - 0.5 * delta;
+          for (int a = 0; a < D; ++a) n[a] = d[a] * inv, ai[a] = li * n[a], aj[a] = -lj * n[a];
           spin_velocity(w_ + i * S, ai, vi);
           spin_velocity(w_ + j * S, aj, vj);
           for (int a = 0; a < D; ++a) vrel[a] = v_[i * D + a] + vi[a] - v_[j * D + a] - vj[a];
@@ -947,17 +989,19 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
           for (int word = 0; word < wall_words_; ++word)
             for (std::uint64_t bits = near_[i * wall_words_ + word]; bits; bits &= bits - 1) {
               const int w = 64 * word + std::countr_zero(bits);
-              if (!wactive[w] || !wall_on_[w]) continue;
+              if (!wactive_[w]) continue;
               double n[D] = {};
-              const double dist = wall_distance(w, wshift[w], xi, n);
+              const double dist = wall_distance(w, wshift_[w], xi, n);
               if (dist >= ri) continue;
-              bool fresh = false;
-              const int s = slot_of(wall_partner(w), true, fresh);
-              if (s < 0) continue;
+              const std::int32_t code = wall_partner(w);
+              int s = 0;
+              while (s < K_ && part[s] != code) ++s;
+              const bool fresh = s == K_;
+              if (fresh && (s = new_slot(code)) < 0) continue;
               double ai[D], aj[D], vrel[D], vi[D];
               for (int a = 0; a < D; ++a) ai[a] = dist * n[a], aj[a] = 0;
               spin_velocity(w_ + i * S, ai, vi);
-              for (int a = 0; a < D; ++a) vrel[a] = v_[i * D + a] + vi[a] - wvel[w][a];
+              for (int a = 0; a < D; ++a) vrel[a] = v_[i * D + a] + vi[a] - wvel_[w][a];
               push(pair_index(mat_[i], w, true), s, kWall, fresh, n, ri - dist, ai, aj, vrel, w_ + i * S, body_mass(i), ri, ri);
             }
         // A slot whose contact ended this step is freed: its history goes with it.
@@ -987,22 +1031,28 @@ void Dem<D>::flush(Buffer& b, const PairType& pt, double* slab, double dt) const
     lu.law->evaluate(cb);
     f0 += lu.fields.size();
   }
+  // One array at a time, with its pointers in locals: the byte stores of the bond flags may alias
+  // anything and would reload every pointer per contact in a fused loop.
+  const std::size_t* slot = b.slot.data();
+  for (std::size_t f = 0; f < pt.fields.size(); ++f) {
+    const int comps = fields_[pt.fields[f]].comps;
+    const double* from = b.state[f].data();
+    double* to = fields_[pt.fields[f]].data;
+    for (std::size_t k = 0; k < n; ++k)
+      for (int c = 0; c < comps; ++c) to[slot[k] * comps + c] = from[k * comps + c];
+  }
+  if (bonded_)
+    for (std::size_t k = 0; k < n; ++k) bonded_[slot[k]] = b.bonded[k];
+  const std::uint32_t *bi = b.i.data(), *bj = b.j.data();
+  const double *force = b.force.data(), *ti = b.ti.data(), *tj = b.tj.data();
   for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t g = b.slot[k];
-    for (std::size_t f = 0; f < pt.fields.size(); ++f) {
-      const StateField& sf = fields_[pt.fields[f]];
-      const double* from = b.state[f].data() + k * sf.comps;
-      double* to = sf.data + g * sf.comps;
-      for (int c = 0; c < sf.comps; ++c) to[c] = from[c];
-    }
-    if (bonded_) bonded_[g] = b.bonded[k];
-    double* si = slab + static_cast<std::size_t>(b.i[k]) * W;
-    for (int a = 0; a < D; ++a) si[a] += b.force[k * D + a];
-    for (int a = 0; a < S; ++a) si[D + a] += b.ti[k * S + a];
-    if (b.j[k] != kWall) {
-      double* sj = slab + static_cast<std::size_t>(b.j[k]) * W;
-      for (int a = 0; a < D; ++a) sj[a] -= b.force[k * D + a];
-      for (int a = 0; a < S; ++a) sj[D + a] += b.tj[k * S + a];
+    double* si = slab + static_cast<std::size_t>(bi[k]) * W;
+    for (int a = 0; a < D; ++a) si[a] += force[k * D + a];
+    for (int a = 0; a < S; ++a) si[D + a] += ti[k * S + a];
+    if (bj[k] != kWall) {
+      double* sj = slab + static_cast<std::size_t>(bj[k]) * W;
+      for (int a = 0; a < D; ++a) sj[a] -= force[k * D + a];
+      for (int a = 0; a < S; ++a) sj[D + a] += tj[k * S + a];
     }
   }
   b.n = 0;

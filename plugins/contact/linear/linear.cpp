@@ -37,58 +37,65 @@ class Linear final : public cf::ContactLaw {
  private:
   template <int D>
   void run(const cf::ContactBatch& b) const {
-    double* xi_all = b.state[0];
-    for (std::size_t k = 0; k < b.n; ++k) {
-      const double* n = b.normal + k * D;
-      const double* v = b.rel_velocity + k * D;
+    // The constants and arrays in locals: the stores below are doubles, which could alias the
+    // members, and would make the compiler load them again for every contact.
+    const double kn = kn_, ks = ks_, mu = mu_, cn = cn_, cs = cs_, dt = b.dt;
+    const bool clamp = clamp_;
+    const std::size_t count = b.n;
+    const double *normal = b.normal, *rel_velocity = b.rel_velocity, *overlap = b.overlap, *eff_mass = b.eff_mass;
+    const double *arm_i = b.arm_i, *arm_j = b.arm_j;
+    double *xi_all = b.state[0], *force = b.force, *torque_i = b.torque_i, *torque_j = b.torque_j;
+    for (std::size_t k = 0; k < count; ++k) {
+      const double* n = normal + k * D;
+      const double* v = rel_velocity + k * D;
       double* xi = xi_all + k * D;
       // Apart: no contact. A bonded pair that has opened reaches every law of its pair (the
       // parallel bond still pulls); the linear spring must not pull with it.
-      if (b.overlap[k] < 0) {
+      if (overlap[k] < 0) {
         for (int a = 0; a < D; ++a) xi[a] = 0;
         continue;
       }
-      const double sm = std::sqrt(b.eff_mass[k]);
-      const double dn = cn_ * sm, ds = cs_ * sm;
+      const double sm = std::sqrt(eff_mass[k]);
+      const double dn = cn * sm, ds = cs * sm;
       double un = 0;
       for (int a = 0; a < D; ++a) un += v[a] * n[a];
-      double fn = kn_ * b.overlap[k] + dn * un;
-      if (clamp_ && fn < 0) fn = 0;
+      double fn = kn * overlap[k] + dn * un;
+      if (clamp && fn < 0) fn = 0;
       double vt[D], xn = 0, xi2 = 0;
       for (int a = 0; a < D; ++a) vt[a] = v[a] - un * n[a], xn += xi[a] * n[a], xi2 += xi[a] * xi[a];
       // Rotate the spring into the tangent plane of this step: drop its normal part, keep its length.
       double p2 = 0;
       for (int a = 0; a < D; ++a) xi[a] -= xn * n[a], p2 += xi[a] * xi[a];
-      if (p2 > 0) {
-        const double s = std::sqrt(xi2 / p2);
-        for (int a = 0; a < D; ++a) xi[a] *= s;
-      }
+      // A select, not a branch (a fresh spring has p2 = 0 and is left as it is): mispredicted
+      // branches cost more than the square root.
+      const double s = p2 > 0 ? std::sqrt(xi2 / (p2 > 0 ? p2 : 1.0)) : 1.0;
+      for (int a = 0; a < D; ++a) xi[a] *= s;
       double ft[D], ft2 = 0;
       for (int a = 0; a < D; ++a) {
-        xi[a] += vt[a] * b.dt;
-        ft[a] = -ks_ * xi[a] - ds * vt[a];
+        xi[a] += vt[a] * dt;
+        ft[a] = -ks * xi[a] - ds * vt[a];
         ft2 += ft[a] * ft[a];
       }
-      const double limit = mu_ * std::abs(fn);
+      const double limit = mu * std::abs(fn);
       if (ft2 > limit * limit) {
         const double s = limit / std::sqrt(ft2);
         for (int a = 0; a < D; ++a) {
           ft[a] *= s;
-          xi[a] = ks_ > 0 ? -(ft[a] + ds * vt[a]) / ks_ : 0;
+          xi[a] = ks > 0 ? -(ft[a] + ds * vt[a]) / ks : 0;
         }
       }
       double f[3] = {0, 0, 0};
-      for (int a = 0; a < D; ++a) f[a] = -fn * n[a] + ft[a], b.force[k * D + a] += f[a];
-      const double* ai = b.arm_i + k * D;
-      const double* aj = b.arm_j + k * D;
+      for (int a = 0; a < D; ++a) f[a] = -fn * n[a] + ft[a], force[k * D + a] += f[a];
+      const double* ai = arm_i + k * D;
+      const double* aj = arm_j + k * D;
       if constexpr (D == 3) {
-        double* ti = b.torque_i + k * 3;
-        double* tj = b.torque_j + k * 3;
+        double* ti = torque_i + k * 3;
+        double* tj = torque_j + k * 3;
         ti[0] += ai[1] * f[2] - ai[2] * f[1], ti[1] += ai[2] * f[0] - ai[0] * f[2], ti[2] += ai[0] * f[1] - ai[1] * f[0];
         tj[0] -= aj[1] * f[2] - aj[2] * f[1], tj[1] -= aj[2] * f[0] - aj[0] * f[2], tj[2] -= aj[0] * f[1] - aj[1] * f[0];
       } else {
-        b.torque_i[k] += ai[0] * f[1] - ai[1] * f[0];
-        b.torque_j[k] -= aj[0] * f[1] - aj[1] * f[0];
+        torque_i[k] += ai[0] * f[1] - ai[1] * f[0];
+        torque_j[k] -= aj[0] * f[1] - aj[1] * f[0];
       }
     }
   }
