@@ -919,12 +919,16 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
           for (int a = 0; a < S; ++a) bw[a] = wrel[a];
           b.overlap[k] = delta, b.meff[k] = meff, b.reff[k] = reff, b.rmin[k] = rmin;
           const PairType& pt = pairs_[pi];
-          // A plain loop: a library copy of a few doubles costs more than the copy.
+          // Plain loops, unrolled for the usual vector state: a library copy of a few doubles
+          // costs more than the copy.
           for (std::size_t f = 0; f < pt.fields.size(); ++f) {
             const int comps = fields_[pt.fields[f]].comps;
             const double* from = fields_[pt.fields[f]].data + g * comps;
             double* to = b.state_ptr[f] + k * comps;
-            for (int c = 0; c < comps; ++c) to[c] = from[c];
+            if (comps == D)
+              for (int c = 0; c < D; ++c) to[c] = from[c];
+            else
+              for (int c = 0; c < comps; ++c) to[c] = from[c];
           }
           b.i[k] = static_cast<std::uint32_t>(i), b.j[k] = j, b.slot[k] = g;
           // The byte stores last: they may alias everything, and would make the stores above reload.
@@ -1038,8 +1042,12 @@ void Dem<D>::flush(Buffer& b, const PairType& pt, double* slab, double dt) const
     const int comps = fields_[pt.fields[f]].comps;
     const double* from = b.state[f].data();
     double* to = fields_[pt.fields[f]].data;
-    for (std::size_t k = 0; k < n; ++k)
-      for (int c = 0; c < comps; ++c) to[slot[k] * comps + c] = from[k * comps + c];
+    if (comps == D)
+      for (std::size_t k = 0; k < n; ++k)
+        for (int c = 0; c < D; ++c) to[slot[k] * D + c] = from[k * D + c];
+    else
+      for (std::size_t k = 0; k < n; ++k)
+        for (int c = 0; c < comps; ++c) to[slot[k] * comps + c] = from[k * comps + c];
   }
   if (bonded_)
     for (std::size_t k = 0; k < n; ++k) bonded_[slot[k]] = b.bonded[k];
