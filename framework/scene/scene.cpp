@@ -363,13 +363,17 @@ void parse_standing_time(const YamlCursor& st, Scene& s) {
   in.clock_origin = st.quantity("clock_origin", "s", Range::non_negative(), preset ? in.clock_origin : 0.0);
   // The scale carries a calibrated unit factor of the bond tables (docs/calibration_dem.md) onto
   // the preset's growth, so that a case switching the preset keeps the calibration.
+  // A growth given outright is the growth used (and explained); only the preset's is scaled.
+  if (st.has("bond_stiffness_growth_scale") && (st.has("bond_stiffness_growth") || !preset))
+    st.child("bond_stiffness_growth_scale")
+        .fail("scales a preset's bond_stiffness_growth; where the growth is written out, write the scaled values instead");
   const double growth_scale = st.quantity("bond_stiffness_growth_scale", "", Range::positive(), 1.0);
   if (st.has("bond_stiffness_growth") || !preset) {
     YamlCursor g = st.child("bond_stiffness_growth");
     g.expect_map();
     g.allow_keys({"normal", "shear"});
-    in.dkn = growth_scale * g.quantity("normal", "N/m^3", Range::non_negative(), preset ? std::optional<double>(in.dkn) : std::nullopt);
-    in.dks = growth_scale * g.quantity("shear", "N/m^3", Range::non_negative(), preset ? std::optional<double>(in.dks) : std::nullopt);
+    in.dkn = g.quantity("normal", "N/m^3", Range::non_negative(), preset ? std::optional<double>(in.dkn) : std::nullopt);
+    in.dks = g.quantity("shear", "N/m^3", Range::non_negative(), preset ? std::optional<double>(in.dks) : std::nullopt);
   } else {
     in.dkn *= growth_scale;
     in.dks *= growth_scale;

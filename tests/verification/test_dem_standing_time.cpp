@@ -209,6 +209,11 @@ TEST(DemStandingTime, TheGrowthScaleMultipliesThePresetGrowth) {
   auto e = run_cfsim("validate " + source_path(kScene) + " --set dem.standing_time.bond_stiffness_growth_scale=0");
   EXPECT_EQ(e.exit_code, 2) << e.output;
   EXPECT_NE(e.output.find("dem.standing_time.bond_stiffness_growth_scale: expected a value > 0"), std::string::npos) << e.output;
+  // With the growth written out the scale would make the explained growth differ from the one used.
+  auto both = run_cfsim("validate " + source_path(kScene) +
+                        " --set dem.standing_time.bond_stiffness_growth_scale=45 --set dem.standing_time.bond_stiffness_growth.normal=2000");
+  EXPECT_EQ(both.exit_code, 2) << both.output;
+  EXPECT_NE(both.output.find("bond_stiffness_growth_scale: scales a preset's bond_stiffness_growth"), std::string::npos) << both.output;
 }
 
 TEST(DemStandingTime, AShortfallOfClumpsIsReported) {
