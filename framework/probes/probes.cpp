@@ -1212,50 +1212,84 @@ class ImpactProbe final : public Probe {
   std::optional<double> e_ref_, tc_ref_;
 };
 
-// Two particles `particle` and `other` moving apart (a bonded pair pulled open): per sample the
-// surface gap and its opening rate, as for `impact`. The speed ratio is the opening rate at the
-// last sample over that at the first: what is left of the relative motion once whatever held the
-// pair together (a bond that broke) has taken its energy. Error against reference_speed_ratio,
-// absolute.
+// Two particles `particle` and `other` moving apart (a bonded pair pulled open, sheared, twisted or
+// bent): per sample the surface gap and the relative rate of the chosen `motion`, with n the unit
+// vector from `particle` to `other`, dv and dω their relative velocity and spin:
+//   opening (default): dv·n, m/s;   sliding: |dv − (dv·n) n|, m/s;
+//   twisting: dω·n, rad/s (3D);     bending: |dω − (dω·n) n|, rad/s (2D: |dω_z|).
+// The speed ratio is the rate at the last sample over that at the first: what is left of the
+// relative motion once whatever held the pair together (a bond that broke) has taken its energy.
+// Error against reference_speed_ratio, absolute.
 class SeparationProbe final : public Probe {
  public:
+  enum class Motion { opening, sliding, twisting, bending };
+
   SeparationProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), where_(spec.where) {
-    ProbeArgs a(spec, {"particle", "other", "reference_speed_ratio"}, {}, {});
+    ProbeArgs a(spec, {"particle", "other", "reference_speed_ratio"}, {"motion"}, {});
     require_dem(s, spec);
     name_ = spec.name;
     particle_ = particle_id(a, "particle");
     other_ = particle_id(a, "other");
     if (other_ == particle_) throw InputError(a.where("other"), fmt::format("other is the particle itself ({})", other_));
+    const std::string motion = a.word("motion", {"opening", "sliding", "twisting", "bending"}, "opening");
+    motion_ = motion == "sliding" ? Motion::sliding : motion == "twisting" ? Motion::twisting : motion == "bending" ? Motion::bending : Motion::opening;
+    if (motion_ == Motion::twisting && dim_ == 2)
+      throw InputError(a.where("motion"), "discs (2D) spin about z alone and cannot twist about their line of centres; use bending");
     if (spec.numbers.count("reference_speed_ratio")) {
       ref_ = a.number("reference_speed_ratio");
       if (!(*ref_ >= 0)) throw InputError(a.where("reference_speed_ratio"), fmt::format("reference_speed_ratio must be >= 0, got {:g}", *ref_));
     }
   }
   void check_fields(const ParticleStore& store) const override { check_ids(store, {particle_, other_}, where_); }
-  std::vector<std::string> columns() const override { return {"t", "gap", "opening_rate"}; }
+  std::vector<std::string> columns() const override { return {"t", "gap", rate_name()}; }
   void sample(const ParticleStore& store, std::size_t, double t) override {
-    const auto [gap, rate] = pair_gap(kinematics(store, index_of(store, particle_), dim_), kinematics(store, index_of(store, other_), dim_));
-    rows_.push_back({t, gap, rate});
+    const Kinematics p = kinematics(store, index_of(store, particle_), dim_), q = kinematics(store, index_of(store, other_), dim_);
+    const auto [gap, opening] = pair_gap(p, q);
+    rows_.push_back({t, gap, motion_ == Motion::opening ? opening : rate(p, q)});
   }
   void finish(nlohmann::json& metrics, nlohmann::json& errors) const override {
     if (rows_.empty()) return;
     const double u0 = rows_.front()[2], u1 = rows_.back()[2], ratio = u0 != 0 ? u1 / u0 : NAN;
-    metrics[name_ + "_initial_opening_rate_m_per_s"] = u0;
-    metrics[name_ + "_final_opening_rate_m_per_s"] = u1;
+    const std::string unit = motion_ == Motion::opening || motion_ == Motion::sliding ? "m_per_s" : "rad_per_s";
+    metrics[name_ + "_initial_" + rate_name() + "_" + unit] = u0;
+    metrics[name_ + "_final_" + rate_name() + "_" + unit] = u1;
     metrics[name_ + "_speed_ratio"] = ratio;
     metrics[name_ + "_final_gap_m"] = rows_.back()[1];
     if (ref_)
       errors.push_back({{"name", name_ + "_speed_ratio"},
-                        {"norm", std::string("|u_end / u_0 - ratio_ref|, u the opening rate along the line of centres at the last and the first sample") +
-                                     (u0 != 0 ? "" : " (the pair was not opening at the start: null)")},
+                        {"norm", fmt::format("|u_end / u_0 - ratio_ref|, u the pair's {} at the last and the first sample{}", rate_name(),
+                                             u0 != 0 ? "" : " (the pair was not moving so at the start: null)")},
                         {"value", u0 != 0 ? nlohmann::json(std::abs(ratio - *ref_)) : nlohmann::json(nullptr)},
                         {"reference", fmt::format("reference_speed_ratio = {:.6g}, the scene's analytic value", *ref_)}});
   }
 
  private:
+  std::string rate_name() const {
+    switch (motion_) {
+      case Motion::sliding: return "sliding_rate";
+      case Motion::twisting: return "twisting_rate";
+      case Motion::bending: return "bending_rate";
+      default: return "opening_rate";
+    }
+  }
+  // The relative sliding velocity or spin of `q` against `p`, split along and across n.
+  double rate(const Kinematics& p, const Kinematics& q) const {
+    Vec3 n{q.x[0] - p.x[0], q.x[1] - p.x[1], q.x[2] - p.x[2]};
+    const double len = std::sqrt(dot(n, n));
+    for (double& c : n) c /= len;
+    const bool spin = motion_ != Motion::sliding;
+    Vec3 d{0, 0, 0};
+    for (int a = 0; a < 3; ++a) d[a] = spin ? q.w[a] - p.w[a] : q.v[a] - p.v[a];
+    const double along = dot(d, n);
+    if (motion_ == Motion::twisting) return along;
+    for (int a = 0; a < 3; ++a) d[a] -= along * n[a];
+    return std::sqrt(dot(d, d));
+  }
+
   int dim_;
   SourceLocation where_;
   std::int64_t particle_ = 0, other_ = 1;
+  Motion motion_ = Motion::opening;
   std::optional<double> ref_;
 };
 

@@ -35,7 +35,8 @@ void expect_refused(const std::string& scene, const std::string& from, const std
 
 TEST(DemProbes, TheVerificationScenesValidate) {
   for (const char* scene : {"dem_impact.yaml", "dem_impact_wall.yaml", "dem_incline.yaml", "dem_incline_block.yaml", "dem_clump_rotor.yaml",
-                            "dem_settle_bed.yaml", "dem_bond.yaml"}) {
+                            "dem_settle_bed.yaml", "dem_bond.yaml", "dem_bond_shear.yaml", "dem_bond_twist.yaml",
+                            "dem_bond_bending.yaml", "dem_bond_bending_2d.yaml"}) {
     Result r = run_cfsim("validate " + source_path("configs/verification/") + scene);
     EXPECT_EQ(r.exit_code, 0) << scene << ": " << r.output;
   }
@@ -67,6 +68,9 @@ TEST(DemProbes, SeparationAccelerationConservationAndBedInputsAreChecked) {
   expect_refused("dem_bond.yaml", "reference_speed_ratio: 0.7288689869", "reference_speed_ratio: -1",
                  "reference_speed_ratio must be >= 0, got -1");
   expect_refused("dem_bond.yaml", "other: 1,", "other: 2,", "no particle with id 2 in this run (its ids run from 0 to 1)");
+  expect_refused("dem_bond_twist.yaml", "motion: twisting", "motion: twist", "'twist' is not one of opening, sliding, twisting, bending");
+  expect_refused("dem_bond_bending_2d.yaml", "motion: bending", "motion: twisting",
+                 "discs (2D) spin about z alone and cannot twist about their line of centres; use bending");
   expect_refused("dem_settle_bed.yaml", "packing_max: 0.64", "packing_max: 0.5",
                  "the packing bounds need 0 < packing_min < packing_max <= 1, got 0.55 and 0.5");
   expect_refused("dem_settle_bed.yaml", "grid: 40", "grid: 1", "grid is a whole number of points per side in 2..200, got 1");

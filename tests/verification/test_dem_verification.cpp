@@ -9,12 +9,13 @@
 //  (2) a sphere on an incline (dem_incline.yaml) rolls without slipping (a = 5/7 g sin α) up to
 //      tan α = 3.5 f and slips beyond (a = g (sin α − f cos α)); a clump block
 //      (dem_incline_block.yaml) sticks below tan α = f and slides above it;
+//  (3) a parallel bond in tension (dem_bond.yaml), shear (dem_bond_shear.yaml), twist
+//      (dem_bond_twist.yaml) and bending (dem_bond_bending.yaml; discs: dem_bond_bending_2d.yaml)
+//      breaks at its strength, taking the energy of its spring loaded to the breaking point.
 //  (4) the inertia tensor of known clumps (in-process: a function, no scene); a torque-free clump
 //      (dem_clump_rotor.yaml) keeps its angular momentum and energy over 10⁴ steps;
 //  (6) a settling bed of 2000 spheres (dem_settle_bed.yaml) comes to rest inside its box at a random
 //      packing fraction;
-//  a parallel bond in tension (dem_bond.yaml) breaks at its strength, taking the energy of its
-//      spring stretched to the breaking opening.
 // The scenes run with one thread; the tests vary them with --set, and compute the analytic values
 // they pass to the probes for the linear law the scenes use.
 #include <gtest/gtest.h>
@@ -220,6 +221,52 @@ TEST(DemVerification, BondInTensionBreaksAtItsStrength) {
     }
     prev = err;
   }
+}
+
+// The same bond sheared (dem_bond_shear.yaml), twisted (dem_bond_twist.yaml) and bent
+// (dem_bond_bending.yaml; between discs, PFC2D's rectangular section, dem_bond_bending_2d.yaml): each breaks at its strength (τ_c on the shear force, τ_c on the twisting
+// moment, σ_c on the bending moment), and the pair keeps the relative motion the scene derives from
+// the spring's energy at the break. The break lands within a step of its threshold: first order,
+// tolerance C / (steps to the break) with C from the measured 0.10 (shear), 0.334 (twist), 0.326
+// (bending) and 0.290 (bending, 2D) plus a margin; the error must fall as the step shrinks.
+struct BondMode {
+  const char* scene;
+  double t_break;  // the scene's t_b
+  double c;        // tolerance C of C / (steps to the break)
+};
+void expect_bond_breaks_at_its_strength(const BondMode& m) {
+  double prev = 1;
+  for (double n : {100.0, 200.0, 400.0}) {
+    const auto s = run_scene(m.scene, std::string("bond_") + m.scene, set("time.dt_max", m.t_break / n));
+    const double err = error(s, "bond_speed_ratio");
+    std::printf("%s: %.0f steps to the break: ratio %.6f, error %.2e, %.3f s\n", m.scene, n,
+                s["metrics"]["bond_speed_ratio"].get<double>(), err, s["wall_s"].get<double>());
+    EXPECT_LT(err, m.c / n) << n << " steps to the break";
+    if (n > 100) {
+      EXPECT_LT(err, 0.7 * prev) << "the error must fall as the step shrinks";
+    }
+    prev = err;
+  }
+}
+
+TEST(DemVerification, BondInShearBreaksAtItsStrength) {
+  // t_b = asin(W d_b / u0) / W, W = sqrt(7 k_s A / m): the contact point's displacement also spins the spheres.
+  expect_bond_breaks_at_its_strength({"dem_bond_shear.yaml", 1.710805216062592e-05, 0.15});
+}
+
+TEST(DemVerification, BondInTwistBreaksAtItsStrength) {
+  // t_b = asin(W θ_b / w0) / W, W = sqrt(2 k_s J / I).
+  expect_bond_breaks_at_its_strength({"dem_bond_twist.yaml", 2.847170942595292e-05, 0.4});
+}
+
+TEST(DemVerification, BondInBendingBreaksAtItsStrength) {
+  // t_b = asin(W θ_b / w0) / W, W = sqrt(2 k_n I_b / I).
+  expect_bond_breaks_at_its_strength({"dem_bond_bending.yaml", 3.9716719634036224e-05, 0.4});
+}
+
+TEST(DemVerification, DiscBondInBendingBreaksAtItsStrength) {
+  // t_b = asin(W θ_b / w0) / W, W = sqrt(2 k_n I_b / I), I_b = 2 t r³ / 3, I = m r² / 2.
+  expect_bond_breaks_at_its_strength({"dem_bond_bending_2d.yaml", 3.909024837329032e-05, 0.4});
 }
 
 }  // namespace
