@@ -36,7 +36,8 @@ void expect_refused(const std::string& scene, const std::string& from, const std
 TEST(DemProbes, TheVerificationScenesValidate) {
   for (const char* scene : {"dem_impact.yaml", "dem_impact_wall.yaml", "dem_incline.yaml", "dem_incline_block.yaml", "dem_clump_rotor.yaml",
                             "dem_settle_bed.yaml", "dem_bond.yaml", "dem_bond_shear.yaml", "dem_bond_twist.yaml",
-                            "dem_bond_bending.yaml", "dem_bond_bending_2d.yaml"}) {
+                            "dem_bond_bending.yaml", "dem_bond_bending_2d.yaml", "dem_clump_rotor_2d.yaml", "dem_clump_impact_2d.yaml",
+                            "dem_incline_block_2d.yaml"}) {
     Result r = run_cfsim("validate " + source_path("configs/verification/") + scene);
     EXPECT_EQ(r.exit_code, 0) << scene << ": " << r.output;
   }

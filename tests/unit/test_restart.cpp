@@ -134,6 +134,41 @@ run: {seed: 1}
                   " --threads 1 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q", "");
 }
 
+// The same with discs (2D): clumps turn about z, their bodies come back from the members' fields.
+TEST(Restart, KilledAndResumedDiscDemWithClumpsAndBondsEndsBitIdentical) {
+  const std::string dir = scratch_dir("restart_dem_scene_2d");
+  const std::string scene = dir + "/dem_clumps_bonds_2d.yaml";
+  write_text(scene, R"(name: dem-clumps-bonds-falling-2d
+method: dem
+dimension: 2
+domain: {min: [-0.06, -0.003], max: [0.125, 0.025]}
+gravity: [0, -9.81]
+dem:
+  standing_time: {preset: series_1, time: 46 min, clump_size: 5, clump_gap: 0.05 mm}
+  walls:
+    floor: {plane: {point: [0, 0.0002], normal: [0, 1]}}
+  contacts:
+    - {between: [paste, paste], law: parallel_bond, add: true, preset: cao2018, stiffness_radius: 1 mm, bond_gap: 0.05 mm, section: rectangle}
+    - {between: [paste, floor], law: linear, normal_stiffness: 5e6, shear_stiffness: 1.5e6, friction: 0.4, damping: restitution, restitution: 0.3}
+materials:
+  paste: {density: 2000, law: linear, normal_stiffness: 5e5, shear_stiffness: 1.5e5, friction: 0.3, normal_damping: 0.3}
+regions:
+  - {name: bed, material: paste, radius: 1 mm, spacing: 2 mm, box: {min: [0.0005, 0.0005], max: [0.0635, 0.0235]}}
+time: {end: 0.2}
+output: {vtk: true, vtk_interval: 0.05}
+run: {seed: 1}
+)");
+  const auto before = read_json([&] {
+    const std::string d = scratch_dir("restart_dem_probe_2d");
+    EXPECT_EQ(run_cfsim("run " + scene + " -o " + d + " -q --threads 1 --set time.end=1e-4").exit_code, 0);
+    return d + "/summary.json";
+  }());
+  ASSERT_GE(before["metrics"]["standing_time.clumps_made"].get<double>(), 8) << "the scene must have clumps";
+  ASSERT_GT(before["metrics"]["standing_time.bonds_placed"].get<double>(), 300) << "the scene must have bonds";
+  kill_and_resume("dem_clumps_bonds_2d", scene,
+                  " --threads 1 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q", "");
+}
+
 TEST(Restart, ResumeWithoutCheckpointIsAnInputError) {
   const std::string empty = scratch_dir("restart_empty");
   Result r = run_cfsim("run --resume " + empty);

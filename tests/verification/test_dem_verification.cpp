@@ -14,6 +14,9 @@
 //      breaks at its strength, taking the energy of its spring loaded to the breaking point.
 //  (4) the inertia tensor of known clumps (in-process: a function, no scene); a torque-free clump
 //      (dem_clump_rotor.yaml) keeps its angular momentum and energy over 10⁴ steps;
+//  (2, 4) for clumps of discs (2D): the block on an incline (dem_incline_block_2d.yaml), the
+//      torque-free rotor (dem_clump_rotor_2d.yaml), and a dumbbell hit off its centre whose speed
+//      and spin follow from its mass and I_z (dem_clump_impact_2d.yaml);
 //  (6) a settling bed of 2000 spheres (dem_settle_bed.yaml) comes to rest inside its box at a random
 //      packing fraction;
 // The scenes run with one thread; the tests vary them with --set, and compute the analytic values
@@ -184,6 +187,58 @@ TEST(DemVerification, TorqueFreeClumpKeepsAngularMomentumAndEnergyOver10000Steps
   EXPECT_LT(dL, 1e-10);
   EXPECT_LT(dE, 1e-5);  // bounded, O(dt²): measured 1e-6
   EXPECT_LT(dJ, 1e-12);
+}
+
+// The same three checks for a clump of discs (2D): it turns about z alone, with I_z = Σ m r²/2 + m d².
+TEST(DemVerification, DiscClumpOnAnInclineSticksBelowTanAlphaEqualToFrictionAndSlidesAbove) {
+  const double f = 0.3;
+  auto tilted = [&](const std::string& out, double tan_alpha, double reference) {
+    const double a = std::atan(tan_alpha);
+    return run_scene("dem_incline_block_2d.yaml", out,
+                     set("gravity.0", kG * std::sin(a)) + set("gravity.1", -kG * std::cos(a)) + set("probes.0.reference", reference));
+  };
+  const double t_stick = 0.8 * f;
+  const auto s = tilted("disc_block_stick", t_stick, 0);
+  std::printf("disc block: tan a = %.3f: |a|/g %.3g, %.3f s\n", t_stick, error(s, "block_acceleration"), s["wall_s"].get<double>());
+  EXPECT_LT(error(s, "block_acceleration"), 1e-3 * std::sin(std::atan(t_stick)));
+  for (double ratio : {1.2, 2.0}) {
+    const double t = ratio * f, a = std::atan(t);
+    const double sliding = kG * (std::sin(a) - f * std::cos(a));
+    const auto r = tilted("disc_block_slide", t, sliding);
+    std::printf("disc block: tan a = %.3f: accel %.5f (sliding %.5f), %.3f s\n", t, r["metrics"]["block_acceleration_m_per_s2"].get<double>(),
+                sliding, r["wall_s"].get<double>());
+    EXPECT_LT(error(r, "block_acceleration"), 0.01) << "tan a = " << t;
+  }
+}
+
+TEST(DemVerification, TorqueFreeDiscClumpKeepsAngularMomentumAndEnergyOver10000Steps) {
+  const auto s = run_scene("dem_clump_rotor_2d.yaml", "rotor_2d");
+  const double dL = error(s, "clump_angular_momentum_drift"), dE = error(s, "clump_energy_drift"), dJ = error(s, "clump_rigidity");
+  std::printf("torque-free disc clump: %lld steps: |dL|/|L| %.2e, |dE|/E %.2e, |dJ|/J %.2e, %.3f s\n", s["steps"].get<long long>(), dL, dE,
+              dJ, s["wall_s"].get<double>());
+  EXPECT_EQ(s["steps"], 10000);
+  // A rotation about z is exact: only rounding is left (measured 1.5e-14, 7e-16, 3.9e-14).
+  EXPECT_LT(dL, 1e-12);
+  EXPECT_LT(dE, 1e-12);
+  EXPECT_LT(dJ, 1e-12);
+}
+
+// A disc hitting a resting dumbbell of two discs off its centre (dem_clump_impact_2d.yaml): the
+// clump leaves with V = 6/11 u and ω = 4/11 u/r, which hold only with I_z = 3 m r². The error comes
+// from the step and from the clump turning while the contact lasts; it must fall with the step
+// (measured 7.2e-5 and 5.9e-5 at the scene's 1e-5 s, 4.7e-6 and 8.1e-6 at 2.5e-6 s).
+TEST(DemVerification, DiscClumpHitOffCentreTakesTheSpeedAndSpinOfItsInertia) {
+  double prev_v = 1, prev_w = 1;
+  for (double dt : {1e-5, 2.5e-6}) {
+    const auto s = run_scene("dem_clump_impact_2d.yaml", "clump_impact_2d", set("time.dt_max", dt));
+    const double ev = error(s, "clump_acceleration"), ew = error(s, "clump_spin_acceleration");
+    std::printf("disc clump hit off centre, dt %.1e s: speed error %.2e, spin error %.2e, %.3f s\n", dt, ev, ew, s["wall_s"].get<double>());
+    EXPECT_LT(ev, 2e-4);
+    EXPECT_LT(ew, 2e-4);
+    EXPECT_LT(ev, 0.5 * prev_v);
+    EXPECT_LT(ew, 0.5 * prev_w);
+    prev_v = ev, prev_w = ew;
+  }
 }
 
 TEST(DemVerification, SettlingBedComesToRestInsideItsBoxAtARandomPacking) {

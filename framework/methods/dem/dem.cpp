@@ -105,7 +105,8 @@ Quat quat_from_matrix(const Eigen::Matrix3d& R) {
   return {q.w(), q.x(), q.y(), q.z()};
 }
 
-// One clump: its constants and its state (mirrored on the members' fields every step).
+// One clump: its constants and its state (mirrored on the members' fields every step). In 2D a
+// clump turns about z alone: inertia {0, 0, I_z}, W {0, 0, ω}, q a rotation about z.
 struct Body {
   double mass = 0;
   Vec3 inertia{0, 0, 0};  // principal moments
@@ -335,54 +336,55 @@ void Dem<D>::refresh_index() {
 // Members follow their clump: x = X + R o, v = V + ω × (x − X), ω the clump's.
 template <int D>
 void Dem<D>::place_members(const Body& b) {
-  if constexpr (D == 3) {
-    for (std::int64_t id : b.ids) {
-      const std::size_t i = index_of_[id];
-      const Vec3 d = rotate(b.q, {offset_[i * 3], offset_[i * 3 + 1], offset_[i * 3 + 2]});
-      const Vec3 wd = {b.W[1] * d[2] - b.W[2] * d[1], b.W[2] * d[0] - b.W[0] * d[2], b.W[0] * d[1] - b.W[1] * d[0]};
-      for (int a = 0; a < 3; ++a) {
-        x_[i * 3 + a] = b.X[a] + d[a], v_[i * 3 + a] = b.V[a] + wd[a], w_[i * 3 + a] = b.W[a];
-        orient_[i * 4 + a] = b.q[a];
-        body_[i * 10 + a] = b.X[a], body_[i * 10 + 3 + a] = b.V[a], body_[i * 10 + 6 + a] = b.inertia[a];
-      }
-      orient_[i * 4 + 3] = b.q[3];
-      body_[i * 10 + 9] = b.mass;
-    }
+  for (std::int64_t id : b.ids) {
+    const std::size_t i = index_of_[id];
+    const Vec3 d = rotate(b.q, {offset_[i * D], offset_[i * D + 1], D == 3 ? offset_[i * 3 + 2] : 0.0});
+    const Vec3 wd = {b.W[1] * d[2] - b.W[2] * d[1], b.W[2] * d[0] - b.W[0] * d[2], b.W[0] * d[1] - b.W[1] * d[0]};
+    for (int a = 0; a < D; ++a) x_[i * D + a] = b.X[a] + d[a], v_[i * D + a] = b.V[a] + wd[a];
+    for (int a = 0; a < S; ++a) w_[i * S + a] = b.W[3 - S + a];
+    for (int a = 0; a < 4; ++a) orient_[i * 4 + a] = b.q[a];
+    for (int a = 0; a < 3; ++a) body_[i * 10 + a] = b.X[a], body_[i * 10 + 3 + a] = b.V[a], body_[i * 10 + 6 + a] = b.inertia[a];
+    body_[i * 10 + 9] = b.mass;
   }
 }
 
 // Half a kick of a clump by the force and torque on its first member (each member holds the
-// clump's): V += h F/M, L += h T with L = R I Rᵀ ω.
+// clump's): V += h F/M, L += h T with L = R I Rᵀ ω (2D: ω += h T / I_z).
 template <int D>
 void Dem<D>::kick_body(Body& b, double half) {
   const std::size_t i0 = index_of_[b.ids[0]];
-  Vec3 pi = rotate(b.q, b.W, true);
-  for (int a = 0; a < 3; ++a) pi[a] *= b.inertia[a];
-  Vec3 L = rotate(b.q, pi);
-  for (int a = 0; a < 3; ++a) b.V[a] += half * f_[i0 * 3 + a] / b.mass, L[a] += half * t_[i0 * 3 + a];
-  Vec3 w = rotate(b.q, L, true);
-  for (int a = 0; a < 3; ++a) w[a] /= b.inertia[a];
-  b.W = rotate(b.q, w);
+  for (int a = 0; a < D; ++a) b.V[a] += half * f_[i0 * D + a] / b.mass;
+  if constexpr (D == 2) {
+    b.W[2] += half * t_[i0] / b.inertia[2];
+  } else {
+    Vec3 pi = rotate(b.q, b.W, true);
+    for (int a = 0; a < 3; ++a) pi[a] *= b.inertia[a];
+    Vec3 L = rotate(b.q, pi);
+    for (int a = 0; a < 3; ++a) L[a] += half * t_[i0 * 3 + a];
+    Vec3 w = rotate(b.q, L, true);
+    for (int a = 0; a < 3; ++a) w[a] /= b.inertia[a];
+    b.W = rotate(b.q, w);
+  }
 }
 
 // Each clump's force and torque about its centre, from its members' contact forces and torques
 // (already in f_, t_ with the members' weight), put on every member.
 template <int D>
 void Dem<D>::body_forces() {
-  if constexpr (D == 3) {
-    for (const Body& b : bodies_) {
-      Vec3 F{0, 0, 0}, T{0, 0, 0};
-      for (std::int64_t id : b.ids) {
-        const std::size_t i = index_of_[id];
-        const double* f = f_ + i * 3;
-        const double d[3] = {x_[i * 3] - b.X[0], x_[i * 3 + 1] - b.X[1], x_[i * 3 + 2] - b.X[2]};
-        for (int a = 0; a < 3; ++a) F[a] += f[a], T[a] += t_[i * 3 + a];
-        T[0] += d[1] * f[2] - d[2] * f[1], T[1] += d[2] * f[0] - d[0] * f[2], T[2] += d[0] * f[1] - d[1] * f[0];
-      }
-      for (std::int64_t id : b.ids) {
-        const std::size_t i = index_of_[id];
-        for (int a = 0; a < 3; ++a) f_[i * 3 + a] = F[a], t_[i * 3 + a] = T[a];
-      }
+  for (const Body& b : bodies_) {
+    Vec3 F{0, 0, 0}, T{0, 0, 0};
+    for (std::int64_t id : b.ids) {
+      const std::size_t i = index_of_[id];
+      const double* f = f_ + i * D;
+      Vec3 d{0, 0, 0}, fi{0, 0, 0};
+      for (int a = 0; a < D; ++a) d[a] = x_[i * D + a] - b.X[a], fi[a] = f[a], F[a] += f[a];
+      for (int a = 0; a < S; ++a) T[3 - S + a] += t_[i * S + a];
+      T[0] += d[1] * fi[2] - d[2] * fi[1], T[1] += d[2] * fi[0] - d[0] * fi[2], T[2] += d[0] * fi[1] - d[1] * fi[0];
+    }
+    for (std::int64_t id : b.ids) {
+      const std::size_t i = index_of_[id];
+      for (int a = 0; a < D; ++a) f_[i * D + a] = F[a];
+      for (int a = 0; a < S; ++a) t_[i * S + a] = T[3 - S + a];
     }
   }
 }
@@ -421,8 +423,6 @@ void Dem<D>::setup_clumps() {
   const auto& specs = scene_.dem.clumps;
   if (clump_) std::fill_n(clump_, n_, -1);
   if (specs.empty()) return;
-  if (D != 3)
-    throw InputError(specs[0].where, "clumps are 3D in this version (a 2D scene's discs cannot be clumped yet)");
   for (std::size_t c = 0; c < specs.size(); ++c) {
     Body b;
     std::vector<Vec3> xs;
@@ -441,24 +441,37 @@ void Dem<D>::setup_clumps() {
         throw InputError(specs[c].where, fmt::format("particle {} is already in clump {}; a particle belongs to one clump", id, clump_[i]));
       clump_[i] = static_cast<std::int32_t>(c);
       b.ids.push_back(id);
-      xs.push_back({x_[i * 3], x_[i * 3 + 1], x_[i * 3 + 2]});
+      xs.push_back({x_[i * D], x_[i * D + 1], D == 3 ? x_[i * 3 + 2] : 0.0});
       ms.push_back(m_[i]), rs.push_back(r_[i]);
-      for (int a = 0; a < 3; ++a) p[a] += m_[i] * v_[i * 3 + a];
+      for (int a = 0; a < D; ++a) p[a] += m_[i] * v_[i * D + a];
       mtot += m_[i];
     }
-    const RigidBody rb = rigid_body(xs, ms, rs);
-    b.mass = rb.mass, b.inertia = rb.principal, b.X = rb.centre;
-    for (int a = 0; a < 3; ++a) b.V[a] = p[a] / mtot;
     // The members' spin, the same for all in a region, becomes the clump's.
-    b.W = {w_[b.ids[0] * 3], w_[b.ids[0] * 3 + 1], w_[b.ids[0] * 3 + 2]};
-    Eigen::Matrix3d R;
-    for (int k = 0; k < 3; ++k)
-      for (int a = 0; a < 3; ++a) R(a, k) = rb.axes[k][a];
-    b.q = quat_from_matrix(R);
+    const std::size_t i0 = static_cast<std::size_t>(b.ids[0]);
+    if constexpr (D == 3) {
+      const RigidBody rb = rigid_body(xs, ms, rs);
+      b.mass = rb.mass, b.inertia = rb.principal, b.X = rb.centre;
+      b.W = {w_[i0 * 3], w_[i0 * 3 + 1], w_[i0 * 3 + 2]};
+      Eigen::Matrix3d R;
+      for (int k = 0; k < 3; ++k)
+        for (int a = 0; a < 3; ++a) R(a, k) = rb.axes[k][a];
+      b.q = quat_from_matrix(R);
+    } else {
+      // Discs: I_z = sum of m r² / 2 + m |x − X|²; the body frame starts as the lab frame.
+      b.mass = mtot;
+      for (std::size_t k = 0; k < xs.size(); ++k)
+        for (int a = 0; a < 2; ++a) b.X[a] += ms[k] * xs[k][a] / mtot;
+      for (std::size_t k = 0; k < xs.size(); ++k) {
+        const double dx = xs[k][0] - b.X[0], dy = xs[k][1] - b.X[1];
+        b.inertia[2] += ms[k] * (0.5 * rs[k] * rs[k] + dx * dx + dy * dy);
+      }
+      b.W = {0, 0, w_[i0]};
+    }
+    for (int a = 0; a < D; ++a) b.V[a] = p[a] / mtot;
     for (std::size_t k = 0; k < b.ids.size(); ++k) {
       const std::size_t i = static_cast<std::size_t>(b.ids[k]);
       const Vec3 o = rotate(b.q, {xs[k][0] - b.X[0], xs[k][1] - b.X[1], xs[k][2] - b.X[2]}, true);
-      for (int a = 0; a < 3; ++a) offset_[i * 3 + a] = o[a];
+      for (int a = 0; a < D; ++a) offset_[i * D + a] = o[a];
     }
     bodies_.push_back(std::move(b));
   }
@@ -838,7 +851,7 @@ void Dem<D>::resume(ParticleStore& store) {
   // The clumps' state from their members: centre and momentum, the spin and orientation they carry.
   const auto& specs = scene_.dem.clumps;
   bodies_.clear();
-  for (std::size_t c = 0; c < specs.size() && D == 3; ++c) {
+  for (std::size_t c = 0; c < specs.size(); ++c) {
     Body b;
     b.ids = specs[c].members;
     std::sort(b.ids.begin(), b.ids.end());  // the order setup_clumps made them in
@@ -846,7 +859,7 @@ void Dem<D>::resume(ParticleStore& store) {
     const double* body = body_ + i0 * 10;
     for (int a = 0; a < 3; ++a) b.X[a] = body[a], b.V[a] = body[3 + a], b.inertia[a] = body[6 + a];
     b.mass = body[9];
-    b.W = {w_[i0 * 3], w_[i0 * 3 + 1], w_[i0 * 3 + 2]};
+    for (int a = 0; a < S; ++a) b.W[3 - S + a] = w_[i0 * S + a];
     b.q = {orient_[i0 * 4], orient_[i0 * 4 + 1], orient_[i0 * 4 + 2], orient_[i0 * 4 + 3]};
     bodies_.push_back(std::move(b));
   }
@@ -1088,31 +1101,39 @@ StepStats Dem<D>::advance(ParticleStore&) {
   }
   for (Body& b : bodies_) {
     kick_body(b, half);
-    for (int a = 0; a < 3; ++a) b.X[a] += dt * b.V[a];
-    // Free rotation by the symplectic splitting of Dullweber, Leimkuhler & McLachlan (1997):
-    // exact rotations about the principal axes 1, 2, 3, 2, 1 for dt/2, dt/2, dt, dt/2, dt/2.
-    Vec3 pi = rotate(b.q, b.W, true);
-    for (int a = 0; a < 3; ++a) pi[a] *= b.inertia[a];
-    auto spin = [&](int k, double h) {
-      const double phi = h * pi[k] / b.inertia[k];
-      const int u = (k + 1) % 3, v = (k + 2) % 3;
-      const double cs = std::cos(phi), sn = std::sin(phi), pu = pi[u], pv = pi[v];
-      pi[u] = cs * pu + sn * pv, pi[v] = -sn * pu + cs * pv;  // body momentum turns back by φ
-      Quat r{std::cos(0.5 * phi), 0, 0, 0};
-      r[1 + k] = std::sin(0.5 * phi);
-      b.q = qmul(b.q, r);
-    };
-    spin(0, half), spin(1, half), spin(2, dt), spin(1, half), spin(0, half);
-    const double qn = std::sqrt(b.q[0] * b.q[0] + b.q[1] * b.q[1] + b.q[2] * b.q[2] + b.q[3] * b.q[3]);
-    for (double& e : b.q) e /= qn;
-    Vec3 w{pi[0] / b.inertia[0], pi[1] / b.inertia[1], pi[2] / b.inertia[2]};
-    b.W = rotate(b.q, w);
+    for (int a = 0; a < D; ++a) b.X[a] += dt * b.V[a];
+    if constexpr (D == 2) {
+      // A rotation about z is exact: the angle advances by ω dt.
+      const double phi = dt * b.W[2];
+      b.q = qmul(b.q, {std::cos(0.5 * phi), 0, 0, std::sin(0.5 * phi)});
+      const double qn = std::sqrt(b.q[0] * b.q[0] + b.q[3] * b.q[3]);
+      b.q[0] /= qn, b.q[3] /= qn;
+    } else {
+      // Free rotation by the symplectic splitting of Dullweber, Leimkuhler & McLachlan (1997):
+      // exact rotations about the principal axes 1, 2, 3, 2, 1 for dt/2, dt/2, dt, dt/2, dt/2.
+      Vec3 pi = rotate(b.q, b.W, true);
+      for (int a = 0; a < 3; ++a) pi[a] *= b.inertia[a];
+      auto spin = [&](int k, double h) {
+        const double phi = h * pi[k] / b.inertia[k];
+        const int u = (k + 1) % 3, v = (k + 2) % 3;
+        const double cs = std::cos(phi), sn = std::sin(phi), pu = pi[u], pv = pi[v];
+        pi[u] = cs * pu + sn * pv, pi[v] = -sn * pu + cs * pv;  // body momentum turns back by φ
+        Quat r{std::cos(0.5 * phi), 0, 0, 0};
+        r[1 + k] = std::sin(0.5 * phi);
+        b.q = qmul(b.q, r);
+      };
+      spin(0, half), spin(1, half), spin(2, dt), spin(1, half), spin(0, half);
+      const double qn = std::sqrt(b.q[0] * b.q[0] + b.q[1] * b.q[1] + b.q[2] * b.q[2] + b.q[3] * b.q[3]);
+      for (double& e : b.q) e /= qn;
+      Vec3 w{pi[0] / b.inertia[0], pi[1] / b.inertia[1], pi[2] / b.inertia[2]};
+      b.W = rotate(b.q, w);
+    }
     place_members(b);
   }
   contact_forces(t + dt, dt, false);
   if (overflow_) {
     overflow_ = false;
-    fail(fmt::format("more than dem.max_contacts = {} contacts on one particle; raise dem.max_contacts", K_), 0, dt);
+    fail(fmt::format("a particle has more than dem.max_contacts = {} contacts; raise dem.max_contacts", K_), n_, dt);
   }
   // First particle whose new state is not finite or has left the domain.
   std::size_t first = n_;
@@ -1177,9 +1198,11 @@ void Dem<D>::fail(const std::string& what, std::size_t i, double dt) {
     }
     for (int a = 0; a < S; ++a) w_[k * S + a] -= 0.5 * dt * t_[k * S + a] / (c * m_[k] * r_[k] * r_[k]);
   }
-  throw UnstableError(fmt::format("step {} (t = {:.6g} s, dt = {:.3g} s): particle {} has {}; the state of the step before is "
+  // i = n_: the failure is not one particle's (the contact loop does not say which overflowed).
+  const std::string who = i < n_ ? fmt::format("particle {} has {}", id_[i], what) : what;
+  throw UnstableError(fmt::format("step {} (t = {:.6g} s, dt = {:.3g} s): {}; the state of the step before is "
                                   "kept (a time step well below the critical {:.3g} s keeps contacts stable)",
-                                  clock_.step + 1, clock_.time + dt, dt, id_[i], what, dt_crit_));
+                                  clock_.step + 1, clock_.time + dt, dt, who, dt_crit_));
 }
 
 template <int D>
