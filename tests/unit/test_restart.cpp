@@ -96,14 +96,25 @@ TEST(Restart, KilledAndResumedImplicitViscosityEndsBitIdentical) {
                   " --set time.end=2 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q", "front.csv");
 }
 
+// A standing-time scene (clumps and bonds made at the start) killed and resumed: first checks on a
+// short run that it has at least `clumps` clumps and `bonds` bonds, so the resume has both to rebuild.
+void expect_standing_time_scene_resumes(const std::string& tag, const std::string& text, double clumps, double bonds) {
+  const std::string scene = scratch_dir("restart_scene_" + tag) + "/" + tag + ".yaml";
+  write_text(scene, text);
+  const std::string probe = scratch_dir("restart_probe_" + tag);
+  ASSERT_EQ(run_cfsim("run " + scene + " -o " + probe + " -q --threads 1 --set time.end=1e-4").exit_code, 0);
+  const auto before = read_json(probe + "/summary.json");
+  ASSERT_GE(before["metrics"]["standing_time.clumps_made"].get<double>(), clumps) << "the scene must have clumps";
+  ASSERT_GE(before["metrics"]["standing_time.bonds_placed"].get<double>(), bonds) << "the scene must have bonds";
+  kill_and_resume(tag, scene, " --threads 1 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q", "");
+}
+
 // DEM with rigid clumps and parallel bonds: the standing-time set-up of
 // configs/verification/dem_standing_time.yaml (1331 spheres, clumps of 5, bonds between the free
 // touching pairs) falling onto a floor under gravity. The clumps' bodies are rebuilt from their
 // members' fields at resume, the bonds and contact springs come back from the slots.
 TEST(Restart, KilledAndResumedDemWithClumpsAndBondsEndsBitIdentical) {
-  const std::string dir = scratch_dir("restart_dem_scene");
-  const std::string scene = dir + "/dem_clumps_bonds.yaml";
-  write_text(scene, R"(name: dem-clumps-bonds-falling
+  expect_standing_time_scene_resumes("dem_clumps_bonds", R"(name: dem-clumps-bonds-falling
 method: dem
 dimension: 3
 domain: {min: [-0.001, -0.001, -0.003], max: [0.025, 0.025, 0.025]}
@@ -122,23 +133,13 @@ regions:
 time: {end: 0.03}
 output: {vtk: true, vtk_interval: 0.01}
 run: {seed: 1}
-)");
-  const auto before = read_json([&] {
-    const std::string d = scratch_dir("restart_dem_probe");
-    EXPECT_EQ(run_cfsim("run " + scene + " -o " + d + " -q --threads 1 --set time.end=1e-4").exit_code, 0);
-    return d + "/summary.json";
-  }());
-  ASSERT_GT(before["metrics"]["standing_time.clumps_made"].get<double>(), 10) << "the scene must have clumps";
-  ASSERT_GT(before["metrics"]["standing_time.bonds_placed"].get<double>(), 1000) << "the scene must have bonds";
-  kill_and_resume("dem_clumps_bonds", scene,
-                  " --threads 1 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q", "");
+)", 10, 1000);
 }
 
-// The same with discs (2D): clumps turn about z, their bodies come back from the members' fields.
+// The same with discs (2D; 341 discs, 10 clumps of 5, 503 bonds): clumps turn about z, their bodies
+// come back from the members' fields.
 TEST(Restart, KilledAndResumedDiscDemWithClumpsAndBondsEndsBitIdentical) {
-  const std::string dir = scratch_dir("restart_dem_scene_2d");
-  const std::string scene = dir + "/dem_clumps_bonds_2d.yaml";
-  write_text(scene, R"(name: dem-clumps-bonds-falling-2d
+  expect_standing_time_scene_resumes("dem_clumps_bonds_2d", R"(name: dem-clumps-bonds-falling-2d
 method: dem
 dimension: 2
 domain: {min: [-0.06, -0.003], max: [0.125, 0.025]}
@@ -157,16 +158,7 @@ regions:
 time: {end: 0.2}
 output: {vtk: true, vtk_interval: 0.05}
 run: {seed: 1}
-)");
-  const auto before = read_json([&] {
-    const std::string d = scratch_dir("restart_dem_probe_2d");
-    EXPECT_EQ(run_cfsim("run " + scene + " -o " + d + " -q --threads 1 --set time.end=1e-4").exit_code, 0);
-    return d + "/summary.json";
-  }());
-  ASSERT_GE(before["metrics"]["standing_time.clumps_made"].get<double>(), 8) << "the scene must have clumps";
-  ASSERT_GT(before["metrics"]["standing_time.bonds_placed"].get<double>(), 300) << "the scene must have bonds";
-  kill_and_resume("dem_clumps_bonds_2d", scene,
-                  " --threads 1 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q", "");
+)", 8, 300);
 }
 
 TEST(Restart, ResumeWithoutCheckpointIsAnInputError) {
