@@ -25,6 +25,7 @@ namespace cf {
 namespace {
 
 constexpr std::size_t kBlock = 32;  // particles per block; a block's contacts make the batches (in L1)
+constexpr std::size_t kAhead = 4;                // particles ahead whose contact state is prefetched
 constexpr std::int32_t kEmpty = -1;              // a free contact slot
 constexpr std::uint32_t kWall = UINT32_MAX;      // batch partner index of a wall contact
 inline std::int32_t wall_partner(int w) { return -2 - w; }  // slot partner code of wall w
@@ -891,6 +892,15 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
     for (std::size_t blk = 0; blk < blocks; ++blk) {
       const std::size_t s0 = blk * kBlock, s1 = std::min(n_, s0 + kBlock);
       for (std::size_t i = s0; i < s1; ++i) {
+        // The contact state of a particle a few ahead, asked for now: its slots are a few scattered
+        // cache lines that the hardware prefetcher does not foresee, and waiting for them was the
+        // largest single stall of this loop.
+        if (i + kAhead < n_) {
+          const std::int32_t* ahead = partner_ + (i + kAhead) * K_;
+          for (int s = 0; s < std::min(K_, 4); ++s)
+            if (ahead[s] != kEmpty)
+              for (const auto& sf : fields_) __builtin_prefetch(sf.data + ((i + kAhead) * K_ + s) * sf.comps);
+        }
         std::int32_t* part = partner_ + i * K_;
         std::uint32_t seen = 0;
         const double ri = r_[i];
