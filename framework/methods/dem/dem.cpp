@@ -26,6 +26,7 @@ namespace {
 
 constexpr std::size_t kBlock = 32;  // particles per block; a block's contacts make the batches (in L1)
 constexpr std::size_t kAhead = 4;                // particles ahead whose contact state is prefetched
+constexpr int kSortEvery = 8;                    // neighbour rebuilds per particle sort
 constexpr std::int32_t kEmpty = -1;              // a free contact slot
 constexpr std::uint32_t kWall = UINT32_MAX;      // batch partner index of a wall contact
 inline std::int32_t wall_partner(int w) { return -2 - w; }  // slot partner code of wall w
@@ -181,6 +182,7 @@ class Dem final : public Method {
   std::vector<int> pair_of_;
   std::vector<StateField> fields_;
   bool overflow_ = false;
+  int builds_since_sort_ = 0;  // checkpointed: a resumed run sorts at the same rebuilds
   std::vector<std::vector<Buffer>> tbuf_;  // per thread, per pair type
   // The walls each particle may touch until the next rebuild: bit w of word w / 64 of its row when
   // wall w is within r + skin of the particle's build position, the wall where it stood at
@@ -629,6 +631,7 @@ void Dem<D>::sort_and_build(ParticleStore& store) {
   auto order = search_.sorted_order(x_, n_);
   store.reorder(order);
   bind(store);
+  builds_since_sort_ = 0;
   std::copy(x_, x_ + n_ * D, x_build_);
   search_.build(x_build_, n_);
   near_valid_ = false;
@@ -738,6 +741,7 @@ std::map<std::string, double> Dem<D>::saved_state() const {
   m["standing_time.clumps_made"] = static_cast<double>(clumps_made_);
   m["standing_time.bonds_placed"] = static_cast<double>(bonds_placed_);
   m["standing_time.clumped_particles_target"] = clumped_target_;
+  m["dem.builds_since_sort"] = builds_since_sort_;
   return m;
 }
 
@@ -753,6 +757,7 @@ void Dem<D>::restore_state(const std::map<std::string, double>& saved) {
   clumps_made_ = static_cast<std::size_t>(get("standing_time.clumps_made", double(clumps_made_)));
   bonds_placed_ = static_cast<std::size_t>(get("standing_time.bonds_placed", double(bonds_placed_)));
   clumped_target_ = get("standing_time.clumped_particles_target", clumped_target_);
+  builds_since_sort_ = static_cast<int>(get("dem.builds_since_sort", 0));
   if (scene_.dem.standing_time.given) standing_ = dem::evaluate(scene_.dem.standing_time.inputs, scene_.dem.standing_time.time);
 }
 
@@ -803,11 +808,16 @@ void Dem<D>::index_entries() {
 template <int D>
 bool Dem<D>::prepare(ParticleStore& store) {
   if (!search_.needs_rebuild(x_, n_)) return false;
-  auto order = search_.sorted_order(x_, n_);
-  store.reorder(order);
-  bind(store);
-  refresh_index();
-  migrate_slots();
+  // The sort and the reorder of every field (serial, with fresh buffers) cost more than the list
+  // build; a particle moves at most skin/2 between rebuilds, so the cell order holds for a few.
+  if (++builds_since_sort_ >= kSortEvery) {
+    builds_since_sort_ = 0;
+    auto order = search_.sorted_order(x_, n_);
+    store.reorder(order);
+    bind(store);
+    refresh_index();
+    migrate_slots();
+  }
   std::copy(x_, x_ + n_ * D, x_build_);
   search_.build(x_build_, n_);
   near_valid_ = false;
