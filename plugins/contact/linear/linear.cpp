@@ -40,7 +40,6 @@ class Linear final : public cf::ContactLaw {
     // The constants and arrays in locals: the stores below are doubles, which could alias the
     // members, and would make the compiler load them again for every contact.
     const double kn = kn_, ks = ks_, mu = mu_, cn = cn_, cs = cs_, dt = b.dt;
-    const double inv_ks = ks > 0 ? 1 / ks : 0;  // a slipping contact multiplies: no division per component
     const bool clamp = clamp_;
     const std::size_t count = b.n;
     const double *normal = b.normal, *rel_velocity = b.rel_velocity, *overlap = b.overlap, *eff_mass = b.eff_mass;
@@ -82,7 +81,7 @@ class Linear final : public cf::ContactLaw {
         const double s = limit / std::sqrt(ft2);
         for (int a = 0; a < D; ++a) {
           ft[a] *= s;
-          xi[a] = -(ft[a] + ds * vt[a]) * inv_ks;
+          xi[a] = ks > 0 ? -(ft[a] + ds * vt[a]) / ks : 0;
         }
       }
       double f[3] = {0, 0, 0};
