@@ -83,6 +83,7 @@ void NeighborSearch::for_each_candidate(std::size_t i, const double* x, Visit&& 
   const int dim = domain_.dim;
   const double* xi = x + i * dim;
   const double r2 = radius() * radius();
+  const bool periodic = domain_.any_periodic();
   // Cells to visit along each axis: the neighbours, wrapped where periodic, each at most once.
   int cells[3][3] = {};
   int count[3] = {1, 1, 1};
@@ -109,7 +110,7 @@ void NeighborSearch::for_each_candidate(std::size_t i, const double* x, Visit&& 
           if (j == i || (half_ && j < i)) continue;
           double d[3] = {0, 0, 0};
           for (int a = 0; a < dim; ++a) d[a] = xi[a] - x[j * dim + a];
-          domain_.min_image(d);
+          if (periodic) domain_.min_image(d);
           if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < r2) visit(j);
         }
       }
@@ -161,12 +162,13 @@ bool NeighborSearch::needs_rebuild(const double* x, std::size_t n) const {
   if (x_at_build_.size() != n * domain_.dim) return true;
   const int dim = domain_.dim;
   const double limit2 = 0.25 * skin_ * skin_;
+  const bool periodic = domain_.any_periodic();  // tested once: this runs over every particle every step
   double worst = 0;
 #pragma omp parallel for reduction(max : worst) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     double d[3] = {0, 0, 0};
     for (int a = 0; a < dim; ++a) d[a] = x[i * dim + a] - x_at_build_[i * dim + a];
-    domain_.min_image(d);
+    if (periodic) domain_.min_image(d);
     worst = std::max(worst, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
   }
   return worst > limit2;

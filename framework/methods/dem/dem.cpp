@@ -904,13 +904,12 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
       for (std::size_t i = s0; i < s1; ++i) {
         // The contact state of a particle a few ahead, asked for now: its slots are a few scattered
         // cache lines that the hardware prefetcher does not foresee, and waiting for them was the
-        // largest single stall of this loop.
-        if (i + kAhead < n_) {
-          const std::int32_t* ahead = partner_ + (i + kAhead) * K_;
-          for (int s = 0; s < std::min(K_, 4); ++s)
-            if (ahead[s] != kEmpty)
-              for (const auto& sf : fields_) __builtin_prefetch(sf.data + ((i + kAhead) * K_ + s) * sf.comps);
-        }
+        // largest single stall of this loop. Two lines hold its first four slots of a vector field.
+        if (i + kAhead < n_ && partner_[(i + kAhead) * K_] != kEmpty)
+          for (const auto& sf : fields_) {
+            const double* row = sf.data + (i + kAhead) * K_ * sf.comps;
+            __builtin_prefetch(row), __builtin_prefetch(row + std::min(8, K_ * sf.comps - 1));
+          }
         std::int32_t* part = partner_ + i * K_;
         std::uint32_t seen = 0;
         const double ri = r_[i];
@@ -1139,11 +1138,12 @@ StepStats Dem<D>::advance(ParticleStore&) {
   const double alpha = settling_ ? scene_.settle.damping : scene_.dem.damping;
 #pragma omp parallel for schedule(static) reduction(min : first)
   for (std::size_t i = 0; i < n_; ++i) {
-    bool ok = scene_.domain.inside(x_ + i * D);
     const double* row = slabs_.fold(i);
-    for (int a = 0; a < W; ++a) ok = ok && std::isfinite(row[a]);
-    for (int a = 0; a < D; ++a) ok = ok && std::isfinite(x_[i * D + a]) && std::isfinite(v_[i * D + a]);
-    if (!ok) first = std::min(first, i);
+    // u·0 is 0 for a finite u and NaN otherwise: one test per particle, not a branch per value.
+    double zero = 0;
+    for (int a = 0; a < W; ++a) zero += row[a] * 0.0;
+    for (int a = 0; a < D; ++a) zero += x_[i * D + a] * 0.0 + v_[i * D + a] * 0.0;
+    if (!(zero == 0 && scene_.domain.inside(x_ + i * D))) first = std::min(first, i);
   }
   if (first < n_) {
     const std::size_t i = first;
