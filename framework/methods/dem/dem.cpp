@@ -808,8 +808,9 @@ void Dem<D>::index_entries() {
 template <int D>
 bool Dem<D>::prepare(ParticleStore& store) {
   if (!search_.needs_rebuild(x_, n_)) return false;
-  // The sort and the reorder of every field (serial, with fresh buffers) cost more than the list
-  // build; a particle moves at most skin/2 between rebuilds, so the cell order holds for a few.
+  // The sort and the reorder of every field (serial, into fresh zeroed buffers) cost about as much
+  // as the list build; a particle moves at most skin/2 between rebuilds, so the cell order holds
+  // for a few.
   if (++builds_since_sort_ >= kSortEvery) {
     builds_since_sort_ = 0;
     auto order = search_.sorted_order(x_, n_);
