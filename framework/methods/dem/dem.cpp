@@ -25,6 +25,8 @@ namespace cf {
 namespace {
 
 constexpr std::size_t kBlock = 32;  // particles per block; a block's contacts make the batches (in L1)
+constexpr std::size_t kAhead = 4;                // particles ahead whose contact state is prefetched
+constexpr int kSortEvery = 8;                    // neighbour rebuilds per particle sort
 constexpr std::int32_t kEmpty = -1;              // a free contact slot
 constexpr std::uint32_t kWall = UINT32_MAX;      // batch partner index of a wall contact
 inline std::int32_t wall_partner(int w) { return -2 - w; }  // slot partner code of wall w
@@ -181,6 +183,7 @@ class Dem final : public Method {
   std::vector<int> pair_of_;
   std::vector<StateField> fields_;
   bool overflow_ = false;
+  int builds_since_sort_ = 0;  // checkpointed: a resumed run sorts at the same rebuilds
   std::vector<std::vector<Buffer>> tbuf_;  // per thread, per pair type
   // The walls each particle may touch until the next rebuild: bit w of word w / 64 of its row when
   // wall w is within r + skin of the particle's build position, the wall where it stood at
@@ -641,6 +644,7 @@ void Dem<D>::sort_and_build(ParticleStore& store) {
   auto order = search_.sorted_order(x_, n_);
   store.reorder(order);
   bind(store);
+  builds_since_sort_ = 0;
   std::copy(x_, x_ + n_ * D, x_build_);
   search_.build(x_build_, n_);
   near_valid_ = false;
@@ -750,6 +754,7 @@ std::map<std::string, double> Dem<D>::saved_state() const {
   m["standing_time.clumps_made"] = static_cast<double>(clumps_made_);
   m["standing_time.bonds_placed"] = static_cast<double>(bonds_placed_);
   m["standing_time.clumped_particles_target"] = clumped_target_;
+  m["dem.builds_since_sort"] = builds_since_sort_;
   return m;
 }
 
@@ -765,6 +770,7 @@ void Dem<D>::restore_state(const std::map<std::string, double>& saved) {
   clumps_made_ = static_cast<std::size_t>(get("standing_time.clumps_made", double(clumps_made_)));
   bonds_placed_ = static_cast<std::size_t>(get("standing_time.bonds_placed", double(bonds_placed_)));
   clumped_target_ = get("standing_time.clumped_particles_target", clumped_target_);
+  builds_since_sort_ = static_cast<int>(get("dem.builds_since_sort", 0));
   if (scene_.dem.standing_time.given) standing_ = dem::evaluate(scene_.dem.standing_time.inputs, scene_.dem.standing_time.time);
 }
 
@@ -815,11 +821,17 @@ void Dem<D>::index_entries() {
 template <int D>
 bool Dem<D>::prepare(ParticleStore& store) {
   if (!search_.needs_rebuild(x_, n_)) return false;
-  auto order = search_.sorted_order(x_, n_);
-  store.reorder(order);
-  bind(store);
-  refresh_index();
-  migrate_slots();
+  // The sort and the reorder of every field (serial, into fresh zeroed buffers) cost about as much
+  // as the list build; a particle moves at most skin/2 between rebuilds, so the cell order holds
+  // for a few.
+  if (++builds_since_sort_ >= kSortEvery) {
+    builds_since_sort_ = 0;
+    auto order = search_.sorted_order(x_, n_);
+    store.reorder(order);
+    bind(store);
+    refresh_index();
+    migrate_slots();
+  }
   std::copy(x_, x_ + n_ * D, x_build_);
   search_.build(x_build_, n_);
   near_valid_ = false;
@@ -904,6 +916,14 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
     for (std::size_t blk = 0; blk < blocks; ++blk) {
       const std::size_t s0 = blk * kBlock, s1 = std::min(n_, s0 + kBlock);
       for (std::size_t i = s0; i < s1; ++i) {
+        // The contact state of a particle a few ahead, asked for now: its slots are a few scattered
+        // cache lines that the hardware prefetcher does not foresee, and waiting for them was the
+        // largest single stall of this loop. Two lines hold its first four slots of a vector field.
+        if (i + kAhead < n_ && partner_[(i + kAhead) * K_] != kEmpty)
+          for (const auto& sf : fields_) {
+            const double* row = sf.data + (i + kAhead) * K_ * sf.comps;
+            __builtin_prefetch(row), __builtin_prefetch(row + std::min(8, K_ * sf.comps - 1));
+          }
         std::int32_t* part = partner_ + i * K_;
         std::uint32_t seen = 0;
         const double ri = r_[i];
@@ -1140,11 +1160,12 @@ StepStats Dem<D>::advance(ParticleStore&) {
   const double alpha = settling_ ? scene_.settle.damping : scene_.dem.damping;
 #pragma omp parallel for schedule(static) reduction(min : first)
   for (std::size_t i = 0; i < n_; ++i) {
-    bool ok = scene_.domain.inside(x_ + i * D);
     const double* row = slabs_.fold(i);
-    for (int a = 0; a < W; ++a) ok = ok && std::isfinite(row[a]);
-    for (int a = 0; a < D; ++a) ok = ok && std::isfinite(x_[i * D + a]) && std::isfinite(v_[i * D + a]);
-    if (!ok) first = std::min(first, i);
+    // u·0 is 0 for a finite u and NaN otherwise: one test per particle, not a branch per value.
+    double zero = 0;
+    for (int a = 0; a < W; ++a) zero += row[a] * 0.0;
+    for (int a = 0; a < D; ++a) zero += x_[i * D + a] * 0.0 + v_[i * D + a] * 0.0;
+    if (!(zero == 0 && scene_.domain.inside(x_ + i * D))) first = std::min(first, i);
   }
   if (first < n_) {
     const std::size_t i = first;
