@@ -337,6 +337,12 @@ TEST(DemVerification, InertiaTensorOfKnownClumps) {
   EXPECT_NEAR(two.principal[1], 2.8 * m * r * r, 1e-14);
   EXPECT_NEAR(two.principal[2], 2.8 * m * r * r, 1e-14);
   EXPECT_NEAR(std::abs(two.axes[0][0]), 1, 1e-14);  // the long axis is the axis of least inertia
+  // The same pair as discs (2D): they turn about z alone, I_z = 2 (½ m r²) + 2 m r² = 3 m r².
+  cf::RigidBody discs = cf::rigid_body({{0, 0, 0}, {2 * r, 0, 0}}, {m, m}, {r, r}, 2);
+  EXPECT_NEAR(discs.centre[0], r, 1e-15);
+  EXPECT_NEAR(discs.principal[2], 3 * m * r * r, 1e-14);
+  EXPECT_EQ(discs.principal[0], 0);
+  EXPECT_EQ(discs.axes[2][2], 1);
   // An L of three equal spheres at 0, 2r x̂, 2r ŷ: centre (2r/3, 2r/3, 0),
   // I_xx = I_yy = (24/9 + 6/5) m r², I_zz = (48/9 + 6/5) m r², I_xy = (12/9) m r²,
   // principal moments I_xx ∓ I_xy and I_zz.

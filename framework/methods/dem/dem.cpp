@@ -451,25 +451,13 @@ void Dem<D>::setup_clumps() {
     }
     // The members' spin, the same for all in a region, becomes the clump's.
     const std::size_t i0 = static_cast<std::size_t>(b.ids[0]);
-    if constexpr (D == 3) {
-      const RigidBody rb = rigid_body(xs, ms, rs);
-      b.mass = rb.mass, b.inertia = rb.principal, b.X = rb.centre;
-      b.W = {w_[i0 * 3], w_[i0 * 3 + 1], w_[i0 * 3 + 2]};
-      Eigen::Matrix3d R;
-      for (int k = 0; k < 3; ++k)
-        for (int a = 0; a < 3; ++a) R(a, k) = rb.axes[k][a];
-      b.q = quat_from_matrix(R);
-    } else {
-      // Discs: I_z = sum of m r² / 2 + m |x − X|²; the body frame starts as the lab frame.
-      b.mass = mtot;
-      for (std::size_t k = 0; k < xs.size(); ++k)
-        for (int a = 0; a < 2; ++a) b.X[a] += ms[k] * xs[k][a] / mtot;
-      for (std::size_t k = 0; k < xs.size(); ++k) {
-        const double dx = xs[k][0] - b.X[0], dy = xs[k][1] - b.X[1];
-        b.inertia[2] += ms[k] * (0.5 * rs[k] * rs[k] + dx * dx + dy * dy);
-      }
-      b.W = {0, 0, w_[i0]};
-    }
+    const RigidBody rb = rigid_body(xs, ms, rs, D);
+    b.mass = rb.mass, b.inertia = rb.principal, b.X = rb.centre;
+    for (int a = 0; a < S; ++a) b.W[3 - S + a] = w_[i0 * S + a];
+    Eigen::Matrix3d R;
+    for (int k = 0; k < 3; ++k)
+      for (int a = 0; a < 3; ++a) R(a, k) = rb.axes[k][a];
+    b.q = quat_from_matrix(R);
     for (int a = 0; a < D; ++a) b.V[a] = p[a] / mtot;
     for (std::size_t k = 0; k < b.ids.size(); ++k) {
       const std::size_t i = static_cast<std::size_t>(b.ids[k]);
@@ -1293,13 +1281,22 @@ void Dem<D>::explain(std::ostream& out) const {
 
 }  // namespace
 
-RigidBody rigid_body(const std::vector<Vec3>& x, const std::vector<double>& mass, const std::vector<double>& radius) {
+RigidBody rigid_body(const std::vector<Vec3>& x, const std::vector<double>& mass, const std::vector<double>& radius, int dim) {
   RigidBody b;
   for (std::size_t k = 0; k < x.size(); ++k) {
     b.mass += mass[k];
     for (int a = 0; a < 3; ++a) b.centre[a] += mass[k] * x[k][a];
   }
   for (int a = 0; a < 3; ++a) b.centre[a] /= b.mass;
+  if (dim == 2) {
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const double dx = x[k][0] - b.centre[0], dy = x[k][1] - b.centre[1];
+      b.principal[2] += mass[k] * (0.5 * radius[k] * radius[k] + dx * dx + dy * dy);
+    }
+    b.tensor[2][2] = b.principal[2];
+    for (int k = 0; k < 3; ++k) b.axes[k][k] = 1;
+    return b;
+  }
   Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
   for (std::size_t k = 0; k < x.size(); ++k) {
     const Eigen::Vector3d d(x[k][0] - b.centre[0], x[k][1] - b.centre[1], x[k][2] - b.centre[2]);

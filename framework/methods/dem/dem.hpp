@@ -21,7 +21,9 @@ std::unique_ptr<Method> make_dem(Scene& scene);
 
 // A rigid clump of spheres: mass, centre, and the inertia tensor about the centre,
 // I = Σ [⅖ m_i r_i² 1 + m_i (|d_i|² 1 − d_i d_iᵀ)], d_i = x_i − X, diagonalised: principal moments
-// (ascending) and the principal axes (right-handed, axes[k] the k-th unit axis).
+// (ascending) and the principal axes (right-handed, axes[k] the k-th unit axis). dim 2: discs in
+// the xy plane, which turn about z alone: I_z = Σ [½ m_i r_i² + m_i |d_i|²], principal {0, 0, I_z},
+// the axes those of the lab frame.
 struct RigidBody {
   double mass = 0;
   Vec3 centre{0, 0, 0};
@@ -29,6 +31,6 @@ struct RigidBody {
   std::array<Vec3, 3> axes{};
   std::array<std::array<double, 3>, 3> tensor{};
 };
-RigidBody rigid_body(const std::vector<Vec3>& x, const std::vector<double>& mass, const std::vector<double>& radius);
+RigidBody rigid_body(const std::vector<Vec3>& x, const std::vector<double>& mass, const std::vector<double>& radius, int dim = 3);
 
 }  // namespace cf
