@@ -318,7 +318,7 @@ void parse_standing_time(const YamlCursor& st, Scene& s) {
   st.expect_map();
   st.allow_keys({"preset", "time", "temperature", "activation_energy", "setting_time", "water_binder", "number_concentration",
                  "water_viscosity", "clock_origin", "bond_stiffness_growth", "bond_stiffness_growth_scale", "clump_size",
-                 "clump_gap"});
+                 "clump_gap", "bond_placement", "floc_size"});
   spec.given = true;
   spec.where = st.loc();
   const dem::MortarPreset* preset = nullptr;
@@ -381,15 +381,24 @@ void parse_standing_time(const YamlCursor& st, Scene& s) {
     s.values.push_back({st.path() + ".bond_stiffness_growth.normal", in.dkn, "N/m^3", source});
     s.values.push_back({st.path() + ".bond_stiffness_growth.shear", in.dks, "N/m^3", source});
   }
-  if (st.has("clump_size")) {
-    YamlCursor cs = st.child("clump_size");
+  auto group_size = [&](const std::string& key, const std::string& what, const std::string& single) {
+    YamlCursor cs = st.child(key);
     double v = 0;
     if (!cs.node().IsScalar() || !(std::istringstream(cs.node().Scalar()) >> v) || v != std::floor(v))
-      cs.fail("expected a whole number of particles per clump");
-    if (v < 2) cs.fail(fmt::format("a clump links at least two particles, got clump_size {}; a clump of one particle is a plain particle", cs.node().Scalar()));
-    spec.clump_size = static_cast<std::size_t>(v);
-  }
+      cs.fail(fmt::format("expected a whole number of particles per {}", what));
+    if (v < 2) cs.fail(fmt::format("a {} links at least two particles, got {} {}; {}", what, key, cs.node().Scalar(), single));
+    return static_cast<std::size_t>(v);
+  };
+  if (st.has("clump_size")) spec.clump_size = group_size("clump_size", "clump", "a clump of one particle is a plain particle");
   spec.clump_gap = st.quantity("clump_gap", "m", Range::non_negative(), 0.0);
+  spec.bonds_flocculated = st.word("bond_placement", {"free_pairs", "flocculated"}, "free_pairs") == "flocculated";
+  if (st.has("floc_size")) {
+    if (!spec.bonds_flocculated)
+      st.child("floc_size").fail("floc_size sizes the flocs of bond_placement: flocculated; with free_pairs there are none");
+    spec.floc_size = group_size("floc_size", "floc", "a flocculated particle is bonded to flocculated neighbours");
+  } else {
+    spec.floc_size = spec.clump_size;  // the source gives no floc size; the clumps' is the one size it states
+  }
 }
 
 void parse_dem(const YamlCursor& d, Scene& s, int dim) {

@@ -144,7 +144,11 @@ struct StandingTimeSpec {
   dem::StandingTimeInputs inputs;  // kn0, ks0 come from the parallel_bond law at set-up
   double time = 0;              // standing time t after mixing, s
   std::size_t clump_size = 10;
-  double clump_gap = 0;         // m: particles this close count as touching when clumps grow
+  double clump_gap = 0;         // m: particles this close count as touching when clumps and flocs grow
+  // Which pairs get a parallel bond (bond_placement.hpp): SPEC §4's default, every free pair; or
+  // only pairs of flocculated particles (Fig. 4.2 b), N_f of them in flocs of floc_size.
+  bool bonds_flocculated = false;
+  std::size_t floc_size = 10;
 };
 
 struct DemSpec {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <random>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -296,4 +297,33 @@ TEST(BondPlacement, TheGapBondsNeighboursThatDoNotQuiteTouch) {
   // A clumped particle bonds with no one.
   EXPECT_EQ(place_bonds(touching_pairs(b.domain, b.x.data(), b.r.data(), 3, 0.1 * kR), {-1, 0, -1}),
             (std::vector<ParticlePair>{}));
+}
+
+// bond_placement: flocculated. Flocs grow over free particles only, so none holds a clumped
+// particle; their count is N_f / size rounded; a bond needs two flocculated particles.
+TEST(BondPlacement, FlocsAvoidTheClumpsAndOnlyTheirPairsBond) {
+  const Bed b = cubic(6, 6, 6);
+  const auto touching = touching_pairs(b.domain, b.x.data(), b.r.data(), b.n(), 0.0);
+  const ClumpSeeding clumps = seed_clumps(make_contact_graph(touching, b.n()), b.domain, b.x.data(), 50, 10, 11);
+  ASSERT_EQ(clumps.clumps(), 5u);
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const ClumpSeeding flocs = seed_flocs(touching, clumps.clump_of, b.domain, b.x.data(), 34, 10, seed);
+    EXPECT_EQ(flocs.requested, 3u);  // 3.4 rounded
+    ASSERT_EQ(flocs.clumps(), 3u);
+    std::vector<std::uint8_t> flocculated(b.n(), 0);
+    for (std::uint32_t i : flocs.members) {
+      EXPECT_EQ(clumps.clump_of[i], -1) << "particle " << i << " is clumped and flocculated";
+      flocculated[i] = 1;
+    }
+    const auto bonds = place_bonds(touching, clumps.clump_of, flocculated);
+    std::size_t expected = 0;
+    for (const auto& p : touching) expected += flocculated[p.i] && flocculated[p.j];
+    EXPECT_EQ(bonds.size(), expected);
+    for (const auto& p : bonds) EXPECT_TRUE(flocculated[p.i] && flocculated[p.j]);
+    // Each floc is connected, so it carries at least size - 1 bonds.
+    EXPECT_GE(bonds.size(), 3u * 9u);
+    EXPECT_LT(bonds.size(), place_bonds(touching, clumps.clump_of).size());
+  }
+  EXPECT_THROW(place_bonds(touching, clumps.clump_of, std::vector<std::uint8_t>(3, 1)), std::invalid_argument);
 }

@@ -54,10 +54,11 @@ struct Bed {
   cf::ParticleStore store;
   std::size_t n = 0;
 
-  Bed(double minutes, int seed) {
+  Bed(double minutes, int seed, std::vector<std::string> more = {}) {
     omp_set_num_threads(1);
-    scene = std::make_unique<cf::Scene>(cf::parse_scene_file(
-        source_path(kScene), {"dem.standing_time.time=" + std::to_string(minutes) + " min", "run.seed=" + std::to_string(seed)}));
+    more.push_back("dem.standing_time.time=" + std::to_string(minutes) + " min");
+    more.push_back("run.seed=" + std::to_string(seed));
+    scene = std::make_unique<cf::Scene>(cf::parse_scene_file(source_path(kScene), more));
     loader = std::make_unique<cf::PluginLoader>(std::vector<std::string>{CFSIM_PLUGIN_DIR});
     cf::resolve_plugins(*scene, *loader);
     method = cf::make_dem(*scene);
@@ -144,6 +145,53 @@ TEST_P(StandingTimeBed, ClumpsOfTheFormulaCountAndBondsOnlyBetweenFreeParticles)
 
 INSTANTIATE_TEST_SUITE_P(Series1, StandingTimeBed, ::testing::Values(26.0, 46.0),
                          [](const auto& info) { return std::to_string(static_cast<int>(info.param)) + "min"; });
+
+// bond_placement: flocculated (Fig. 4.2 b): round(N_f / 5) flocs of 5 touching free particles
+// (floc_size defaults to the clump size), a bond between every pair of them within the bond gap,
+// and no bond on any other particle.
+TEST(DemStandingTime, FlocculatedPlacementBondsOnlyTheFlocs) {
+  const double minutes = 46;
+  Bed bed(minutes, 1, {"dem.standing_time.bond_placement=flocculated"});
+  ASSERT_EQ(bed.n, 343u);
+  const double t = 60 * minutes, eta = 1e-3;
+  const double nf = 1 - clumped_fraction(minutes) - 3 * eta / (8 * 1.380649e-23 * 295.15 * t * 1e13 + 3 * eta);
+  const auto requested = static_cast<std::size_t>(std::floor(nf * bed.n / kSize + 0.5));
+  ASSERT_GE(requested, 2u);
+  const int K = static_cast<int>(bed.store.decl("contact.partner").components);
+  const std::int32_t* partner = bed.store.i32("contact.partner");
+  const std::uint8_t* bonded = bed.store.u8("contact.bonded");
+  const std::int32_t* clump = bed.store.i32("clump");
+  std::map<std::int64_t, std::size_t> index;
+  for (std::size_t i = 0; i < bed.n; ++i) index[bed.store.ids()[i]] = i;
+  std::set<std::size_t> bonded_particles;
+  std::size_t bonds = 0;
+  for (std::size_t i = 0; i < bed.n; ++i)
+    for (int s = 0; s < K; ++s)
+      if (partner[i * K + s] >= 0 && bonded[i * K + s]) {
+        ++bonds;
+        const std::size_t j = index.at(partner[i * K + s]);
+        EXPECT_TRUE(clump[i] < 0 && clump[j] < 0) << "bond on a clumped particle " << i << " or " << j;
+        bonded_particles.insert(i), bonded_particles.insert(j);
+      }
+  // Every floc member touches another, so the bonded particles are the flocculated ones.
+  EXPECT_EQ(bonded_particles.size(), requested * static_cast<std::size_t>(kSize));
+  std::size_t floc_pairs = 0, free_pairs = 0;
+  for (std::size_t i = 0; i < bed.n; ++i)
+    for (std::size_t j = i + 1; j < bed.n; ++j) {
+      floc_pairs += bonded_particles.count(i) && bonded_particles.count(j) && bed.near(i, j);
+      free_pairs += clump[i] < 0 && clump[j] < 0 && bed.near(i, j);
+    }
+  EXPECT_EQ(bonds, floc_pairs);
+  EXPECT_LT(bonds, free_pairs / 5);  // 30 of 343 particles flocculated against every free one
+  auto m = bed.method->metrics();
+  EXPECT_EQ(m.at("standing_time.flocs_requested"), requested);
+  EXPECT_EQ(m.at("standing_time.flocs_made"), requested);
+  EXPECT_EQ(m.at("standing_time.floc_size"), kSize);
+  EXPECT_NEAR(m.at("standing_time.flocculated_particles_target"), nf * bed.n, 1e-9 * bed.n);
+  EXPECT_EQ(m.at("standing_time.bonds_placed"), bonds);
+  // Flocs grow in the same bed as the clumps and leave them as they are.
+  EXPECT_EQ(m.at("standing_time.clumps_made"), Bed(minutes, 1).method->metrics().at("standing_time.clumps_made"));
+}
 
 TEST(DemStandingTime, MoreClumpsAt46ThanAt26Minutes) {
   const auto a = Bed(26, 1).method->metrics(), b = Bed(46, 1).method->metrics();
@@ -247,6 +295,12 @@ TEST(DemStandingTime, BadInputsAreRefusedWhereTheyAreWritten) {
   EXPECT_EQ(refused("clump_size: 5", "clump_size: 1"),
             "cfsim: " + f + ":15:17: dem.standing_time.clump_size: a clump links at least two particles, got clump_size 1; a clump "
             "of one particle is a plain particle");
+  EXPECT_EQ(refused("clump_gap: 0.05 mm", "clump_gap: 0.05 mm\n    floc_size: 4"),
+            "cfsim: " + f + ":17:16: dem.standing_time.floc_size: floc_size sizes the flocs of bond_placement: flocculated; "
+            "with free_pairs there are none");
+  EXPECT_EQ(refused("clump_gap: 0.05 mm", "clump_gap: 0.05 mm\n    bond_placement: flocculated\n    floc_size: 1"),
+            "cfsim: " + f + ":18:16: dem.standing_time.floc_size: a floc links at least two particles, got floc_size 1; a "
+            "flocculated particle is bonded to flocculated neighbours");
   EXPECT_EQ(refused("time: 26 min", "time: -5 min"),
             "cfsim: " + f + ":14:11: dem.standing_time.time: expected a value >= 0 (s), got -5 min");
   EXPECT_EQ(refused("preset: series_1", "preset: series_9"),

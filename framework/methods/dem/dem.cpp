@@ -15,6 +15,7 @@
 #include "core/errors.hpp"
 #include "core/pair_slabs.hpp"
 #include "geometry/fill.hpp"
+#include "methods/dem/bond_placement.hpp"
 #include "methods/dem/clump_seeding.hpp"
 #include "methods/dem/contact_graph.hpp"
 #include "methods/make_method.hpp"
@@ -214,6 +215,11 @@ class Dem final : public Method {
   dem::StandingTimeState standing_{};
   double clumped_target_ = 0;  // N_h
   std::size_t clumps_requested_ = 0, clumps_made_ = 0, bonds_placed_ = 0;
+  // bond_placement: flocculated — per particle id, whether it is flocculated (read by the start-of-run
+  // bond pass only); empty: every free pair bonds.
+  std::vector<std::uint8_t> flocculated_;
+  double flocculated_target_ = 0;  // N_f
+  std::size_t flocs_requested_ = 0, flocs_made_ = 0;
   std::vector<std::string> warnings_;
   // The settle stage (scene settle:): while it runs the walls hold still and only the walls of its
   // stage are there (wall_on_); its figures go to the metrics and the checkpoints.
@@ -400,7 +406,8 @@ void Dem<D>::seed_standing_time_clumps() {
   if (!st.given) return;
   standing_ = dem::evaluate(st.inputs, st.time);
   clumped_target_ = standing_.clumped_fraction * static_cast<double>(n_);
-  const auto graph = dem::make_contact_graph(dem::touching_pairs(scene_.domain, x_, r_, n_, st.clump_gap), n_);
+  const auto touching = dem::touching_pairs(scene_.domain, x_, r_, n_, st.clump_gap);
+  const auto graph = dem::make_contact_graph(touching, n_);
   dem::ClumpSeeding seeding;
   try {
     seeding = dem::seed_clumps(graph, scene_.domain, x_, clumped_target_, st.clump_size, scene_.seed);
@@ -419,6 +426,24 @@ void Dem<D>::seed_standing_time_clumps() {
                                     "particles): too few free touching particles; raise dem.standing_time.clump_gap or pack "
                                     "the bed denser",
                                     clumps_made_, clumps_requested_, st.clump_size, clumped_target_, n_));
+  if (!st.bonds_flocculated) return;
+  flocculated_target_ = standing_.flocculated_fraction * static_cast<double>(n_);
+  dem::ClumpSeeding flocs;
+  try {
+    // Its own stream of seeds: the clumps' stream would first redraw the clumps' seeds.
+    flocs = dem::seed_flocs(touching, seeding.clump_of, scene_.domain, x_, flocculated_target_, st.floc_size,
+                            scene_.seed ^ 0x9e3779b97f4a7c15ull);
+  } catch (const InputError& e) {
+    throw InputError(st.where, e.what());
+  }
+  flocs_requested_ = flocs.requested, flocs_made_ = flocs.clumps();
+  flocculated_.assign(n_, 0);  // ids are still the creation order here (as for the clumps)
+  for (std::uint32_t i : flocs.members) flocculated_[i] = 1;
+  if (flocs_made_ < flocs_requested_)
+    warnings_.push_back(fmt::format("dem.standing_time: made {} of the {} flocs of {} particles asked for (N_f = {:.1f} of {} "
+                                    "particles): too few free touching particles; raise dem.standing_time.clump_gap or pack "
+                                    "the bed denser",
+                                    flocs_made_, flocs_requested_, st.floc_size, flocculated_target_, n_));
 }
 
 template <int D>
@@ -742,6 +767,9 @@ std::map<std::string, double> Dem<D>::saved_state() const {
   m["standing_time.clumps_made"] = static_cast<double>(clumps_made_);
   m["standing_time.bonds_placed"] = static_cast<double>(bonds_placed_);
   m["standing_time.clumped_particles_target"] = clumped_target_;
+  m["standing_time.flocs_requested"] = static_cast<double>(flocs_requested_);
+  m["standing_time.flocs_made"] = static_cast<double>(flocs_made_);
+  m["standing_time.flocculated_particles_target"] = flocculated_target_;
   m["dem.builds_since_sort"] = builds_since_sort_;
   return m;
 }
@@ -758,6 +786,9 @@ void Dem<D>::restore_state(const std::map<std::string, double>& saved) {
   clumps_made_ = static_cast<std::size_t>(get("standing_time.clumps_made", double(clumps_made_)));
   bonds_placed_ = static_cast<std::size_t>(get("standing_time.bonds_placed", double(bonds_placed_)));
   clumped_target_ = get("standing_time.clumped_particles_target", clumped_target_);
+  flocs_requested_ = static_cast<std::size_t>(get("standing_time.flocs_requested", double(flocs_requested_)));
+  flocs_made_ = static_cast<std::size_t>(get("standing_time.flocs_made", double(flocs_made_)));
+  flocculated_target_ = get("standing_time.flocculated_particles_target", flocculated_target_);
   builds_since_sort_ = static_cast<int>(get("dem.builds_since_sort", 0));
   if (scene_.dem.standing_time.given) standing_ = dem::evaluate(scene_.dem.standing_time.inputs, scene_.dem.standing_time.time);
 }
@@ -983,6 +1014,8 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
           if (bond_pass && !pt.bonds) continue;
           // A clumped particle meets the others through the linear contact only (SPEC §4, Fig. 4.2 a).
           if (bond_pass && clump_ && (clump_[i] >= 0 || clump_[j] >= 0)) continue;
+          // bond_placement: flocculated — only two flocculated particles bond (Fig. 4.2 b).
+          if (bond_pass && !flocculated_.empty() && !(flocculated_[id_[i]] && flocculated_[id_[j]])) continue;
           const double reach = bond_pass ? rsum + pt.bond_gap : rsum;
           const std::int32_t code = static_cast<std::int32_t>(id_[j]);
           int s = hints[e] >= 0 && part[hints[e]] == code ? hints[e] : -1;
@@ -1244,6 +1277,12 @@ std::map<std::string, double> Dem<D>::metrics() const {
   m["standing_time.clumps_requested"] = static_cast<double>(clumps_requested_);
   m["standing_time.clumps_made"] = static_cast<double>(clumps_made_);
   m["standing_time.bonds_placed"] = static_cast<double>(bonds_placed_);
+  if (scene_.dem.standing_time.bonds_flocculated) {
+    m["standing_time.flocculated_particles_target"] = flocculated_target_;
+    m["standing_time.floc_size"] = static_cast<double>(scene_.dem.standing_time.floc_size);
+    m["standing_time.flocs_requested"] = static_cast<double>(flocs_requested_);
+    m["standing_time.flocs_made"] = static_cast<double>(flocs_made_);
+  }
   for (const DemPair& dp : scene_.dem.pairs)
     if (dp.plugin->info.name == "parallel_bond") {
       m["standing_time.kn_N_per_m3." + dp.label] = dp.values["normal_stiffness"];
@@ -1273,10 +1312,14 @@ void Dem<D>::explain(std::ostream& out) const {
                        scene_.settle.strike ? fmt::format(", struck off at {:g} m", scene_.settle.strike_height) : "");
   if (scene_.dem.standing_time.given)
     out << fmt::format("  standing time {:g} s: t_e = {:g} s, N_h/N = {:.4g}, N_f/N = {:.4g}; {} of {} clumps of {} particles, "
-                       "{} bonds between free particles\n",
+                       "{} bonds between {}\n",
                        scene_.dem.standing_time.time, standing_.equivalent_age, standing_.clumped_fraction,
                        standing_.flocculated_fraction, clumps_made_, clumps_requested_, scene_.dem.standing_time.clump_size,
-                       bonds_placed_);
+                       bonds_placed_,
+                       scene_.dem.standing_time.bonds_flocculated
+                           ? fmt::format("flocculated particles ({} of {} flocs of {})", flocs_made_, flocs_requested_,
+                                         scene_.dem.standing_time.floc_size)
+                           : std::string("free particles"));
 }
 
 }  // namespace
