@@ -223,6 +223,7 @@ TEST(DemStandingTime, SummaryAndExplainCarryTheFiguresAndTheBondStiffnesses) {
   EXPECT_GT(m["standing_time.flocculated_fraction"].get<double>(), 0);
   EXPECT_GT(m["standing_time.equivalent_age_s"].get<double>(), 26 * 60);  // 22 °C ages faster than 20 °C
   EXPECT_EQ(m["standing_time.clumps_made"], m["standing_time.clumps_requested"]);
+  EXPECT_EQ(m["bonds_intact"], m["standing_time.bonds_placed"]);  // a bed at rest breaks none
   EXPECT_TRUE(j["warnings"].empty()) << j["warnings"].dump();
   bool found = false;
   for (const auto& p : j["parameters"])

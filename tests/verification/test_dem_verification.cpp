@@ -271,6 +271,7 @@ TEST(DemVerification, BondInTensionBreaksAtItsStrength) {
     std::printf("bond: %.0f steps to the break: speed ratio %.6f (0.728869), error %.2e, %.3f s\n", n,
                 s["metrics"]["bond_speed_ratio"].get<double>(), err, s["wall_s"].get<double>());
     EXPECT_LT(err, 0.35 / n) << n << " steps to the break";
+    EXPECT_EQ(s["metrics"]["bonds_intact"].get<double>(), 0) << "the one bond broke";
     if (n > 100) {
       EXPECT_LT(err, 0.7 * prev) << "the error must fall as the step shrinks";
     }
@@ -297,6 +298,7 @@ void expect_bond_breaks_at_its_strength(const BondMode& m) {
     std::printf("%s: %.0f steps to the break: ratio %.6f, error %.2e, %.3f s\n", m.scene, n,
                 s["metrics"]["bond_speed_ratio"].get<double>(), err, s["wall_s"].get<double>());
     EXPECT_LT(err, m.c / n) << n << " steps to the break";
+    EXPECT_EQ(s["metrics"]["bonds_intact"].get<double>(), 0) << "the one bond broke";
     if (n > 100) {
       EXPECT_LT(err, 0.7 * prev) << "the error must fall as the step shrinks";
     }

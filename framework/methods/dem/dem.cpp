@@ -1250,14 +1250,17 @@ void Dem<D>::fail(const std::string& what, std::size_t i, double dt) {
 template <int D>
 std::map<std::string, double> Dem<D>::metrics() const {
   double ke = 0, ke_rot = 0, zmax = -std::numeric_limits<double>::infinity(), zsum = 0;
-  std::size_t pp = 0;
+  std::size_t pp = 0, intact = 0;
   const double c = inertia_factor();
   for (std::size_t i = 0; i < n_; ++i) {
     for (int a = 0; a < D; ++a) ke += 0.5 * m_[i] * v_[i * D + a] * v_[i * D + a];
     for (int a = 0; a < S; ++a) ke_rot += 0.5 * c * m_[i] * r_[i] * r_[i] * w_[i * S + a] * w_[i * S + a];
     zmax = std::max(zmax, x_[i * D + D - 1]);
     zsum += x_[i * D + D - 1];
-    for (int s = 0; s < K_; ++s) pp += partner_[i * K_ + s] >= 0;
+    for (int s = 0; s < K_; ++s) {
+      pp += partner_[i * K_ + s] >= 0;
+      intact += bonded_ && partner_[i * K_ + s] >= 0 && bonded_[i * K_ + s];
+    }
   }
   std::map<std::string, double> m = {{"kinetic_energy_J", ke},
           {"rotational_energy_J", ke_rot},
@@ -1267,6 +1270,7 @@ std::map<std::string, double> Dem<D>::metrics() const {
           {"time_step_s", dt_},
           {"critical_time_step_s", dt_crit_}};
   for (const auto& [k, v] : settle_figures_) m[k] = v;
+  if (bonded_) m["bonds_intact"] = static_cast<double>(intact);  // at the end: placed minus broken
   if (!scene_.dem.standing_time.given) return m;
   m["standing_time.clumped_fraction"] = standing_.clumped_fraction;
   m["standing_time.flocculated_fraction"] = standing_.flocculated_fraction;
