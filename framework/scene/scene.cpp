@@ -391,10 +391,14 @@ void parse_standing_time(const YamlCursor& st, Scene& s) {
   };
   if (st.has("clump_size")) spec.clump_size = group_size("clump_size", "clump", "a clump of one particle is a plain particle");
   spec.clump_gap = st.quantity("clump_gap", "m", Range::non_negative(), 0.0);
-  spec.bonds_flocculated = st.word("bond_placement", {"free_pairs", "flocculated"}, "free_pairs") == "flocculated";
+  const std::string placement = st.word("bond_placement", {"free_pairs", "across_clumps", "flocculated"}, "free_pairs");
+  using Placement = StandingTimeSpec::BondPlacement;
+  spec.bond_placement = placement == "flocculated" ? Placement::flocculated
+                        : placement == "across_clumps" ? Placement::across_clumps
+                                                       : Placement::free_pairs;
   if (st.has("floc_size")) {
-    if (!spec.bonds_flocculated)
-      st.child("floc_size").fail("floc_size sizes the flocs of bond_placement: flocculated; with free_pairs there are none");
+    if (spec.bond_placement != Placement::flocculated)
+      st.child("floc_size").fail(fmt::format("floc_size sizes the flocs of bond_placement: flocculated; with {} there are none", placement));
     spec.floc_size = group_size("floc_size", "floc", "a flocculated particle is bonded to flocculated neighbours");
   } else {
     spec.floc_size = spec.clump_size;  // the source gives no floc size; the clumps' is the one size it states

@@ -145,9 +145,10 @@ struct StandingTimeSpec {
   double time = 0;              // standing time t after mixing, s
   std::size_t clump_size = 10;
   double clump_gap = 0;         // m: particles this close count as touching when clumps and flocs grow
-  // Which pairs get a parallel bond (bond_placement.hpp): SPEC §4's default, every free pair; or
-  // only pairs of flocculated particles (Fig. 4.2 b), N_f of them in flocs of floc_size.
-  bool bonds_flocculated = false;
+  // Which pairs get a parallel bond (bond_placement.hpp): SPEC §4's default, every pair of free
+  // particles; every pair not inside one clump; or only pairs of flocculated particles (Fig. 4.2 b),
+  // N_f of them in flocs of floc_size.
+  enum class BondPlacement { free_pairs, across_clumps, flocculated } bond_placement = BondPlacement::free_pairs;
   std::size_t floc_size = 10;
 };
 

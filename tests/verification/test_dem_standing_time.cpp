@@ -193,6 +193,33 @@ TEST(DemStandingTime, FlocculatedPlacementBondsOnlyTheFlocs) {
   EXPECT_EQ(m.at("standing_time.clumps_made"), Bed(minutes, 1).method->metrics().at("standing_time.clumps_made"));
 }
 
+// bond_placement: across_clumps: every pair within the bond gap that is not inside one clump is
+// bonded, clumped particles included, so the clumps take no bond away from the net.
+TEST(DemStandingTime, AcrossClumpsPlacementKeepsTheClumpsBonds) {
+  Bed bed(46, 1, {"dem.standing_time.bond_placement=across_clumps"});
+  const int K = static_cast<int>(bed.store.decl("contact.partner").components);
+  const std::int32_t* partner = bed.store.i32("contact.partner");
+  const std::uint8_t* bonded = bed.store.u8("contact.bonded");
+  const std::int32_t* clump = bed.store.i32("clump");
+  std::map<std::int64_t, std::size_t> index;
+  for (std::size_t i = 0; i < bed.n; ++i) index[bed.store.ids()[i]] = i;
+  std::size_t bonds = 0, on_clumps = 0;
+  for (std::size_t i = 0; i < bed.n; ++i)
+    for (int s = 0; s < K; ++s)
+      if (partner[i * K + s] >= 0 && bonded[i * K + s]) {
+        ++bonds;
+        const std::size_t j = index.at(partner[i * K + s]);
+        EXPECT_FALSE(clump[i] >= 0 && clump[i] == clump[j]) << "bond inside clump " << clump[i];
+        on_clumps += clump[i] >= 0 || clump[j] >= 0;
+      }
+  std::size_t expected = 0;
+  for (std::size_t i = 0; i < bed.n; ++i)
+    for (std::size_t j = i + 1; j < bed.n; ++j) expected += !(clump[i] >= 0 && clump[i] == clump[j]) && bed.near(i, j);
+  EXPECT_EQ(bonds, expected);
+  EXPECT_GT(on_clumps, 0u);
+  EXPECT_GT(bonds, Bed(46, 1).method->metrics().at("standing_time.bonds_placed"));
+}
+
 TEST(DemStandingTime, MoreClumpsAt46ThanAt26Minutes) {
   const auto a = Bed(26, 1).method->metrics(), b = Bed(46, 1).method->metrics();
   EXPECT_GT(b.at("standing_time.clumps_made"), a.at("standing_time.clumps_made"));

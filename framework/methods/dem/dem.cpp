@@ -134,6 +134,7 @@ class Dem final : public Method {
   std::map<std::string, double> saved_state() const override;
   MethodClock& clock() override { return clock_; }
   void explain(std::ostream& out) const override;
+  std::string placement_words() const;  // which pairs the standing time bonded, for --explain
   std::size_t auxiliary_bytes() const override {
     std::size_t b = search_.allocated_bytes() + slabs_.bytes() + 8 * near_.capacity() + entry_slot_.capacity();
     for (const auto& tb : tbuf_)
@@ -218,6 +219,9 @@ class Dem final : public Method {
   // bond_placement: flocculated — per particle id, whether it is flocculated (read by the start-of-run
   // bond pass only); empty: every free pair bonds.
   std::vector<std::uint8_t> flocculated_;
+  // bond_placement: across_clumps — a clumped particle keeps its bonds to particles outside its clump.
+  const bool bonds_across_clumps_ =
+      scene_.dem.standing_time.given && scene_.dem.standing_time.bond_placement == StandingTimeSpec::BondPlacement::across_clumps;
   double flocculated_target_ = 0;  // N_f
   std::size_t flocs_requested_ = 0, flocs_made_ = 0;
   std::vector<std::string> warnings_;
@@ -426,7 +430,7 @@ void Dem<D>::seed_standing_time_clumps() {
                                     "particles): too few free touching particles; raise dem.standing_time.clump_gap or pack "
                                     "the bed denser",
                                     clumps_made_, clumps_requested_, st.clump_size, clumped_target_, n_));
-  if (!st.bonds_flocculated) return;
+  if (st.bond_placement != StandingTimeSpec::BondPlacement::flocculated) return;
   flocculated_target_ = standing_.flocculated_fraction * static_cast<double>(n_);
   dem::ClumpSeeding flocs;
   try {
@@ -1012,8 +1016,9 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
           const int pi = pair_index(mat_[i], mat_[j], false);
           const PairType& pt = pairs_[pi];
           if (bond_pass && !pt.bonds) continue;
-          // A clumped particle meets the others through the linear contact only (SPEC §4, Fig. 4.2 a).
-          if (bond_pass && clump_ && (clump_[i] >= 0 || clump_[j] >= 0)) continue;
+          // A clumped particle meets the others through the linear contact only (SPEC §4, Fig. 4.2 a),
+          // unless the standing time's bonds are placed across clumps.
+          if (bond_pass && clump_ && !bonds_across_clumps_ && (clump_[i] >= 0 || clump_[j] >= 0)) continue;
           // bond_placement: flocculated — only two flocculated particles bond (Fig. 4.2 b).
           if (bond_pass && !flocculated_.empty() && !(flocculated_[id_[i]] && flocculated_[id_[j]])) continue;
           const double reach = bond_pass ? rsum + pt.bond_gap : rsum;
@@ -1281,7 +1286,7 @@ std::map<std::string, double> Dem<D>::metrics() const {
   m["standing_time.clumps_requested"] = static_cast<double>(clumps_requested_);
   m["standing_time.clumps_made"] = static_cast<double>(clumps_made_);
   m["standing_time.bonds_placed"] = static_cast<double>(bonds_placed_);
-  if (scene_.dem.standing_time.bonds_flocculated) {
+  if (scene_.dem.standing_time.bond_placement == StandingTimeSpec::BondPlacement::flocculated) {
     m["standing_time.flocculated_particles_target"] = flocculated_target_;
     m["standing_time.floc_size"] = static_cast<double>(scene_.dem.standing_time.floc_size);
     m["standing_time.flocs_requested"] = static_cast<double>(flocs_requested_);
@@ -1293,6 +1298,20 @@ std::map<std::string, double> Dem<D>::metrics() const {
       m["standing_time.ks_N_per_m3." + dp.label] = dp.values["shear_stiffness"];
     }
   return m;
+}
+
+template <int D>
+std::string Dem<D>::placement_words() const {
+  const StandingTimeSpec& st = scene_.dem.standing_time;
+  switch (st.bond_placement) {
+    case StandingTimeSpec::BondPlacement::flocculated:
+      return fmt::format("flocculated particles ({} of {} flocs of {})", flocs_made_, flocs_requested_, st.floc_size);
+    case StandingTimeSpec::BondPlacement::across_clumps:
+      return "touching particles not in one clump";
+    case StandingTimeSpec::BondPlacement::free_pairs:
+      break;
+  }
+  return "free particles";
 }
 
 template <int D>
@@ -1320,10 +1339,7 @@ void Dem<D>::explain(std::ostream& out) const {
                        scene_.dem.standing_time.time, standing_.equivalent_age, standing_.clumped_fraction,
                        standing_.flocculated_fraction, clumps_made_, clumps_requested_, scene_.dem.standing_time.clump_size,
                        bonds_placed_,
-                       scene_.dem.standing_time.bonds_flocculated
-                           ? fmt::format("flocculated particles ({} of {} flocs of {})", flocs_made_, flocs_requested_,
-                                         scene_.dem.standing_time.floc_size)
-                           : std::string("free particles"));
+                       placement_words());
 }
 
 }  // namespace
