@@ -1,11 +1,13 @@
 # The funnel family for tools/compare.py (issue 6): series 1-4 at the dissertation's standing
 # times, three seeds each. prepare: the fill settles one bed per seed; every case of that seed runs
-# on it. Geometry reconstructed (SPEC §5.7). Two bond sets, each case run under both:
+# on it. Geometry reconstructed (SPEC §5.7). Two bond sets (and, for series 1, a second bond placement):
 #  * sNN_MM: the calibrated base set the scenes carry (Tables 4.2/4.3 times 45, calibrated on the
 #    series 1 flow-table spread; docs/calibration_dem.md; never on a funnel result);
 #  * sNN_MM_si: Tables 4.2/4.3 read as SI (factor 1): the bonds are mechanically negligible, so
 #    the standing time acts through the clumps alone (the SPEC §5.2 units note's alternative); the
-#    first and the last standing time of each series only.
+#    first and the last standing time of each series only;
+#  * s1_MM_ac: the calibrated set with bond_placement: across_clumps (clumped particles keep their
+#    bonds), series 1.
 family: funnel
 title: Funnel flow, standing-time DEM (series 1-4)
 variant: quick
@@ -20,6 +22,7 @@ metrics:
   - {key: no_flow, label: no flow, unit: '', scale: 1}
   - {key: standing_time.clumps_made, label: clumps, unit: '', scale: 1}
   - {key: standing_time.bonds_placed, label: bonds, unit: '', scale: 1}
+  - {key: bonds_intact, label: bonds intact at the end, unit: '', scale: 1}
 plots:
   - {csv: balance.csv, x: t, y: outflow_kg, label: outflow mass (kg), group_by: group}
 # The bond values of the Table-as-SI cases (the scene's own are 45 times these).
@@ -45,6 +48,10 @@ cases:
   - {name: s4_26, scene: funnel.yaml, set: {dem.standing_time.preset: series_4, dem.standing_time.time: 26 min}, seeds: [1, 2, 3], group: series 4, x: 26}
   - {name: s4_36, scene: funnel.yaml, set: {dem.standing_time.preset: series_4, dem.standing_time.time: 36 min}, seeds: [1, 2, 3], group: series 4, x: 36}
   - {name: s4_46, scene: funnel.yaml, set: {dem.standing_time.preset: series_4, dem.standing_time.time: 46 min}, seeds: [1, 2, 3], group: series 4, x: 46}
+  # The calibrated set with bond_placement: across_clumps (a clumped particle keeps its bonds), series 1.
+  - {name: s1_06_ac, scene: funnel.yaml, set: {dem.standing_time.preset: series_1, dem.standing_time.time: 6 min, dem.standing_time.bond_placement: across_clumps}, seeds: [1, 2, 3], group: series 1 (across clumps), x: 6}
+  - {name: s1_26_ac, scene: funnel.yaml, set: {dem.standing_time.preset: series_1, dem.standing_time.time: 26 min, dem.standing_time.bond_placement: across_clumps}, seeds: [1, 2, 3], group: series 1 (across clumps), x: 26}
+  - {name: s1_46_ac, scene: funnel.yaml, set: {dem.standing_time.preset: series_1, dem.standing_time.time: 46 min, dem.standing_time.bond_placement: across_clumps}, seeds: [1, 2, 3], group: series 1 (across clumps), x: 46}
   - {name: s1_06_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_1, dem.standing_time.time: 6 min}, seeds: [1, 2, 3], group: series 1 (Table SI), x: 6}
   - {name: s1_46_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_1, dem.standing_time.time: 46 min}, seeds: [1, 2, 3], group: series 1 (Table SI), x: 46}
   - {name: s2_06_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_2, dem.standing_time.time: 6 min}, seeds: [1, 2, 3], group: series 2 (Table SI), x: 6}
@@ -69,6 +76,7 @@ trends:
   - {name: outflow rate falls with standing time (series 3), metric: discharge_rate, order: decreasing, cases: [s3_06, s3_11, s3_16, s3_21], source: "ch. 3.4, 4.5"}
   - {name: outflow rate falls with standing time (series 4), metric: discharge_rate, order: decreasing, cases: [s4_06, s4_16, s4_26, s4_36, s4_46], source: "ch. 3.4, 4.5"}
   - {name: series 4 fastest at 6 min, metric: discharge_rate, order: decreasing, cases: [s4_06, s2_06], source: ch. 3.4}
+  - {name: "outflow rate falls with standing time (series 1, across clumps)", metric: discharge_rate, order: decreasing, cases: [s1_06_ac, s1_26_ac, s1_46_ac], source: "ch. 3.4, 4.5"}
   - {name: "outflow rate falls from the first to the last time (series 1, Table SI)", metric: discharge_rate, order: decreasing, cases: [s1_06_si, s1_46_si], source: "ch. 3.4, 4.5"}
   - {name: "outflow rate falls from the first to the last time (series 2, Table SI)", metric: discharge_rate, order: decreasing, cases: [s2_06_si, s2_16_si], source: "ch. 3.4, 4.5"}
   - {name: "outflow rate falls from the first to the last time (series 3, Table SI)", metric: discharge_rate, order: decreasing, cases: [s3_06_si, s3_21_si], source: "ch. 3.4, 4.5"}
