@@ -14,6 +14,7 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/particle_store.hpp"
@@ -72,6 +73,19 @@ struct Bed {
     return std::sqrt(d2);
   }
   bool near(std::size_t i, std::size_t j) const { return distance(i, j) <= 2 * kRadius + kGap; }
+  // The bonded pairs (store indices), each once.
+  std::vector<std::pair<std::size_t, std::size_t>> bonded_pairs() const {
+    const int K = static_cast<int>(store.decl("contact.partner").components);
+    const std::int32_t* partner = store.i32("contact.partner");
+    const std::uint8_t* bonded = store.u8("contact.bonded");
+    std::map<std::int64_t, std::size_t> index;
+    for (std::size_t i = 0; i < n; ++i) index[store.ids()[i]] = i;
+    std::vector<std::pair<std::size_t, std::size_t>> pairs;
+    for (std::size_t i = 0; i < n; ++i)
+      for (int s = 0; s < K; ++s)
+        if (partner[i * K + s] >= 0 && bonded[i * K + s]) pairs.emplace_back(i, index.at(partner[i * K + s]));
+    return pairs;
+  }
   // Persistent particle id → its clump (−1: free).
   std::map<std::int64_t, int> clump_of_id() const {
     std::map<std::int64_t, int> m;
@@ -116,19 +130,9 @@ TEST_P(StandingTimeBed, ClumpsOfTheFormulaCountAndBondsOnlyBetweenFreeParticles)
   }
 
   // Every bond joins two free particles, and every pair of free particles within the bond gap is bonded.
-  const int K = static_cast<int>(bed.store.decl("contact.partner").components);
-  const std::int32_t* partner = bed.store.i32("contact.partner");
-  const std::uint8_t* bonded = bed.store.u8("contact.bonded");
-  std::map<std::int64_t, std::size_t> index;
-  for (std::size_t i = 0; i < bed.n; ++i) index[bed.store.ids()[i]] = i;
-  std::size_t bonds = 0;
-  for (std::size_t i = 0; i < bed.n; ++i)
-    for (int s = 0; s < K; ++s)
-      if (partner[i * K + s] >= 0 && bonded[i * K + s]) {
-        ++bonds;
-        const std::size_t j = index.at(partner[i * K + s]);
-        EXPECT_TRUE(clump[i] < 0 && clump[j] < 0) << "bond between particles " << i << " and " << j;
-      }
+  const auto pairs = bed.bonded_pairs();
+  const std::size_t bonds = pairs.size();
+  for (const auto& [i, j] : pairs) EXPECT_TRUE(clump[i] < 0 && clump[j] < 0) << "bond between particles " << i << " and " << j;
   std::size_t free_pairs = 0;
   for (std::size_t i = 0; i < bed.n; ++i)
     for (std::size_t j = i + 1; j < bed.n; ++j) free_pairs += clump[i] < 0 && clump[j] < 0 && bed.near(i, j);
@@ -157,22 +161,14 @@ TEST(DemStandingTime, FlocculatedPlacementBondsOnlyTheFlocs) {
   const double nf = 1 - clumped_fraction(minutes) - 3 * eta / (8 * 1.380649e-23 * 295.15 * t * 1e13 + 3 * eta);
   const auto requested = static_cast<std::size_t>(std::floor(nf * bed.n / kSize + 0.5));
   ASSERT_GE(requested, 2u);
-  const int K = static_cast<int>(bed.store.decl("contact.partner").components);
-  const std::int32_t* partner = bed.store.i32("contact.partner");
-  const std::uint8_t* bonded = bed.store.u8("contact.bonded");
   const std::int32_t* clump = bed.store.i32("clump");
-  std::map<std::int64_t, std::size_t> index;
-  for (std::size_t i = 0; i < bed.n; ++i) index[bed.store.ids()[i]] = i;
+  const auto pairs = bed.bonded_pairs();
+  const std::size_t bonds = pairs.size();
   std::set<std::size_t> bonded_particles;
-  std::size_t bonds = 0;
-  for (std::size_t i = 0; i < bed.n; ++i)
-    for (int s = 0; s < K; ++s)
-      if (partner[i * K + s] >= 0 && bonded[i * K + s]) {
-        ++bonds;
-        const std::size_t j = index.at(partner[i * K + s]);
-        EXPECT_TRUE(clump[i] < 0 && clump[j] < 0) << "bond on a clumped particle " << i << " or " << j;
-        bonded_particles.insert(i), bonded_particles.insert(j);
-      }
+  for (const auto& [i, j] : pairs) {
+    EXPECT_TRUE(clump[i] < 0 && clump[j] < 0) << "bond on a clumped particle " << i << " or " << j;
+    bonded_particles.insert(i), bonded_particles.insert(j);
+  }
   // Every floc member touches another, so the bonded particles are the flocculated ones.
   EXPECT_EQ(bonded_particles.size(), requested * static_cast<std::size_t>(kSize));
   std::size_t floc_pairs = 0, free_pairs = 0;
@@ -197,21 +193,14 @@ TEST(DemStandingTime, FlocculatedPlacementBondsOnlyTheFlocs) {
 // bonded, clumped particles included, so the clumps take no bond away from the net.
 TEST(DemStandingTime, AcrossClumpsPlacementKeepsTheClumpsBonds) {
   Bed bed(46, 1, {"dem.standing_time.bond_placement=across_clumps"});
-  const int K = static_cast<int>(bed.store.decl("contact.partner").components);
-  const std::int32_t* partner = bed.store.i32("contact.partner");
-  const std::uint8_t* bonded = bed.store.u8("contact.bonded");
   const std::int32_t* clump = bed.store.i32("clump");
-  std::map<std::int64_t, std::size_t> index;
-  for (std::size_t i = 0; i < bed.n; ++i) index[bed.store.ids()[i]] = i;
-  std::size_t bonds = 0, on_clumps = 0;
-  for (std::size_t i = 0; i < bed.n; ++i)
-    for (int s = 0; s < K; ++s)
-      if (partner[i * K + s] >= 0 && bonded[i * K + s]) {
-        ++bonds;
-        const std::size_t j = index.at(partner[i * K + s]);
-        EXPECT_FALSE(clump[i] >= 0 && clump[i] == clump[j]) << "bond inside clump " << clump[i];
-        on_clumps += clump[i] >= 0 || clump[j] >= 0;
-      }
+  const auto pairs = bed.bonded_pairs();
+  const std::size_t bonds = pairs.size();
+  std::size_t on_clumps = 0;
+  for (const auto& [i, j] : pairs) {
+    EXPECT_FALSE(clump[i] >= 0 && clump[i] == clump[j]) << "bond inside clump " << clump[i];
+    on_clumps += clump[i] >= 0 || clump[j] >= 0;
+  }
   std::size_t expected = 0;
   for (std::size_t i = 0; i < bed.n; ++i)
     for (std::size_t j = i + 1; j < bed.n; ++j) expected += !(clump[i] >= 0 && clump[i] == clump[j]) && bed.near(i, j);
