@@ -3,7 +3,9 @@
 // The dissertation's Fig. 4.2 (b) bonds only two *flocculated* particles (`bond_placement:
 // flocculated`): N_f of (4-26) particles, taken as flocs of touching free particles, and a bond
 // between every touching pair of them. A clumped particle meets the others through the linear
-// contact only (Fig. 4.2 a), and pairs inside one clump are not computed at all.
+// contact only (Fig. 4.2 a), and pairs inside one clump are not computed at all — except with
+// `bond_placement: across_clumps`, where the method's bond pass also bonds a clumped particle to
+// the particles outside its clump (place_bonds below is the rule of the other two placements).
 #pragma once
 
 #include <cstdint>
