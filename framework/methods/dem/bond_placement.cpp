@@ -21,12 +21,9 @@ std::vector<ParticlePair> place_bonds(const std::vector<ParticlePair>& candidate
 ClumpSeeding seed_flocs(const std::vector<ParticlePair>& touching, const std::vector<std::int32_t>& clump_of,
                         const Domain& domain, const double* x, double flocculated_particles, std::size_t size,
                         std::uint64_t seed) {
-  std::vector<ParticlePair> free_pairs;
-  for (const auto& p : touching) {
-    if (p.i >= clump_of.size() || p.j >= clump_of.size()) throw std::invalid_argument("seed_flocs: pair out of range");
-    if (clump_of[p.i] < 0 && clump_of[p.j] < 0) free_pairs.push_back(p);
-  }
-  return seed_clumps(make_contact_graph(free_pairs, clump_of.size()), domain, x, flocculated_particles, size, seed);
+  // The free particles' touching pairs are what free_pairs would bond.
+  return seed_clumps(make_contact_graph(place_bonds(touching, clump_of), clump_of.size()), domain, x, flocculated_particles,
+                     size, seed);
 }
 
 }  // namespace cf::dem

@@ -651,6 +651,7 @@ void Dem<D>::setup(ParticleStore& store) {
     sort_and_build(store);
   }
   if (bonds_) contact_forces(0, 0, true);
+  flocculated_ = {};  // read by that bond pass alone
   if (bonded_)
     for (std::size_t g = 0; g < n_ * K_; ++g) bonds_placed_ += partner_[g] != kEmpty && bonded_[g];
   start_forces();
