@@ -6,6 +6,7 @@ cfsim_add_plugin(vgm KIND constitutive SOURCES constitutive/vgm/vgm.cpp)
 cfsim_add_plugin(repulsive KIND boundary SOURCES boundary/repulsive/repulsive.cpp)
 cfsim_add_plugin(murata_slip KIND boundary SOURCES boundary/murata_slip/murata_slip.cpp)
 cfsim_add_plugin(linear KIND contact SOURCES contact/linear/linear.cpp)
+cfsim_add_plugin(linear_rolling KIND contact SOURCES contact/linear_rolling/linear_rolling.cpp)
 cfsim_add_plugin(clump KIND contact SOURCES contact/clump/clump.cpp)
 cfsim_add_plugin(parallel_bond KIND contact SOURCES contact/parallel_bond/parallel_bond.cpp)
 

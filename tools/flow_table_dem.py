@@ -6,7 +6,10 @@ The factor multiplies every bond stiffness and strength together (k_n0, k_s0, th
 growth dk_n, dk_s, sigma_c, tau_c): one reading of the tables' units (SPEC 5.2 units note); the
 calibration in docs/calibration_dem.md varies it. Usage:
 
-  tools/flow_table_dem.py --series 1 --factor 1000 [--quick] [--friction 0.2] [--threads 1] --out DIR
+  tools/flow_table_dem.py --series 1 --factor 1000 [--quick] [--friction 0.2] [--rolling 0.1] [--threads 1] --out DIR
+
+--rolling MU_R gives the mortar and every wall the contact law linear_rolling with that rolling
+resistance coefficient (the same on all, combined by the minimum), instead of linear.
 """
 import argparse
 import json
@@ -17,6 +20,8 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # Table 4.2 (k_n0, k_s0, sigma_c, tau_c) (SPEC 5.2); Table 4.3's stiffness growth comes from the
 # series' preset, scaled by the same factor.
+# The walls of the flow-table scenes (dem.walls).
+WALLS = ["table", "cone", "fence", "collar"]
 BOND = {"normal_stiffness": 5500.0, "shear_stiffness": 600.0, "tensile_strength": 550.0, "shear_strength": 22.0}
 
 
@@ -30,6 +35,7 @@ def main():
     ap.add_argument("--series", type=int, choices=[1, 2, 3, 4], required=True)
     ap.add_argument("--factor", type=float, required=True, help="unit factor on the bond stiffnesses and strengths")
     ap.add_argument("--friction", type=float, help="particle friction (Table 4.1: 0.2)")
+    ap.add_argument("--rolling", type=float, help="rolling resistance coefficient mu_r (law linear_rolling)")
     ap.add_argument("--quick", action="store_true", help="the scene's quick variant")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--out", required=True)
@@ -43,13 +49,16 @@ def main():
     sets = bond_sets(a.factor) + a.set
     if a.friction is not None:
         sets.append(f"materials.mortar.friction={a.friction:g}")
+    if a.rolling is not None:
+        for entity in ["materials.mortar"] + [f"dem.walls.{w}" for w in WALLS]:
+            sets += [f"{entity}.law=linear_rolling", f"{entity}.rolling_friction={a.rolling:g}"]
     for s in sets:
         cmd += ["--set", s]
     print(" ".join(cmd), flush=True)
     rc = subprocess.call(cmd)
     summary = json.load(open(os.path.join(a.out, "summary.json")))
     m = summary["metrics"]
-    print(json.dumps({"series": a.series, "factor": a.factor, "quick": a.quick, "status": summary["status"],
+    print(json.dumps({"series": a.series, "factor": a.factor, "friction": a.friction, "rolling": a.rolling, "quick": a.quick, "status": summary["status"],
                       "ended_by": summary.get("ended_by"), "particles": summary["particles"]["total"],
                       "spread_mm": m.get("spread_mm"), "spread_stopped": m.get("spread_stopped"),
                       "spread_stop_time_s": m.get("spread_stop_time_s"), "steps": summary["steps"],

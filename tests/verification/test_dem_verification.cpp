@@ -7,7 +7,9 @@
 //      for several damping ratios, with errors that fall as the steps per contact grow (tolerance
 //      C / steps per contact);
 //  (2) a sphere on an incline (dem_incline.yaml) rolls without slipping (a = 5/7 g sin α) up to
-//      tan α = 3.5 f and slips beyond (a = g (sin α − f cos α)); a clump block
+//      tan α = 3.5 f and slips beyond (a = g (sin α − f cos α)); with rolling resistance
+//      (dem_incline_rolling.yaml) it holds still up to tan α = μ_r and rolls beyond at
+//      a = 5/7 g (sin α − μ_r cos α); a clump block
 //      (dem_incline_block.yaml) sticks below tan α = f and slides above it;
 //  (3) a parallel bond in tension (dem_bond.yaml), shear (dem_bond_shear.yaml), twist
 //      (dem_bond_twist.yaml) and bending (dem_bond_bending.yaml; discs: dem_bond_bending_2d.yaml)
@@ -154,6 +156,32 @@ TEST(DemVerification, SphereRollsWithoutSlippingUpToTanAlphaOf3Point5TimesFricti
     EXPECT_LT(error(s, "sphere_acceleration"), 0.01) << "tan a = " << t;
     EXPECT_LT(error(s, "sphere_spin_acceleration"), 0.01) << "tan a = " << t;
     EXPECT_GT(m["sphere_slip_fraction"].get<double>(), 0.05) << "tan a = " << t;
+  }
+}
+
+// Rolling resistance (linear_rolling, μ_r = 0.05, f = 0.2): the sphere holds still up to tan α = μ_r
+// and rolls beyond it at a = 5/7 g (sin α − μ_r cos α), its spin following its speed.
+TEST(DemVerification, RollingResistanceHoldsASphereUpToTanAlphaOfMuRAndSlowsItsRollBeyond) {
+  const double mu_r = 0.05;
+  for (double ratio : {0.5, 0.9, 1.5, 2.0, 4.0}) {  // tan α / μ_r
+    const double t = ratio * mu_r, a = std::atan(t);
+    const double rolling = ratio <= 1 ? 0.0 : 5.0 / 7.0 * kG * (std::sin(a) - mu_r * std::cos(a));
+    const auto s = incline("dem_incline_rolling.yaml", "rolling_resistance", t, rolling, set("probes.0.reference_spin", rolling / kR));
+    const auto& m = s["metrics"];
+    std::printf("rolling resistance: tan a = %.4f: accel %.6f (analytic %.6f), spin accel %.3f, %.3f s\n", t,
+                m["sphere_acceleration_m_per_s2"].get<double>(), rolling, m["sphere_spin_acceleration_rad_per_s2"].get<double>(),
+                s["wall_s"].get<double>());
+    if (rolling == 0) {
+      // Held: |a| / g, and the spin's rate in rad/s² (measured 2.7e-6 and 0.011 at tan α = 0.5 μ_r,
+      // against 116 rad/s² rolling at 1.5 μ_r), from the elastic rolling spring's ringing alone.
+      EXPECT_LT(error(s, "sphere_acceleration"), 1e-5) << "tan a = " << t;
+      EXPECT_LT(error(s, "sphere_spin_acceleration"), 0.1) << "tan a = " << t;
+    } else {
+      // Measured 1.7e-4 to 5e-4.
+      EXPECT_LT(error(s, "sphere_acceleration"), 2e-3) << "tan a = " << t;
+      EXPECT_LT(error(s, "sphere_spin_acceleration"), 2e-3) << "tan a = " << t;
+      EXPECT_LT(m["sphere_slip_fraction"].get<double>(), 1e-3) << "tan a = " << t;
+    }
   }
 }
 

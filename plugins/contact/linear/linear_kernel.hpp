@@ -1,0 +1,185 @@
+// The algebra of the `linear` contact (linear.cpp) and of `linear_rolling` (the same contact with
+// rolling resistance, plugins/contact/linear_rolling/), on one batch. Per contact, with unit normal
+// n (i towards j), overlap δ, relative contact velocity v of i:
+//     u_n = v·n (> 0 approaching), v_t = v − u_n n
+//     F_n = k_n δ + c_n u_n                     (repulsive when positive; `tension: clamp` floors it at 0)
+//     ξ  ← ξ rotated into the current tangent plane, then ξ += v_t Δt
+//     F_t = −k_s ξ − c_s v_t,  |F_t| ≤ f |F_n|  (on slip ξ = −(F_t + c_s v_t)/k_s)
+//     force on i = −F_n n + F_t,  torque_i = a_i × force,  torque_j = a_j × (−force)
+// Rolling resistance (EPSD2 of Iwashita & Oda 1998, as in Ai et al. 2011 and LIGGGHTS' epsd2),
+// with ω_r = (ω_i − ω_j) less its twist part (ω_r·n) n and R the effective radius:
+//     M_r ← M_r rotated into the tangent plane, then M_r −= k_r ω_r Δt,  k_r = k_s R²,
+//     |M_r| ≤ μ_r R |F_n|;  torque_i += M_r, torque_j −= M_r (a couple: no force)
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <stdexcept>
+#include <vector>
+
+#include "plugin/plugin_api.hpp"
+
+namespace cf::linear {
+
+struct Params {
+  double kn = 0, ks = 0, mu = 0;
+  double cn = 0, cs = 0;  // 2 C sqrt(k) of each dashpot: c = cn sqrt(m_eff)
+  bool clamp = false;
+  double rolling_friction = 0;  // μ_r; read only by the Rolling kernel
+};
+
+// Rotates a history vector into the plane normal to n, keeping its length. A select, not a branch
+// (a fresh spring has zero length and is left as it is): mispredicted branches cost more than the
+// square root.
+template <int D>
+inline void rotate_into_tangent_plane(double* x, const double* n) {
+  double xn = 0, x2 = 0;
+  for (int a = 0; a < D; ++a) xn += x[a] * n[a], x2 += x[a] * x[a];
+  double p2 = 0;
+  for (int a = 0; a < D; ++a) x[a] -= xn * n[a], p2 += x[a] * x[a];
+  const double s = p2 > 0 ? std::sqrt(x2 / (p2 > 0 ? p2 : 1.0)) : 1.0;
+  for (int a = 0; a < D; ++a) x[a] *= s;
+}
+
+// State arrays: b.state[0] the shear spring ξ (D per contact); with Rolling, b.state[1] the rolling
+// moment M_r (3 per contact in 3D, 1 about z in 2D).
+template <int D, bool Rolling>
+void evaluate(const Params& p, const ContactBatch& b) {
+  constexpr int S = D == 3 ? 3 : 1;
+  // The constants and arrays in locals: the stores below are doubles, which could alias the
+  // parameters, and would make the compiler load them again for every contact.
+  const double kn = p.kn, ks = p.ks, mu = p.mu, cn = p.cn, cs = p.cs, mu_r = p.rolling_friction, dt = b.dt;
+  const bool clamp = p.clamp;
+  const std::size_t count = b.n;
+  const double *normal = b.normal, *rel_velocity = b.rel_velocity, *overlap = b.overlap, *eff_mass = b.eff_mass;
+  const double *arm_i = b.arm_i, *arm_j = b.arm_j;
+  double *xi_all = b.state[0], *force = b.force, *torque_i = b.torque_i, *torque_j = b.torque_j;
+  double* roll_all = Rolling ? b.state[1] : nullptr;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double* n = normal + k * D;
+    const double* v = rel_velocity + k * D;
+    double* xi = xi_all + k * D;
+    // Apart: no contact. A bonded pair that has opened reaches every law of its pair (the
+    // parallel bond still pulls); the linear spring must not pull with it.
+    if (overlap[k] < 0) {
+      for (int a = 0; a < D; ++a) xi[a] = 0;
+      if constexpr (Rolling)
+        for (int a = 0; a < S; ++a) roll_all[k * S + a] = 0;
+      continue;
+    }
+    const double sm = std::sqrt(eff_mass[k]);
+    const double dn = cn * sm, ds = cs * sm;
+    double un = 0;
+    for (int a = 0; a < D; ++a) un += v[a] * n[a];
+    double fn = kn * overlap[k] + dn * un;
+    if (clamp && fn < 0) fn = 0;
+    rotate_into_tangent_plane<D>(xi, n);
+    double ft[D], ft2 = 0;
+    for (int a = 0; a < D; ++a) {
+      const double vt = v[a] - un * n[a];
+      xi[a] += vt * dt;
+      ft[a] = -ks * xi[a] - ds * vt;
+      ft2 += ft[a] * ft[a];
+    }
+    const double limit = mu * std::abs(fn);
+    if (ft2 > limit * limit) {
+      const double s = limit / std::sqrt(ft2);
+      for (int a = 0; a < D; ++a) {
+        ft[a] *= s;
+        xi[a] = ks > 0 ? -(ft[a] + ds * (v[a] - un * n[a])) / ks : 0;
+      }
+    }
+    double f[3] = {0, 0, 0};
+    for (int a = 0; a < D; ++a) f[a] = -fn * n[a] + ft[a], force[k * D + a] += f[a];
+    const double* ai = arm_i + k * D;
+    const double* aj = arm_j + k * D;
+    double* ti = torque_i + k * S;
+    double* tj = torque_j + k * S;
+    if constexpr (D == 3) {
+      ti[0] += ai[1] * f[2] - ai[2] * f[1], ti[1] += ai[2] * f[0] - ai[0] * f[2], ti[2] += ai[0] * f[1] - ai[1] * f[0];
+      tj[0] -= aj[1] * f[2] - aj[2] * f[1], tj[1] -= aj[2] * f[0] - aj[0] * f[2], tj[2] -= aj[0] * f[1] - aj[1] * f[0];
+    } else {
+      ti[0] += ai[0] * f[1] - ai[1] * f[0];
+      tj[0] -= aj[0] * f[1] - aj[1] * f[0];
+    }
+    if constexpr (Rolling) {
+      const double reff = b.eff_radius[k];
+      const double kr = ks * reff * reff, limit_r = mu_r * reff * std::abs(fn);
+      const double* w = b.rel_omega + k * S;
+      double* m = roll_all + k * S;
+      double m2 = 0;
+      if constexpr (D == 3) {
+        rotate_into_tangent_plane<3>(m, n);
+        const double wn = w[0] * n[0] + w[1] * n[1] + w[2] * n[2];
+        for (int a = 0; a < 3; ++a) m[a] -= kr * (w[a] - wn * n[a]) * dt, m2 += m[a] * m[a];
+      } else {
+        // Discs spin about z, which is always in the tangent plane of an in-plane normal.
+        m[0] -= kr * w[0] * dt, m2 = m[0] * m[0];
+      }
+      if (m2 > limit_r * limit_r) {
+        const double s = limit_r / std::sqrt(m2);
+        for (int a = 0; a < S; ++a) m[a] *= s;
+      }
+      for (int a = 0; a < S; ++a) ti[a] += m[a], tj[a] -= m[a];
+    }
+  }
+}
+
+// The schema both plugins share (per entity; combined per contact by dem.combine, or given per
+// pair under contacts:).
+enum Damping { kRatio = 0, kRestitution = 1 };
+enum Tension { kAllow = 0, kClamp = 1 };
+
+inline ParamSpec param(const char* name, const char* unit, const char* what, double def, double min, bool min_incl, double max,
+                       ParamSpec::Combine combine) {
+  ParamSpec p;
+  p.name = name, p.unit = unit, p.description = what, p.default_value = def;
+  p.min = min, p.min_inclusive = min_incl, p.max = max, p.combine = combine;
+  return p;
+}
+
+inline std::vector<ParamSpec> schema() {
+  using C = ParamSpec::Combine;
+  const double inf = INFINITY, required = NAN;
+  std::vector<ParamSpec> params = {
+      param("normal_stiffness", "N/m", "k_n, normal spring", required, 0, false, inf, C::series),
+      param("shear_stiffness", "N/m", "k_s, shear spring", required, 0, true, inf, C::series),
+      param("friction", "", "f, Coulomb friction coefficient", required, 0, true, inf, C::min),
+      param("normal_damping", "", "C_n, critical-damping ratio of the normal dashpot (damping: ratio)", 0, 0, true, 1, C::equal),
+      param("shear_damping", "", "C_s, critical-damping ratio of the shear dashpot", 0, 0, true, 1, C::equal),
+      param("restitution", "", "e, normal restitution coefficient (damping: restitution)", 1, 0, false, 1, C::equal),
+  };
+  ParamSpec damping = param("damping", "", "how the normal dashpot is given: a ratio C_n or a restitution e", kRatio, 0, true, 1, C::equal);
+  damping.choices = {"ratio", "restitution"};
+  ParamSpec tension = param("tension", "", "allow: the dashpot may pull at the end of a contact; clamp: F_n >= 0", kAllow, 0, true, 1, C::equal);
+  tension.choices = {"allow", "clamp"};
+  params.push_back(damping);
+  params.push_back(tension);
+  return params;
+}
+
+inline FieldSpec shear_spring_field() {
+  return FieldSpec{.name = "shear_spring",
+                   .components = FieldSpec::kVector,
+                   .output = false,
+                   .restart = true,
+                   .description = "xi, incremental shear displacement, m"};
+}
+
+// The kernel's constants from the schema's values; throws for a restitution given with damping: ratio.
+inline Params params_from(const ParamValues& v) {
+  double cn = v["normal_damping"];
+  if (static_cast<int>(v["damping"]) == kRestitution) {
+    const double le = std::log(v["restitution"]);
+    cn = -le / std::sqrt(M_PI * M_PI + le * le);
+  } else if (v["restitution"] != 1) {
+    throw std::invalid_argument("restitution is given but damping is 'ratio'; set damping: restitution to use it");
+  }
+  Params p;
+  p.kn = v["normal_stiffness"], p.ks = v["shear_stiffness"], p.mu = v["friction"];
+  p.cn = 2 * cn * std::sqrt(p.kn), p.cs = 2 * v["shear_damping"] * std::sqrt(p.ks);
+  p.clamp = static_cast<int>(v["tension"]) == kClamp;
+  return p;
+}
+
+}  // namespace cf::linear
