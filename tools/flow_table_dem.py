@@ -1,15 +1,18 @@
 #!/usr/bin/env python3
-"""Runs the DEM flow-table scene of one mortar series (configs/flow_table/dem_series<N>.yaml) with the
-parallel-bond values of Tables 4.2/4.3 multiplied by one unit factor, and prints the spread.
+"""Runs the DEM flow-table scene of one mortar series (configs/flow_table/dem_series<N>.yaml), optionally
+with another rolling resistance or with the parallel-bond values of Tables 4.2/4.3 multiplied by
+one unit factor, and prints the spread.
 
 The factor multiplies every bond stiffness and strength together (k_n0, k_s0, the standing-time
 growth dk_n, dk_s, sigma_c, tau_c): one reading of the tables' units (SPEC 5.2 units note); the
-calibration in docs/calibration_dem.md varies it. Usage:
+first calibration in docs/calibration_dem.md varied it. The scenes carry factor 1 (the tables as
+SI) and the calibrated rolling resistance. Usage:
 
-  tools/flow_table_dem.py --series 1 --factor 1000 [--quick] [--friction 0.2] [--rolling 0.1] [--threads 1] --out DIR
+  tools/flow_table_dem.py --series 1 [--factor 1] [--rolling 0.1] [--friction 0.2] [--quick] [--threads 1] --out DIR
 
---rolling MU_R gives the mortar and every wall the contact law linear_rolling with that rolling
-resistance coefficient (the same on all, combined by the minimum), instead of linear.
+--rolling MU_R gives the mortar and every wall that rolling resistance coefficient (the same on
+all; combined by the minimum); --rolling 0 is the linear contact without rolling resistance, with
+forces identical to the `linear` law's.
 """
 import argparse
 import json
@@ -33,7 +36,7 @@ def bond_sets(factor):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--series", type=int, choices=[1, 2, 3, 4], required=True)
-    ap.add_argument("--factor", type=float, required=True, help="unit factor on the bond stiffnesses and strengths")
+    ap.add_argument("--factor", type=float, default=1.0, help="unit factor on the bond stiffnesses and strengths (default 1: as SI)")
     ap.add_argument("--friction", type=float, help="particle friction (Table 4.1: 0.2)")
     ap.add_argument("--rolling", type=float, help="rolling resistance coefficient mu_r (law linear_rolling)")
     ap.add_argument("--quick", action="store_true", help="the scene's quick variant")
@@ -51,7 +54,7 @@ def main():
         sets.append(f"materials.mortar.friction={a.friction:g}")
     if a.rolling is not None:
         for entity in ["materials.mortar"] + [f"dem.walls.{w}" for w in WALLS]:
-            sets += [f"{entity}.law=linear_rolling", f"{entity}.rolling_friction={a.rolling:g}"]
+            sets.append(f"{entity}.rolling_friction={a.rolling:g}")
     for s in sets:
         cmd += ["--set", s]
     print(" ".join(cmd), flush=True)

@@ -12,21 +12,24 @@
 # at 0, and then the standing-time set-up (clumps, bonds) is made in the settled contacts.
 # Contacts: Table 4.1 per entity combined by series_min (particle-particle k_n 250, k_s 100 N/m,
 # friction 0.2; particle-wall k_n ~500, k_s ~200 N/m, friction 0.2), damping ratios C_n 0.3,
-# C_s 0.1 (Table 4.2), a parallel bond (Table 4.2, in parallel with the linear contact) between
-# the free touching particles with k(t) of the standing-time model at the first test time, 6 min.
-# The bond values are the calibrated base set (docs/calibration_dem.md).
+# C_s 0.1 (Table 4.2), with rolling resistance (law linear_rolling) of coefficient mu_r = 0.1 on
+# every entity: the one calibrated base parameter (docs/calibration_dem.md; spheres without it
+# have a bounded angle of repose). A parallel bond (Tables 4.2, 4.3 read as SI, in parallel with
+# the linear contact) between the free touching particles with k(t) of the standing-time model at
+# the first test time, 6 min.
 # Run: the cone is lifted vertically at 100/3 mm/s (its rim clears the 60 mm pile within 1.8 s,
 # it stops 100 mm up at 3 s); the run ends when the spreading has stopped (spread probe: radius
 # changing by < 5 mm/s over 0.5 s, looked for from 3 s on).
 # Quick variant (CI, `--variant quick`): r 2-4 mm, 8x fewer particles (lattice 8.2 mm), a 2.8x larger
 # time step, the spread probe's gap 20 mm;
-# clumps of 10 and the bond radius scale with r, so the bed is coarser in every respect and its
+# clumps of 10 and the bond radius scale with r, so the bed is coarser in every respect (its rolling
+# resistance is calibrated at that size, below), and its
 # spread is reported, not compared with 210 mm.
 name: flow-table-dem-series-1
 description: JIS flow table, mortar series 1 at 6 min, standing-time DEM, filled by settling
 method: dem
 dimension: 3
-# Wide: a sphere that leaves the heap rolls on (no rolling resistance) to the fence; the spread probe ignores it.
+# Wide: a sphere that leaves the heap rolls on to the fence; the spread probe ignores it.
 domain: {min: [-1.0, -1.0, -0.005], max: [1.0, 1.0, 0.42]}
 gravity: [0, 0, -12.25]
 settle:
@@ -38,25 +41,27 @@ dem:
   safety_factor: 0.5               # of sqrt(m_min/k_max): 0.25 of the Verlet limit 2 sqrt(m/k)
   max_contacts: 16
   walls:
-    table: {plane: {point: [0, 0, 0], normal: [0, 0, 1]}, law: linear, normal_stiffness: 2.0e6,
+    table: {plane: {point: [0, 0, 0], normal: [0, 0, 1]}, law: linear_rolling, rolling_friction: 0.1, normal_stiffness: 2.0e6,
             shear_stiffness: 2.0e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
     cone:
       cone: {base: [0, 0, 0], axis: [0, 0, 1], height: 0.06, base_radius: 0.05, top_radius: 0.035, open: true}
       motion: [{until: 3, velocity: [0, 0, 0.0333333]}]
-      law: linear
+      law: linear_rolling
+      rolling_friction: 0.1
       normal_stiffness: 2.0e6
       shear_stiffness: 2.0e6
       friction: 0.4
       normal_damping: 0.3
       shear_damping: 0.1
-    # A fence far outside any spread: a grain that leaves the heap rolls on (no rolling resistance)
+    # A fence far outside any spread: a grain that leaves the heap rolls on
     # and would otherwise leave the domain, which ends the run; the spread probe ignores it anyway.
-    fence: {cylinder: {base: [0, 0, 0], axis: [0, 0, 1], height: 0.05, radius: 0.95, open: true}, law: linear,
+    fence: {cylinder: {base: [0, 0, 0], axis: [0, 0, 1], height: 0.05, radius: 0.95, open: true}, law: linear_rolling, rolling_friction: 0.1,
             normal_stiffness: 2.0e6, shear_stiffness: 2.0e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
     collar:
       cylinder: {base: [0, 0, 0.06], axis: [0, 0, 1], height: 0.35, radius: 0.035, open: true}
       stage: settle
-      law: linear
+      law: linear_rolling
+      rolling_friction: 0.1
       normal_stiffness: 2.0e6
       shear_stiffness: 2.0e6
       friction: 0.4
@@ -67,14 +72,12 @@ dem:
     time: 6 min
     clump_size: 10
     clump_gap: 0.1 mm
-    # Calibrated base set (docs/calibration_dem.md): the preset's (Table 4.3) growth times the unit factor 45 (20 in the quick variant).
-    bond_stiffness_growth_scale: 45
   contacts:
-    # Calibrated base set (docs/calibration_dem.md): Table 4.2 times the unit factor 45 (20 in the quick variant).
-    - {between: [mortar, mortar], law: parallel_bond, add: true, radius_multiplier: 0.5, normal_stiffness: 247500,
-       shear_stiffness: 27000, tensile_strength: 24750, shear_strength: 990, stiffness_radius: 2 mm, bond_gap: 0.1 mm}
+    # Table 4.2 as SI (k_0 A ~ 0.01 N/m: the standing time acts through the clumps; docs/calibration_dem.md).
+    - {between: [mortar, mortar], law: parallel_bond, add: true, radius_multiplier: 0.5, normal_stiffness: 5500,
+       shear_stiffness: 600, tensile_strength: 550, shear_strength: 22, stiffness_radius: 2 mm, bond_gap: 0.1 mm}
 materials:
-  mortar: {density: 2088, law: linear, normal_stiffness: 500, shear_stiffness: 200, friction: 0.2,
+  mortar: {density: 2088, law: linear_rolling, rolling_friction: 0.1, normal_stiffness: 500, shear_stiffness: 200, friction: 0.2,
            normal_damping: 0.3, shear_damping: 0.1}
 regions:
   # The cone, kept 2.6 mm off its wall and 2.5 mm off the table; the collar's column above it.
@@ -106,11 +109,11 @@ variants:
     regions.1.jitter: 0.1 mm
     regions.1.cylinder: {base: [0, 0, 0.0605], axis: [0, 0, 1], height: 0.3, radius: 0.0304}
     dem.contacts.0.stiffness_radius: 4 mm
-    # The bond's unit factor calibrated at this size (docs/calibration_dem.md): 20, against 45 at full size.
-    dem.contacts.0.normal_stiffness: 110000
-    dem.contacts.0.shear_stiffness: 12000
-    dem.contacts.0.tensile_strength: 11000
-    dem.contacts.0.shear_strength: 440
-    dem.standing_time.bond_stiffness_growth_scale: 20
+    # The rolling resistance calibrated at this size (docs/calibration_dem.md): 0.088, against 0.1 at full size.
+    materials.mortar.rolling_friction: 0.088
+    dem.walls.table.rolling_friction: 0.088
+    dem.walls.cone.rolling_friction: 0.088
+    dem.walls.fence.rolling_friction: 0.088
+    dem.walls.collar.rolling_friction: 0.088
     probes.0.gap: 0.02
     output.vtk: false

@@ -1,13 +1,14 @@
 # The funnel family for tools/compare.py (issue 6): series 1-4 at the dissertation's standing
-# times, three seeds each. prepare: the fill settles one bed per seed; every case of that seed runs
-# on it. Geometry reconstructed (SPEC §5.7). Two bond sets (and, for series 1, a second bond placement):
-#  * sNN_MM: the calibrated base set the scenes carry (Tables 4.2/4.3 times 45, calibrated on the
-#    series 1 flow-table spread; docs/calibration_dem.md; never on a funnel result);
-#  * sNN_MM_si: Tables 4.2/4.3 read as SI (factor 1): the bonds are mechanically negligible, so
-#    the standing time acts through the clumps alone (the SPEC §5.2 units note's alternative); the
-#    first and the last standing time of each series only;
-#  * s1_MM_ac: the calibrated set with bond_placement: across_clumps (clumped particles keep their
-#    bonds), series 1.
+# times, three seeds each. The prepare step settles one bed per seed (the fill); every case of that
+# seed runs on it. Geometry reconstructed (SPEC §5.7). Three parameter sets:
+#  * sNN_MM: the calibrated base set the scenes carry (Tables 4.2/4.3 read as SI, rolling
+#    resistance mu_r = 0.1 calibrated on the series 1 flow-table spread; docs/calibration_dem.md;
+#    never on a funnel result);
+#  * s1_MM_nr: the same without rolling resistance (mu_r = 0: the linear contact alone), series 1
+#    at the first and the last time: what the rolling resistance does to the funnel;
+#  * s1_MM_f45: the first base set (docs/calibration_dem.md, "The first base set"): Tables 4.2/4.3
+#    times the unit factor 45 and no rolling resistance, series 1 (on the same beds, settled with
+#    mu_r = 0.1).
 family: funnel
 title: Funnel flow, standing-time DEM (series 1-4)
 variant: quick
@@ -25,10 +26,14 @@ metrics:
   - {key: bonds_intact, label: bonds intact at the end, unit: '', scale: 1}
 plots:
   - {csv: balance.csv, x: t, y: outflow_kg, label: outflow mass (kg), group_by: group}
-# The bond values of the Table-as-SI cases (the scene's own are 45 times these).
-table_si: &table_si {dem.contacts.0.normal_stiffness: 5500, dem.contacts.0.shear_stiffness: 600,
-                     dem.contacts.0.tensile_strength: 550, dem.contacts.0.shear_strength: 22,
-                     dem.standing_time.bond_stiffness_growth_scale: 1}
+# Every entity of the funnel scene with no rolling resistance (the _nr and _f45 cases).
+no_rolling: &no_rolling {materials.paste.rolling_friction: 0, dem.walls.tube.rolling_friction: 0, dem.walls.cone.rolling_friction: 0,
+                         dem.walls.plug.rolling_friction: 0, dem.walls.floor.rolling_friction: 0, dem.walls.x_lo.rolling_friction: 0,
+                         dem.walls.x_hi.rolling_friction: 0, dem.walls.y_lo.rolling_friction: 0, dem.walls.y_hi.rolling_friction: 0}
+# The first base set: no rolling resistance, and the bonds of Tables 4.2/4.3 times 45.
+factor_45: &factor_45 {<<: *no_rolling, dem.contacts.0.normal_stiffness: 247500, dem.contacts.0.shear_stiffness: 27000,
+                       dem.contacts.0.tensile_strength: 24750, dem.contacts.0.shear_strength: 990,
+                       dem.standing_time.bond_stiffness_growth_scale: 45}
 prepare:
   scene: fill.yaml
   pass: {regions.0.points: points.txt}
@@ -48,37 +53,31 @@ cases:
   - {name: s4_26, scene: funnel.yaml, set: {dem.standing_time.preset: series_4, dem.standing_time.time: 26 min}, seeds: [1, 2, 3], group: series 4, x: 26}
   - {name: s4_36, scene: funnel.yaml, set: {dem.standing_time.preset: series_4, dem.standing_time.time: 36 min}, seeds: [1, 2, 3], group: series 4, x: 36}
   - {name: s4_46, scene: funnel.yaml, set: {dem.standing_time.preset: series_4, dem.standing_time.time: 46 min}, seeds: [1, 2, 3], group: series 4, x: 46}
-  # The calibrated set with bond_placement: across_clumps (a clumped particle keeps its bonds), series 1.
-  - {name: s1_06_ac, scene: funnel.yaml, set: {dem.standing_time.preset: series_1, dem.standing_time.time: 6 min, dem.standing_time.bond_placement: across_clumps}, seeds: [1, 2, 3], group: series 1 (across clumps), x: 6}
-  - {name: s1_26_ac, scene: funnel.yaml, set: {dem.standing_time.preset: series_1, dem.standing_time.time: 26 min, dem.standing_time.bond_placement: across_clumps}, seeds: [1, 2, 3], group: series 1 (across clumps), x: 26}
-  - {name: s1_46_ac, scene: funnel.yaml, set: {dem.standing_time.preset: series_1, dem.standing_time.time: 46 min, dem.standing_time.bond_placement: across_clumps}, seeds: [1, 2, 3], group: series 1 (across clumps), x: 46}
-  - {name: s1_06_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_1, dem.standing_time.time: 6 min}, seeds: [1, 2, 3], group: series 1 (Table SI), x: 6}
-  - {name: s1_46_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_1, dem.standing_time.time: 46 min}, seeds: [1, 2, 3], group: series 1 (Table SI), x: 46}
-  - {name: s2_06_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_2, dem.standing_time.time: 6 min}, seeds: [1, 2, 3], group: series 2 (Table SI), x: 6}
-  - {name: s2_16_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_2, dem.standing_time.time: 16 min}, seeds: [1, 2, 3], group: series 2 (Table SI), x: 16}
-  - {name: s3_06_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_3, dem.standing_time.time: 6 min}, seeds: [1, 2, 3], group: series 3 (Table SI), x: 6}
-  - {name: s3_21_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_3, dem.standing_time.time: 21 min}, seeds: [1, 2, 3], group: series 3 (Table SI), x: 21}
-  - {name: s4_06_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_4, dem.standing_time.time: 6 min}, seeds: [1, 2, 3], group: series 4 (Table SI), x: 6}
-  - {name: s4_46_si, scene: funnel.yaml, set: {<<: *table_si, dem.standing_time.preset: series_4, dem.standing_time.time: 46 min}, seeds: [1, 2, 3], group: series 4 (Table SI), x: 46}
+  # Without rolling resistance, series 1.
+  - {name: s1_06_nr, scene: funnel.yaml, set: {<<: *no_rolling, dem.standing_time.preset: series_1, dem.standing_time.time: 6 min}, seeds: [1, 2, 3], group: series 1 (no rolling resistance), x: 6}
+  - {name: s1_46_nr, scene: funnel.yaml, set: {<<: *no_rolling, dem.standing_time.preset: series_1, dem.standing_time.time: 46 min}, seeds: [1, 2, 3], group: series 1 (no rolling resistance), x: 46}
+  # The first base set (bond factor 45, no rolling resistance), series 1.
+  - {name: s1_06_f45, scene: funnel.yaml, set: {<<: *factor_45, dem.standing_time.preset: series_1, dem.standing_time.time: 6 min}, seeds: [1, 2, 3], group: series 1 (first base set), x: 6}
+  - {name: s1_26_f45, scene: funnel.yaml, set: {<<: *factor_45, dem.standing_time.preset: series_1, dem.standing_time.time: 26 min}, seeds: [1, 2, 3], group: series 1 (first base set), x: 26}
+  - {name: s1_46_f45, scene: funnel.yaml, set: {<<: *factor_45, dem.standing_time.preset: series_1, dem.standing_time.time: 46 min}, seeds: [1, 2, 3], group: series 1 (first base set), x: 46}
 experiments:
   - {case: s2_06, metric: flow_time_s, value: 9, source: "ch. 4.5 (total flow time about 9 s; full variant only)"}
   - {case: s2_16, metric: no_flow, value: true, source: ch. 4.5}
   - {case: s3_21, metric: no_flow, value: false, source: ch. 4.5}
   - {case: s4_46, metric: no_flow, value: false, source: ch. 4.5}
   - {case: s1_46, metric: no_flow, value: false, source: "ch. 3.4, 4.5"}
-  - {case: s2_16_si, metric: no_flow, value: true, source: ch. 4.5}
-  - {case: s3_21_si, metric: no_flow, value: false, source: ch. 4.5}
-  - {case: s4_46_si, metric: no_flow, value: false, source: ch. 4.5}
-  - {case: s1_46_si, metric: no_flow, value: false, source: "ch. 3.4, 4.5"}
+  - {case: s1_46_f45, metric: no_flow, value: false, source: "ch. 3.4, 4.5"}
 trends:
   - {name: outflow rate falls with standing time (series 1), metric: discharge_rate, order: decreasing, cases: [s1_06, s1_26, s1_46], source: "ch. 3.4, 4.5"}
   - {name: outflow rate falls with standing time (series 2), metric: discharge_rate, order: decreasing, cases: [s2_06, s2_11, s2_16], source: "ch. 3.4, 4.5"}
   - {name: outflow rate falls with standing time (series 3), metric: discharge_rate, order: decreasing, cases: [s3_06, s3_11, s3_16, s3_21], source: "ch. 3.4, 4.5"}
   - {name: outflow rate falls with standing time (series 4), metric: discharge_rate, order: decreasing, cases: [s4_06, s4_16, s4_26, s4_36, s4_46], source: "ch. 3.4, 4.5"}
+  - {name: outflow rate falls from the first to the last time (series 1), metric: discharge_rate, order: decreasing, cases: [s1_06, s1_46], source: "ch. 3.4, 4.5"}
+  - {name: outflow rate falls from the first to the last time (series 2), metric: discharge_rate, order: decreasing, cases: [s2_06, s2_16], source: "ch. 3.4, 4.5"}
+  - {name: outflow rate falls from the first to the last time (series 3), metric: discharge_rate, order: decreasing, cases: [s3_06, s3_21], source: "ch. 3.4, 4.5"}
+  - {name: outflow rate falls from the first to the last time (series 4), metric: discharge_rate, order: decreasing, cases: [s4_06, s4_46], source: "ch. 3.4, 4.5"}
   - {name: series 4 fastest at 6 min, metric: discharge_rate, order: decreasing, cases: [s4_06, s2_06], source: ch. 3.4}
-  - {name: "outflow rate falls with standing time (series 1, across clumps)", metric: discharge_rate, order: decreasing, cases: [s1_06_ac, s1_26_ac, s1_46_ac], source: "ch. 3.4, 4.5"}
-  - {name: "outflow rate falls from the first to the last time (series 1, Table SI)", metric: discharge_rate, order: decreasing, cases: [s1_06_si, s1_46_si], source: "ch. 3.4, 4.5"}
-  - {name: "outflow rate falls from the first to the last time (series 2, Table SI)", metric: discharge_rate, order: decreasing, cases: [s2_06_si, s2_16_si], source: "ch. 3.4, 4.5"}
-  - {name: "outflow rate falls from the first to the last time (series 3, Table SI)", metric: discharge_rate, order: decreasing, cases: [s3_06_si, s3_21_si], source: "ch. 3.4, 4.5"}
-  - {name: "outflow rate falls from the first to the last time (series 4, Table SI)", metric: discharge_rate, order: decreasing, cases: [s4_06_si, s4_46_si], source: "ch. 3.4, 4.5"}
-  - {name: series 4 fastest at 6 min (Table SI), metric: discharge_rate, order: decreasing, cases: [s4_06_si, s2_06_si], source: ch. 3.4}
+  - {name: "series 3 faster than series 2 at 11 min", metric: discharge_rate, order: decreasing, cases: [s3_11, s2_11], source: ch. 3.4}
+  - {name: "series 4 faster than series 2 and 3 at 16 min", metric: discharge_rate, order: decreasing, cases: [s4_16, s3_16, s2_16], source: ch. 3.4}
+  - {name: "outflow rate falls from the first to the last time (series 1, no rolling resistance)", metric: discharge_rate, order: decreasing, cases: [s1_06_nr, s1_46_nr], source: "ch. 3.4, 4.5"}
+  - {name: "outflow rate falls with standing time (series 1, first base set)", metric: discharge_rate, order: decreasing, cases: [s1_06_f45, s1_26_f45, s1_46_f45], source: "ch. 3.4, 4.5"}

@@ -4,7 +4,8 @@
 # long (0.230 L in the cone, 0.236 L with the tube). The outlet's lower end is at z = 0.100 m; the
 # plug closes it there. Particles (r uniform 1-2 mm, rho 2088, Table 4.1 per entity, combined in
 # series / by the minimum: k_n = 250, k_s = 100 N/m between particles, about 500, 200 N/m and
-# friction 0.2 against the walls; damping ratios C_n = 0.3, C_s = 0.1 of Table 4.2) start on a 4 mm
+# friction 0.2 against the walls; damping ratios C_n = 0.3, C_s = 0.1 of Table 4.2; rolling resistance
+# mu_r = 0.1, the calibrated base parameter, docs/calibration_dem.md) start on a 4 mm
 # lattice in the cone, the tube and a fill column above the rim (a temporary wall of this step only)
 # and settle under the DEM's raised gravity (12.25 m/s^2) with the plug in place. The end state is
 # written as points.txt ("x y z r"), the bed of configs/funnel/funnel.yaml, which strikes it off at
@@ -22,15 +23,15 @@ dem:
   skin: 2 mm               # neighbour search margin: fewer rebuilds while the bed falls (2.4x faster than the 0.4 mm default here)
   walls:
     tube: {cylinder: {base: [0, 0, 0.100], axis: [0, 0, 1], height: 0.020, radius: 0.010, open: true},
-           law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
+           law: linear_rolling, rolling_friction: 0.1, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
     cone: {cone: {base: [0, 0, 0.120], axis: [0, 0, 1], height: 0.071, base_radius: 0.010, top_radius: 0.050, open: true},
-           law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
+           law: linear_rolling, rolling_friction: 0.1, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
     column: {cylinder: {base: [0, 0, 0.191], axis: [0, 0, 1], height: 0.069, radius: 0.050, open: true},
-             law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
+             law: linear_rolling, rolling_friction: 0.1, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
     plug: {plane: {point: [0, 0, 0.100], normal: [0, 0, 1], extent: 0.06},
-           law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
+           law: linear_rolling, rolling_friction: 0.1, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
 materials:
-  paste: {density: 2088, law: linear, normal_stiffness: 500, shear_stiffness: 200, friction: 0.2,
+  paste: {density: 2088, law: linear_rolling, rolling_friction: 0.1, normal_stiffness: 500, shear_stiffness: 200, friction: 0.2,
           normal_damping: 0.3, shear_damping: 0.1}
 regions:
   - {name: tube, material: paste, radius: {min: 1 mm, max: 2 mm}, spacing: 4 mm,

@@ -13,12 +13,12 @@
 # 90 mm onto the floor of a 190 x 190 mm box.
 # Particles: Table 4.1 per entity, combined in series / by the minimum (between two particles
 # k_n 250, k_s 100 N/m, friction 0.2; particle-wall about 500, 200 N/m, friction 0.2), damping
-# ratios C_n 0.3, C_s 0.1 (Table 4.2), and between the free touching particles a parallel bond
-# beside the linear contact (`add: true`) with k(t) of 4-27, 4-28. The bond values are the
-# calibrated base set of the flow table (docs/calibration_dem.md: Tables 4.2/4.3 times the unit
-# factor 45, calibrated on the series 1 spread at this particle size, r 1-2 mm, and never on a
-# funnel result); `bond_stiffness_growth_scale` carries the factor onto whichever preset a case
-# picks. The quick variant keeps the particle size, so it keeps the factor.
+# ratios C_n 0.3, C_s 0.1 (Table 4.2), rolling resistance mu_r = 0.1 on every entity (law
+# linear_rolling: the calibrated base parameter of the flow table, docs/calibration_dem.md,
+# calibrated on the series 1 spread at this particle size, r 1-2 mm, and never on a funnel result),
+# and between the free touching particles a parallel bond beside the linear contact (`add: true`)
+# with k(t) of 4-27, 4-28, Tables 4.2/4.3 read as SI. The quick variant keeps the particle size,
+# so it keeps the base set.
 # Cases (series, standing times, seeds, both bond sets): configs/funnel/compare.yaml;
 # `tools/compare.py configs/funnel` runs them.
 name: funnel
@@ -27,41 +27,40 @@ dimension: 3
 domain: {min: [-0.1, -0.1, 0.0], max: [0.1, 0.1, 0.2]}
 gravity: [0, 0, -12.25]
 dem:
-  # Contact slots per particle. A bond keeps its slot until it breaks (0.1 m of opening with the
-  # calibrated set), so a grain that falls through the outlet still bonded to several others and
+  # Contact slots per particle. A bond keeps its slot until it breaks (0.1 m of opening: sigma_c / k_n
+  # of Table 4.2), so a grain that falls through the outlet still bonded to several others and
   # lands in the heap below needs more than 16 (the full series 1 at 26 min overflowed 16 at
   # t = 2.7 s). The quick variant keeps 16: its family never overflowed them.
   max_contacts: 32
   skin: 2 mm               # neighbour search margin: fewer rebuilds while the bed falls (2.4x faster than the 0.4 mm default here)
   walls:
     tube: {cylinder: {base: [0, 0, 0.100], axis: [0, 0, 1], height: 0.020, radius: 0.010, open: true},
-           law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
+           law: linear_rolling, rolling_friction: 0.1, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
     cone: {cone: {base: [0, 0, 0.120], axis: [0, 0, 1], height: 0.071, base_radius: 0.010, top_radius: 0.050, open: true},
-           law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
+           law: linear_rolling, rolling_friction: 0.1, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
     plug: {plane: {point: [0, 0, 0.100], normal: [0, 0, 1], extent: 0.1}, active_until: 0,
-           law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
+           law: linear_rolling, rolling_friction: 0.1, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
     floor: {plane: {point: [0, 0, 0.010], normal: [0, 0, 1], extent: 0.1},
-            law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
+            law: linear_rolling, rolling_friction: 0.1, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
     x_lo: {plane: {point: [-0.095, 0, 0], normal: [1, 0, 0], extent: 0.1},
-           law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
+           law: linear_rolling, rolling_friction: 0.1, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
     x_hi: {plane: {point: [0.095, 0, 0], normal: [-1, 0, 0], extent: 0.1},
-           law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
+           law: linear_rolling, rolling_friction: 0.1, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
     y_lo: {plane: {point: [0, -0.095, 0], normal: [0, 1, 0], extent: 0.1},
-           law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
+           law: linear_rolling, rolling_friction: 0.1, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
     y_hi: {plane: {point: [0, 0.095, 0], normal: [0, -1, 0], extent: 0.1},
-           law: linear, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
+           law: linear_rolling, rolling_friction: 0.1, normal_stiffness: 2e6, shear_stiffness: 2e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
   standing_time:
     preset: series_1
     time: 26 min
     clump_size: 10
     clump_gap: 0.1 mm
-    bond_stiffness_growth_scale: 45   # calibrated base set (docs/calibration_dem.md)
   contacts:
-    # Calibrated base set (docs/calibration_dem.md): Table 4.2 times the unit factor 45.
-    - {between: [paste, paste], law: parallel_bond, add: true, radius_multiplier: 0.5, normal_stiffness: 247500,
-       shear_stiffness: 27000, tensile_strength: 24750, shear_strength: 990, stiffness_radius: 2 mm, bond_gap: 0.1 mm}
+    # Table 4.2 as SI (docs/calibration_dem.md).
+    - {between: [paste, paste], law: parallel_bond, add: true, radius_multiplier: 0.5, normal_stiffness: 5500,
+       shear_stiffness: 600, tensile_strength: 550, shear_strength: 22, stiffness_radius: 2 mm, bond_gap: 0.1 mm}
 materials:
-  paste: {density: 2088, law: linear, normal_stiffness: 500, shear_stiffness: 200, friction: 0.2,
+  paste: {density: 2088, law: linear_rolling, rolling_friction: 0.1, normal_stiffness: 500, shear_stiffness: 200, friction: 0.2,
           normal_damping: 0.3, shear_damping: 0.1}
 regions:
   - name: bed

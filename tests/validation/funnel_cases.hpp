@@ -19,10 +19,6 @@ using cf::test::run_cfsim;
 using cf::test::scratch_dir;
 using cf::test::source_path;
 
-// Which bond values a case runs with: the scenes' calibrated base set, or compare.yaml's
-// `table_si` (Tables 4.2/4.3 read as SI: bonds negligible, the clumps alone act).
-enum class Bonds { calibrated, table_si };
-
 struct Case {
   double rate_kg_s, flow_time_s, outflow_kg, initial_kg;
   bool no_flow, emptied;
@@ -43,14 +39,10 @@ inline std::string bed(const std::string& variant) {
 
 // One case on `points`: the standing-time model with clump seed `seed` (the source's random
 // realisations: the clumps are drawn at random, the bed is the same).
-inline Case run_case(const std::string& variant, Bonds bonds, const std::string& points, const std::string& preset, int minutes,
-                     int seed) {
-  const std::string tag = bonds == Bonds::table_si ? "_si" : "";
-  const std::string o = scratch_dir("funnel_" + variant + tag + "_" + preset + "_" + std::to_string(minutes) + "min_seed" + std::to_string(seed));
+inline Case run_case(const std::string& variant, const std::string& points, const std::string& preset, int minutes, int seed) {
+  const std::string o = scratch_dir("funnel_" + variant + "_" + preset + "_" + std::to_string(minutes) + "min_seed" + std::to_string(seed));
   std::string sets = " --set regions.0.points=" + points + " --set dem.standing_time.preset=" + preset +
                      " --set 'dem.standing_time.time=" + std::to_string(minutes) + " min' --set run.seed=" + std::to_string(seed);
-  if (bonds == Bonds::table_si)
-    for (const auto& kv : family()["table_si"]) sets += " --set " + kv.first.as<std::string>() + "=" + kv.second.as<std::string>();
   auto r = run_cfsim("run " + source_path("configs/funnel/funnel.yaml") + " -o " + o + " -q --threads 2" + variant_flag(variant) + sets);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   const auto m = read_json(o + "/summary.json")["metrics"];
@@ -59,11 +51,11 @@ inline Case run_case(const std::string& variant, Bonds bonds, const std::string&
 
 // Rates of every seed at the earlier time all above those at the later time: the fall is larger
 // than the spread of the three realisations (the ranges do not overlap).
-inline void expect_rate_falls(const std::string& variant, Bonds bonds, const std::string& preset, int early, int late) {
+inline void expect_rate_falls(const std::string& variant, const std::string& preset, int early, int late) {
   const std::string points = bed(variant);
   std::vector<double> a, b;
   for (int seed = 1; seed <= 3; ++seed) {
-    const Case e = run_case(variant, bonds, points, preset, early, seed), l = run_case(variant, bonds, points, preset, late, seed);
+    const Case e = run_case(variant, points, preset, early, seed), l = run_case(variant, points, preset, late, seed);
     a.push_back(e.rate_kg_s), b.push_back(l.rate_kg_s);
     // Both flows ran: a bed was weighed, and no more came out than was there.
     EXPECT_GT(e.initial_kg, 0);

@@ -255,8 +255,8 @@ TEST(DemStandingTime, SummaryAndExplainCarryTheFiguresAndTheBondStiffnesses) {
   EXPECT_NE(e.output.find("6 of 6 clumps of 5 particles"), std::string::npos) << e.output;
 }
 
-// The calibrated unit factor (docs/calibration_dem.md) scales the preset's growth only; k_n0 is the
-// bond law's own value.
+// A unit factor on the bonds (the first base set of docs/calibration_dem.md used 45) scales the
+// preset's growth only; k_n0 is the bond law's own value.
 TEST(DemStandingTime, TheGrowthScaleMultipliesThePresetGrowth) {
   const std::string out = scratch_dir("dem_standing_time_growth_scale");
   auto r = run_cfsim("run " + source_path(kScene) + " -o " + out + " -q --threads 1 --set dem.standing_time.bond_stiffness_growth_scale=45");
