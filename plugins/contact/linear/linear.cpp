@@ -10,25 +10,6 @@
 #include "linear_kernel.hpp"
 #include "plugin/plugin_api.hpp"
 
-namespace {
-
-class Linear final : public cf::ContactLaw {
- public:
-  explicit Linear(cf::linear::Params p) : p_(p) {}
-
-  cf::ContactStiffness stiffness() const override { return {p_.kn, p_.ks}; }
-
-  void evaluate(const cf::ContactBatch& b) const override {
-    if (b.dim == 3) cf::linear::evaluate<3, false>(p_, b);
-    else cf::linear::evaluate<2, false>(p_, b);
-  }
-
- private:
-  cf::linear::Params p_;
-};
-
-}  // namespace
-
 CF_PLUGIN_ENTRY(registrar) {
   cf::PluginInfo info;
   info.kind = cf::PluginKind::contact;
@@ -42,7 +23,7 @@ CF_PLUGIN_ENTRY(registrar) {
   info.params = cf::linear::schema();
   info.fields = {cf::linear::shear_spring_field()};
   info.make_contact = [](const cf::ParamValues& p) -> std::unique_ptr<cf::ContactLaw> {
-    return std::make_unique<Linear>(cf::linear::params_from(p));
+    return std::make_unique<cf::linear::Law<false>>(cf::linear::params_from(p));
   };
   registrar.add(std::move(info));
 }

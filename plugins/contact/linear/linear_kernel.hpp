@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -124,6 +125,23 @@ void evaluate(const Params& p, const ContactBatch& b) {
     }
   }
 }
+
+// The law of both plugins: `linear` is Law<false>, `linear_rolling` Law<true>.
+template <bool Rolling>
+class Law final : public ContactLaw {
+ public:
+  explicit Law(Params p) : p_(p) {}
+
+  ContactStiffness stiffness() const override { return {p_.kn, p_.ks}; }
+
+  void evaluate(const ContactBatch& b) const override {
+    if (b.dim == 3) linear::evaluate<3, Rolling>(p_, b);
+    else linear::evaluate<2, Rolling>(p_, b);
+  }
+
+ private:
+  Params p_;
+};
 
 // The schema both plugins share (per entity; combined per contact by dem.combine, or given per
 // pair under contacts:).

@@ -13,25 +13,6 @@
 #include "../linear/linear_kernel.hpp"
 #include "plugin/plugin_api.hpp"
 
-namespace {
-
-class LinearRolling final : public cf::ContactLaw {
- public:
-  explicit LinearRolling(cf::linear::Params p) : p_(p) {}
-
-  cf::ContactStiffness stiffness() const override { return {p_.kn, p_.ks}; }
-
-  void evaluate(const cf::ContactBatch& b) const override {
-    if (b.dim == 3) cf::linear::evaluate<3, true>(p_, b);
-    else cf::linear::evaluate<2, true>(p_, b);
-  }
-
- private:
-  cf::linear::Params p_;
-};
-
-}  // namespace
-
 CF_PLUGIN_ENTRY(registrar) {
   cf::PluginInfo info;
   info.kind = cf::PluginKind::contact;
@@ -54,7 +35,7 @@ CF_PLUGIN_ENTRY(registrar) {
   info.make_contact = [](const cf::ParamValues& v) -> std::unique_ptr<cf::ContactLaw> {
     cf::linear::Params p = cf::linear::params_from(v);
     p.rolling_friction = v["rolling_friction"];
-    return std::make_unique<LinearRolling>(p);
+    return std::make_unique<cf::linear::Law<true>>(p);
   };
   registrar.add(std::move(info));
 }
