@@ -28,11 +28,17 @@ inline YAML::Node family() { return YAML::LoadFile(source_path("configs/funnel/c
 
 inline std::string variant_flag(const std::string& variant) { return variant == "full" ? "" : " --variant " + variant; }
 
-// The bed of fill seed 1, settled once per variant (and reused by every case of that variant).
-inline std::string bed(const std::string& variant) {
-  const std::string dir = scratch_dir("funnel_fill_" + variant);
+// One thread per quick run: ctest runs the quick tests side by side on CI's two cores, and more
+// threads than cores make OpenMP's waiting threads spin against each other (two quick tests at two
+// threads each took 1 000 s instead of 60-170 s). The full runs (slow label) run alone, on two.
+inline std::string threads_flag(const std::string& variant) { return variant == "full" ? " --threads 2" : " --threads 1"; }
+
+// The bed of fill seed 1, settled for one test (`owner`) and reused by its cases. Each test settles
+// its own: ctest runs tests at once, and two writing one folder would clobber each other's bed.
+inline std::string bed(const std::string& variant, const std::string& owner) {
+  const std::string dir = scratch_dir("funnel_fill_" + variant + "_" + owner);
   auto r = run_cfsim("run " + source_path("configs/funnel/" + family()["prepare"]["scene"].as<std::string>()) + " -o " + dir +
-                     " -q --threads 2" + variant_flag(variant) + " --set run.seed=1");
+                     " -q" + threads_flag(variant) + variant_flag(variant) + " --set run.seed=1");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return dir + "/points.txt";
 }
@@ -43,7 +49,7 @@ inline Case run_case(const std::string& variant, const std::string& points, cons
   const std::string o = scratch_dir("funnel_" + variant + "_" + preset + "_" + std::to_string(minutes) + "min_seed" + std::to_string(seed));
   std::string sets = " --set regions.0.points=" + points + " --set dem.standing_time.preset=" + preset +
                      " --set 'dem.standing_time.time=" + std::to_string(minutes) + " min' --set run.seed=" + std::to_string(seed);
-  auto r = run_cfsim("run " + source_path("configs/funnel/funnel.yaml") + " -o " + o + " -q --threads 2" + variant_flag(variant) + sets);
+  auto r = run_cfsim("run " + source_path("configs/funnel/funnel.yaml") + " -o " + o + " -q" + threads_flag(variant) + variant_flag(variant) + sets);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   const auto m = read_json(o + "/summary.json")["metrics"];
   return {m["mean_outflow_rate_kg_s"], m["flow_time_s"], m["outflow_mass_kg"], m["initial_mass_kg"], m["no_flow"], m["emptied"]};
@@ -52,7 +58,7 @@ inline Case run_case(const std::string& variant, const std::string& points, cons
 // Rates of every seed at the earlier time all above those at the later time: the fall is larger
 // than the spread of the three realisations (the ranges do not overlap).
 inline void expect_rate_falls(const std::string& variant, const std::string& preset, int early, int late) {
-  const std::string points = bed(variant);
+  const std::string points = bed(variant, preset);
   std::vector<double> a, b;
   for (int seed = 1; seed <= 3; ++seed) {
     const Case e = run_case(variant, points, preset, early, seed), l = run_case(variant, points, preset, late, seed);
