@@ -14,7 +14,6 @@
 
 #include <cmath>
 #include <cstddef>
-#include <memory>
 #include <stdexcept>
 #include <vector>
 
