@@ -4,7 +4,10 @@ add_library(cfcore STATIC
   geometry/shapes.cpp geometry/fill.cpp
   plugin/registry.cpp
   scene/yaml_cursor.cpp scene/scene.cpp
-  methods/sph/sph.cpp methods/dem/dem.cpp
+  methods/sph/sph.cpp methods/sph/kernel.cpp methods/sph/seeding.cpp methods/sph/velocity_gradient.cpp
+  methods/sph/pair_pass.cpp methods/sph/law_batches.cpp methods/sph/normal_stress.cpp methods/sph/integrator.cpp
+  methods/sph/implicit_viscosity.cpp solvers/linear_solver.cpp
+  methods/dem/dem.cpp
   probes/analytic.cpp probes/probes.cpp
   io/atomic_file.cpp io/vtk_writer.cpp io/checkpoint.cpp
   app/simulation.cpp)

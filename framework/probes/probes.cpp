@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "methods/sph/equation_of_state.hpp"
 #include "plugin/registry.hpp"
 #include "probes/analytic.hpp"
 
@@ -268,13 +269,13 @@ class FrontProbe final : public Probe {
 // A column at rest: pressure against ρ0 g depth, density error, free-surface drift.
 class HydrostaticProbe final : public Probe {
  public:
-  HydrostaticProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), dx_(s.sph.spacing) {
+  HydrostaticProbe(const Scene& s, const ProbeSpec& spec)
+      : dim_(s.domain.dim), dx_(s.sph.spacing), eos_(s.sph.sound_speed, s.materials[0].density) {
     ProbeArgs a(spec, {"settle"}, {}, {});
     name_ = spec.name;
     settle_ = a.number("settle", 0.5);
     g_ = gravity_magnitude(s);
     rho0_ = s.materials[0].density;
-    tait_b_ = s.sph.sound_speed * s.sph.sound_speed * rho0_ / 7;
   }
   std::vector<std::string> columns() const override {
     return {"t", "pressure_error", "density_error", "density_deviation", "surface", "surface_drift"};
@@ -297,7 +298,7 @@ class HydrostaticProbe final : public Probe {
       const double p_exact = rho0_ * g_ * (surface - x[i * dim_ + up]);
       sum += (p[i] - p_exact) * (p[i] - p_exact);
       // The density the equation of state needs for the hydrostatic pressure at this depth.
-      const double rho_exact = rho0_ * std::pow(1 + p_exact / tait_b_, 1.0 / 7);
+      const double rho_exact = eos_.density(p_exact);
       rho_err = std::max(rho_err, std::abs(rho[i] / rho_exact - 1));
     }
     const double p_err = std::sqrt(sum / n_fluid) / (rho0_ * g_ * depth);
@@ -333,7 +334,8 @@ class HydrostaticProbe final : public Probe {
 
  private:
   int dim_;
-  double dx_, settle_ = 0.5, g_ = 9.81, rho0_ = 1000, tait_b_ = 1;
+  double dx_, settle_ = 0.5, g_ = 9.81, rho0_ = 1000;
+  TaitEquationOfState eos_;
 };
 
 // Velocity across a channel against plane Poiseuille flow: Newtonian start-up (Morris et al.

@@ -1,0 +1,48 @@
+// Predictor–corrector integration (Monaghan 1989) and the time step: the acoustic CFL and force
+// limits (dissertation eqs. 5-17, 5-18), with explicit viscosity Morris et al.'s viscous limit.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "methods/method.hpp"
+#include "methods/sph/particles.hpp"
+
+namespace cf {
+
+// What the step size depends on, from the predictor's rates.
+struct StepRates {
+  double max_accel = 0;  // max |a| over the fluid
+  double max_vterm = 0;  // H max |v_ij · r_ij| / r_ij²
+  double max_mu = 0;     // max μ_app (explicit viscosity)
+};
+
+template <int D>
+class PredictorCorrector {
+ public:
+  PredictorCorrector(const Scene& scene, const std::vector<BoundaryGroup>& groups, double rho0_min);
+  // Keeps the start of the step (x_n, v_n, ρ_n).
+  void begin(const SphParticles<D>& p) const;
+  // The step from the predictor's rates, and which condition set it; throws UnstableError when it
+  // is not a positive finite number.
+  StepStats step_size(const StepRates& rates, double t, std::int64_t step, bool explicit_viscosity) const;
+  // Fluid x, v and every ρ to t + Δt/2.
+  void predict(const SphParticles<D>& p, double half) const;
+  // Fluid v and x to t + Δt from the corrector's rates.
+  void correct(const SphParticles<D>& p, double half) const;
+  // Fluid x to t + Δt by the trapezoid rule, once an implicit solve gave the new v.
+  void correct_positions(const SphParticles<D>& p, double half) const;
+  void correct_densities(const SphParticles<D>& p, double half) const;
+  // Boundary particles with a motion program to their positions at t1, from x_start at t0.
+  void move_boundaries(const SphParticles<D>& p, double t0, double t1, double* x, const double* x_start) const;
+  void wrap_periodic(const SphParticles<D>& p) const;
+  // x, v and ρ back to the start of the step.
+  void restore(const SphParticles<D>& p) const;
+
+ private:
+  const Scene& scene_;
+  const std::vector<BoundaryGroup>& groups_;
+  double h_, c0_, rho0_min_;
+};
+
+}  // namespace cf
