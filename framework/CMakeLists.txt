@@ -10,7 +10,7 @@ add_library(cfcore STATIC
   methods/dem/dem.cpp
   probes/analytic.cpp probes/probes.cpp
   io/atomic_file.cpp io/vtk_writer.cpp io/checkpoint.cpp
-  app/simulation.cpp)
+  app/simulation.cpp app/wait_policy.cpp)
 target_include_directories(cfcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(cfcore cfsim_version)
 target_link_libraries(cfcore PUBLIC cfsim::plugin_api Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json

@@ -7,6 +7,9 @@ steps, wall time, the case's error and its density error.
 Usage (from the repository root, after building):
     /usr/bin/python3 tools/stability_report.py [--cfsim build/bin/cfsim] [--threads 1]
                                                [--out build/stability] [--doc docs/stability.md]
+                                               [--compare OTHER_CFSIM]
+--compare runs every case with a second build too and adds its conjugate-gradient iterations per
+solve beside this build's (the stiff suite's iteration counts against an older solver).
 The same cases at the same sizes as tests/verification/test_stability.cpp and
 tests/slow/test_stability_sweeps.cpp (all decades of the sweeps here); about 2 minutes on one core.
 """
@@ -119,6 +122,16 @@ def error_of(case, s, out, newtonian_hash):
     raise ValueError(kind)
 
 
+def cg_iterations(s):
+    iv = s.get("implicit_viscosity")
+    return "—" if iv is None else f"{iv['linear_iterations_mean']:.1f} / {iv['linear_iterations_max']}"
+
+
+def compared_revision(cfsim):
+    out = subprocess.run([cfsim, "--version"], capture_output=True, text=True).stdout.strip()
+    return out.split("(")[-1].rstrip(")") if "(" in out else out
+
+
 def density_of(s):
     """The scene's largest |rho/rho0 - 1| (motion or hydrostatic probe); the verification scene has neither."""
     m = s["metrics"]
@@ -132,6 +145,7 @@ def main():
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--out", default="build/stability")
     ap.add_argument("--doc", default="docs/stability.md")
+    ap.add_argument("--compare", help="a second cfsim build whose CG iterations are listed beside this one's")
     args = ap.parse_args()
     with open(args.doc) as f:
         doc = f.read()
@@ -151,24 +165,28 @@ def main():
         explicit = f"{explicit_viscous_step(case['dx'], case['rho'], case['mu_max']):.2g}" if "mu_max" in case else "—"
         reached = "yes" if s["status"] == "completed" and abs(s["simulated_time_s"] - next(
             p["value"] for p in s["parameters"] if p["key"] == "time.end")) < 1e-9 else "NO: " + s["status"]
+        iterations = cg_iterations(s)
+        if args.compare:
+            iterations += f" ({cg_iterations(run(args.compare, case, out + '_compare', args.threads))})"
         rows.append(f"| {case['case']} | {case['params']} | {s['dt_min_s']:.3g} | {s['dt_min_s'] / dt_ac:.2f} | {explicit} | "
-                    f"{s['steps']} | {s['wall_s']:.2f} | {error_of(case, s, out, newtonian_hash)} | {density_of(s)} | "
-                    f"{reached} | {'; '.join(s['warnings']).replace('|', chr(92) + '|') or '—'} |")
+                    f"{s['steps']} | {s['wall_s']:.2f} | {iterations} | {error_of(case, s, out, newtonian_hash)} | "
+                    f"{density_of(s)} | {reached} | {'; '.join(s['warnings']).replace('|', chr(92) + '|') or '—'} |")
 
     # An empty region must be refused, not run.
     scene = "configs/stability/single_particle.yaml"
     proc = subprocess.run([args.cfsim, "validate", scene, "--set", "regions.0.box.max.0=0.004"], capture_output=True, text=True)
     message = proc.stderr.strip().replace("|", "\\|")
-    rows.append(f"| empty region | `--set regions.0.box.max.0=0.004` on `{scene}` | — | — | — | — | — | exit {proc.returncode}: "
+    rows.append(f"| empty region | `--set regions.0.box.max.0=0.004` on `{scene}` | — | — | — | — | — | — | exit {proc.returncode}: "
                 f"`{message}` | — | refused | — |")
 
     table = [f"Made by `/usr/bin/python3 tools/stability_report.py --threads {args.threads}` on {time.strftime('%Y-%m-%d %H:%M')} "
              f"UTC (cfsim built from git {s['git_revision']}, scenes from git {tree or 'unknown'}), {os.cpu_count()} cores "
              "shared with other jobs: wall times are noisy "
-             "(from each run's summary.json).", "",
+             "(from each run's summary.json)." + (f" In brackets: the CG iterations of `{args.compare}` "
+                                                  f"(built from git {compared_revision(args.compare)})." if args.compare else ""), "",
              "| case | parameters | smallest step (s) | / acoustic step at rest | explicit viscous step would be (s) | steps | "
-             "wall s | error | max abs(rho/rho0 - 1) | reached end time | warnings |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"] + rows
+             "wall s | CG iterations per solve, mean / max | error | max abs(rho/rho0 - 1) | reached end time | warnings |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"] + rows
     start, end = doc.index(BEGIN) + len(BEGIN), doc.index(END)
     with open(args.doc, "w") as f:
         f.write(doc[:start] + "\n" + "\n".join(table) + "\n" + doc[end:])

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "app/simulation.hpp"
+#include "app/wait_policy.hpp"
 #include "core/errors.hpp"
 #include "plugin/registry.hpp"
 #include "scene/yaml_cursor.hpp"
@@ -64,6 +65,7 @@ int plugins_command(const std::string& name) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cf::choose_openmp_wait_policy(argv);
   CLI::App app{"cfsim — particle simulation of fresh concrete and mortar (SPH)", "cfsim"};
   app.set_version_flag("--version", std::string(cf::kVersion) + " (" + cf::kGitRevision + ")");
   app.require_subcommand(1);

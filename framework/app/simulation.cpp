@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "app/wait_policy.hpp"
 #include "core/errors.hpp"
 #include "core/particle_store.hpp"
 #include "io/atomic_file.hpp"
@@ -160,6 +161,10 @@ class Runner {
           c["linear_iterations"] += st.linear_iterations;
           c["linear_iterations_max"] = std::max<std::int64_t>(c["linear_iterations_max"], st.linear_iterations_max);
           c["unconverged_steps"] += !st.converged;
+          // The first step of each run of unconverged solves is a warning; the method stops the
+          // run when the run of them grows too long.
+          if (!st.converged && !unconverged_before_) warn_unconverged(clock, st);
+          unconverged_before_ = !st.converged;
         }
         bool sampled = false;
         if (s.output.probe_interval <= 0 || clock.time >= probe_samples_ * s.output.probe_interval - 1e-12) sample_probes(), sampled = true;
@@ -203,6 +208,19 @@ class Runner {
 
  private:
   double wall(Clock::time_point start) const { return wall_before_ + std::chrono::duration<double>(Clock::now() - start).count(); }
+
+  void warn_unconverged(const MethodClock& clock, const StepStats& st) {
+    constexpr std::size_t kMaxListed = 20;
+    const ImplicitViscositySpec& iv = p_.scene.sph.implicit;
+    ++unconverged_runs_;
+    if (unconverged_runs_ > kMaxListed) return;
+    std::string w = fmt::format("step {} (t = {:.6g} s): the implicit viscous solve did not reach its tolerance {:g} within {} "
+                                "iterations (it went on with the last iterate; {} such steps in a row stop the run)",
+                                clock.step, clock.time, iv.tolerance, iv.max_iterations, iv.max_unconverged_steps);
+    if (unconverged_runs_ == kMaxListed) w += "; later ones are counted in implicit_viscosity.unconverged_steps only";
+    std::cerr << (isatty(STDERR_FILENO) ? "\r\033[K" : "") << "cfsim: warning: " << w << "\n";
+    p_.warnings.push_back(w);
+  }
 
   void sample_probes() {
     const double t = p_.method->clock().time;
@@ -292,6 +310,7 @@ class Runner {
     j["simulated_time_s"] = c.time;
     j["wall_s"] = wall_s;
     j["threads"] = omp_get_max_threads();
+    j["openmp_wait_policy"] = openmp_wait_policy();
     j["particle_steps_per_second"] = wall_s > 0 ? double(n) * double(c.step) / wall_s : 0.0;
     j["bytes_per_particle"] = p_.store.bytes_per_particle();
     j["dt_min_s"] = stats_.dt_max > 0 ? stats_.dt_min : 0.0;
@@ -300,7 +319,10 @@ class Runner {
     if (const auto& c = stats_.solver_counters; !c.empty()) {
       const ImplicitViscositySpec& iv = s.sph.implicit;
       const double solves = double(c.at("linear_solves"));
-      j["implicit_viscosity"] = {{"method", "backward Euler, conjugate gradients, Jacobi preconditioner"},
+      j["implicit_viscosity"] = {{"method", fmt::format("backward Euler, conjugate gradients, {} preconditioner",
+                                                        iv.preconditioner == Preconditioner::jacobi ? "Jacobi" : "incomplete Cholesky (IC(0) per thread block)")},
+                                 {"preconditioner", to_string(iv.preconditioner)},
+                                 {"max_unconverged_steps", iv.max_unconverged_steps},
                                  {"tolerance", iv.tolerance},
                                  {"max_iterations", iv.max_iterations},
                                  {"picard_iterations", iv.picard_iterations},
@@ -333,6 +355,8 @@ class Runner {
   std::int64_t vtk_written_ = 0, probe_samples_ = 0;
   double wall_before_ = 0;
   std::string ended_by_;
+  bool unconverged_before_ = false;  // the last step's solve did not converge
+  std::size_t unconverged_runs_ = 0;
   RunState stats_;  // only its time-step and solver statistics are used here
 };
 

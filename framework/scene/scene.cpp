@@ -591,12 +591,18 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
       YamlCursor im = sph.child("implicit");
       if (!s.sph.implicit_viscosity) im.fail("the implicit solver's settings need 'viscosity: implicit'");
       im.expect_map();
-      im.allow_keys({"tolerance", "max_iterations", "picard_iterations", "picard_tolerance"});
+      im.allow_keys({"tolerance", "max_iterations", "picard_iterations", "picard_tolerance", "preconditioner",
+                     "max_unconverged_steps"});
       ImplicitViscositySpec& iv = s.sph.implicit;
       iv.tolerance = im.quantity("tolerance", "", {0, 1, false, false}, iv.tolerance);
       iv.max_iterations = static_cast<int>(im.integer("max_iterations", Range::closed(1, 100000), iv.max_iterations));
       iv.picard_iterations = static_cast<int>(im.integer("picard_iterations", Range::closed(1, 100), iv.picard_iterations));
       iv.picard_tolerance = im.quantity("picard_tolerance", "", {0, 1, false, false}, iv.picard_tolerance);
+      iv.preconditioner = im.word("preconditioner", {"jacobi", "incomplete_cholesky"}, to_string(iv.preconditioner)) == "jacobi"
+                              ? Preconditioner::jacobi
+                              : Preconditioner::incomplete_cholesky;
+      iv.max_unconverged_steps =
+          static_cast<int>(im.integer("max_unconverged_steps", Range::closed(1, 1000000), iv.max_unconverged_steps));
     }
   }
 

@@ -18,6 +18,7 @@
 #include "methods/dem/standing_time.hpp"
 #include "neighbors/domain.hpp"
 #include "plugin/plugin_api.hpp"
+#include "solvers/linear_solver.hpp"
 
 namespace cf {
 
@@ -186,6 +187,9 @@ struct ImplicitViscositySpec {
   int max_iterations = 2000;
   int picard_iterations = 1;
   double picard_tolerance = 1e-3;
+  Preconditioner preconditioner = Preconditioner::incomplete_cholesky;
+  // A run whose linear solve stays unconverged for this many steps in a row stops (exit 3).
+  int max_unconverged_steps = 10;
 };
 
 struct SphSpec {

@@ -2,102 +2,204 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace cf {
+
+const char* to_string(Preconditioner p) { return p == Preconditioner::jacobi ? "jacobi" : "incomplete_cholesky"; }
+
+namespace {
+constexpr std::size_t kSlot = 16;  // doubles per thread's partial sums: a cache line apart at least
+}
 
 template <int C>
 std::size_t LinearSolver<C>::bytes() const {
-  return (r_.capacity() + z_.capacity() + p_.capacity() + ap_.capacity() + dot_partials_.capacity()) * sizeof(double);
+  std::size_t b = (r_.capacity() + z_.capacity() + p_.capacity() + ap_.capacity() + partials_.capacity() + l_vals_.capacity() +
+                   l_diag_.capacity()) * sizeof(double) +
+                  (lower_begin_.capacity() + lower_end_.capacity()) * sizeof(std::uint32_t);
+  for (const auto& m : marks_) b += m.capacity() * sizeof(std::int64_t);
+  return b;
 }
 
+// IC(0) of the block of rows [lo, hi): L has the sparsity of the block's lower triangle,
+// l_ik = (a_ik − Σ_{j<k} l_ij l_kj) / l_kk and l_ii = sqrt(a_ii − Σ_{k<i} l_ik²), per component.
 template <int C>
-void LinearSolver<C>::apply(const ComponentMatrix<C>& m, const double* x, double* y) const {
-#pragma omp parallel for schedule(static, 64)
-  for (std::size_t i = 0; i < m.rows; ++i) {
+void LinearSolver<C>::factor(const ComponentMatrix<C>& a, std::size_t lo, std::size_t hi, int thread) {
+  std::vector<std::int64_t>& mark = marks_[thread];
+  mark.assign(hi - lo, -1);
+  for (std::size_t i = lo; i < hi; ++i) {
+    std::uint32_t q = a.row_start[i];
+    while (q < a.row_end[i] && a.cols[q] < lo) ++q;
+    lower_begin_[i] = q;
+    while (q < a.row_end[i] && a.cols[q] < i) ++q;
+    lower_end_[i] = q;
+    for (q = lower_begin_[i]; q < lower_end_[i]; ++q) mark[a.cols[q] - lo] = q;
+    double d[C];
+    for (int c = 0; c < C; ++c) d[c] = a.diag[i * C + c];
+    for (q = lower_begin_[i]; q < lower_end_[i]; ++q) {
+      const std::size_t k = a.cols[q];
+      double s[C];
+      for (int c = 0; c < C; ++c) s[c] = a.vals[q];
+      for (std::uint32_t q2 = lower_begin_[k]; q2 < lower_end_[k]; ++q2) {
+        const std::int64_t qi = mark[a.cols[q2] - lo];
+        if (qi < 0 || qi >= q) continue;  // l_ij with j < k only
+        for (int c = 0; c < C; ++c) s[c] -= l_vals_[qi * C + c] * l_vals_[q2 * C + c];
+      }
+      for (int c = 0; c < C; ++c) {
+        l_vals_[q * C + c] = s[c] / l_diag_[k * C + c];
+        d[c] -= l_vals_[q * C + c] * l_vals_[q * C + c];
+      }
+    }
+    // An M-matrix keeps every pivot positive; rounding on a nearly singular block could not, and
+    // then the row falls back to its Jacobi pivot rather than dividing by zero.
+    for (int c = 0; c < C; ++c) l_diag_[i * C + c] = d[c] > 0 ? std::sqrt(d[c]) : std::sqrt(a.diag[i * C + c]);
+    for (q = lower_begin_[i]; q < lower_end_[i]; ++q) mark[a.cols[q] - lo] = -1;
+  }
+}
+
+// z = M⁻¹ r on the rows [lo, hi): Jacobi, or the block's forward and backward triangular solves.
+template <int C>
+void LinearSolver<C>::precondition(const ComponentMatrix<C>& a, std::size_t lo, std::size_t hi, const double* r,
+                                   double* z) const {
+  if (preconditioner_ == Preconditioner::jacobi) {
+    for (std::size_t k = lo * C; k < hi * C; ++k) z[k] = r[k] / a.diag[k];
+    return;
+  }
+  for (std::size_t i = lo; i < hi; ++i) {
     double s[C];
-    for (int a = 0; a < C; ++a) s[a] = m.diag[i * C + a] * x[i * C + a];
-    for (std::uint32_t k = m.row_start[i]; k < m.row_start[i + 1]; ++k)
-      for (int a = 0; a < C; ++a) s[a] += m.vals[k] * x[m.cols[k] * C + a];
-    for (int a = 0; a < C; ++a) y[i * C + a] = s[a];
+    for (int c = 0; c < C; ++c) s[c] = r[i * C + c];
+    for (std::uint32_t q = lower_begin_[i]; q < lower_end_[i]; ++q) {
+      const std::size_t k = a.cols[q];
+      for (int c = 0; c < C; ++c) s[c] -= l_vals_[q * C + c] * z[k * C + c];
+    }
+    for (int c = 0; c < C; ++c) z[i * C + c] = s[c] / l_diag_[i * C + c];
+  }
+  for (std::size_t i = hi; i-- > lo;) {
+    for (int c = 0; c < C; ++c) z[i * C + c] /= l_diag_[i * C + c];
+    for (std::uint32_t q = lower_begin_[i]; q < lower_end_[i]; ++q) {
+      const std::size_t k = a.cols[q];
+      for (int c = 0; c < C; ++c) z[k * C + c] -= l_vals_[q * C + c] * z[i * C + c];
+    }
   }
 }
 
-// Per-component dot products, summed in thread order so that a run with a fixed thread count is
-// bit-reproducible.
+// Conjugate gradients, the C components in lock-step (their matrices share the off-diagonal part),
+// each with its own step lengths; a component whose residual has reached the tolerance stops moving.
 template <int C>
-void LinearSolver<C>::component_dots(std::size_t rows, const double* a, const double* b, double* out) {
-  const int threads = omp_get_max_threads();
-  std::vector<double>& partial = dot_partials_;
-  partial.assign(static_cast<std::size_t>(threads) * C, 0.0);
-#pragma omp parallel
-  {
-    double* mine = partial.data() + static_cast<std::size_t>(omp_get_thread_num()) * C;
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < rows; ++i)
-      for (int c = 0; c < C; ++c) mine[c] += a[i * C + c] * b[i * C + c];
-  }
-  for (int c = 0; c < C; ++c) {
-    out[c] = 0;
-    for (int t = 0; t < threads; ++t) out[c] += partial[static_cast<std::size_t>(t) * C + c];
-  }
-}
-
-// Jacobi-preconditioned conjugate gradients, the C components in lock-step (their matrices share
-// the off-diagonal part).
-template <int C>
-LinearSolveResult LinearSolver<C>::solve(const ComponentMatrix<C>& m, const double* b, double* x,
+LinearSolveResult LinearSolver<C>::solve(const ComponentMatrix<C>& a, const double* b, double* x,
                                          const LinearSolverSettings& settings) {
-  const std::size_t n = m.rows * C;
+  const std::size_t rows = a.rows, n = rows * C;
+  const int threads = omp_get_max_threads();
+  preconditioner_ = settings.preconditioner;
   r_.resize(n), z_.resize(n), p_.resize(n), ap_.resize(n);
+  partials_.assign(2 * static_cast<std::size_t>(threads) * kSlot, 0.0);
+  if (preconditioner_ == Preconditioner::incomplete_cholesky) {
+    l_vals_.resize(a.cols.size() * C), l_diag_.resize(n);
+    lower_begin_.resize(rows), lower_end_.resize(rows);
+    marks_.resize(threads);
+  }
   double* r = r_.data();
   double* z = z_.data();
   double* p = p_.data();
   double* ap = ap_.data();
-  const double* diag = m.diag.data();
-  double bb[C], rr[C], rz[C], pap[C], rz_new[C];
-  component_dots(m.rows, b, b, bb);
-  double b_norm2 = 0;
-  for (int c = 0; c < C; ++c) b_norm2 += bb[c];
-  const double stop2 = settings.tolerance * settings.tolerance * b_norm2;
-  apply(m, x, ap);
-#pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k) r[k] = b[k] - ap[k], z[k] = r[k] / diag[k], p[k] = z[k];
-  component_dots(m.rows, r, z, rz);
-  component_dots(m.rows, r, r, rr);
-  bool active[C];
   LinearSolveResult result;
-  for (;;) {
-    bool any = false;
-    for (int c = 0; c < C; ++c) any |= (active[c] = rr[c] > stop2);
-    if (!any) {
-      result.converged = true;
-      return result;
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const std::size_t lo = rows * t / threads, hi = rows * (t + 1) / threads;
+    // Slot 0 and slot 1 alternate, so a thread may write the next sums while another still reads.
+    auto slot = [&](int s, int thread) { return partials_.data() + (static_cast<std::size_t>(s) * threads + thread) * kSlot; };
+    // Every thread adds the threads' partial sums in thread order: all get the same bits.
+    auto reduce = [&](int s, int count, double* out) {
+      for (int k = 0; k < count; ++k) out[k] = 0;
+      for (int u = 0; u < threads; ++u)
+        for (int k = 0; k < count; ++k) out[k] += slot(s, u)[k];
+    };
+    auto multiply = [&](const double* v, double* y, std::size_t i) {
+      double s[C];
+      for (int c = 0; c < C; ++c) s[c] = a.diag[i * C + c] * v[i * C + c];
+      for (std::uint32_t q = a.row_start[i]; q < a.row_end[i]; ++q)
+        for (int c = 0; c < C; ++c) s[c] += a.vals[q] * v[a.cols[q] * C + c];
+      for (int c = 0; c < C; ++c) y[i * C + c] = s[c];
+    };
+    if (preconditioner_ == Preconditioner::incomplete_cholesky) factor(a, lo, hi, t);
+    for (std::size_t i = lo; i < hi; ++i) {
+      multiply(x, ap, i);
+      for (int c = 0; c < C; ++c) r[i * C + c] = b[i * C + c] - ap[i * C + c];
     }
-    if (result.iterations == settings.max_iterations) {
-      result.converged = false;
-      return result;
+    precondition(a, lo, hi, r, z);
+    {
+      // Sums in locals: the compiler cannot keep a sum through a store into the slot in a register.
+      double bb[C] = {}, rz0[C] = {}, rr0[C] = {};
+      for (std::size_t i = lo; i < hi; ++i)
+        for (int c = 0; c < C; ++c) {
+          const std::size_t k = i * C + c;
+          p[k] = z[k];
+          bb[c] += b[k] * b[k], rz0[c] += r[k] * z[k], rr0[c] += r[k] * r[k];
+        }
+      double* mine = slot(0, t);
+      for (int c = 0; c < C; ++c) mine[c] = bb[c], mine[C + c] = rz0[c], mine[2 * C + c] = rr0[c];
     }
-    ++result.iterations;
-    apply(m, p, ap);
-    component_dots(m.rows, p, ap, pap);
-    double alpha[C];
-    for (int c = 0; c < C; ++c) alpha[c] = active[c] && pap[c] > 0 ? rz[c] / pap[c] : 0;
-#pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < n; ++k) {
-      const int c = static_cast<int>(k % C);
-      x[k] += alpha[c] * p[k];
-      r[k] -= alpha[c] * ap[k];
-      z[k] = r[k] / diag[k];
+#pragma omp barrier
+    double sums[3 * C];
+    reduce(0, 3 * C, sums);
+    double b_norm2 = 0, rz[C], rr[C];
+    for (int c = 0; c < C; ++c) b_norm2 += sums[c], rz[c] = sums[C + c], rr[c] = sums[2 * C + c];
+    const double stop2 = settings.tolerance * settings.tolerance * b_norm2;
+    int iterations = 0;
+    bool converged = false;
+    for (;;) {
+      bool active[C], any = false;
+      for (int c = 0; c < C; ++c) any |= (active[c] = rr[c] > stop2);
+      if (!any) {
+        converged = true;
+        break;
+      }
+      if (iterations == settings.max_iterations) break;
+      ++iterations;
+      // ap = A p and p·ap.
+      {
+        double pap_own[C] = {};
+        for (std::size_t i = lo; i < hi; ++i) {
+          multiply(p, ap, i);
+          for (int c = 0; c < C; ++c) pap_own[c] += p[i * C + c] * ap[i * C + c];
+        }
+        double* mine = slot(1, t);
+        for (int c = 0; c < C; ++c) mine[c] = pap_own[c];
+      }
+#pragma omp barrier
+      double pap[C];
+      reduce(1, C, pap);
+      double alpha[C];
+      for (int c = 0; c < C; ++c) alpha[c] = active[c] && pap[c] > 0 ? rz[c] / pap[c] : 0;
+      for (std::size_t i = lo; i < hi; ++i)
+        for (int c = 0; c < C; ++c) x[i * C + c] += alpha[c] * p[i * C + c], r[i * C + c] -= alpha[c] * ap[i * C + c];
+      precondition(a, lo, hi, r, z);
+      {
+        double rz_own[C] = {}, rr_own[C] = {};
+        for (std::size_t i = lo; i < hi; ++i)
+          for (int c = 0; c < C; ++c) rz_own[c] += r[i * C + c] * z[i * C + c], rr_own[c] += r[i * C + c] * r[i * C + c];
+        double* mine = slot(0, t);
+        for (int c = 0; c < C; ++c) mine[c] = rz_own[c], mine[C + c] = rr_own[c];
+      }
+#pragma omp barrier
+      double next[2 * C];
+      reduce(0, 2 * C, next);
+      double beta[C];
+      for (int c = 0; c < C; ++c) {
+        beta[c] = active[c] && rz[c] > 0 ? next[c] / rz[c] : 0;
+        rz[c] = next[c], rr[c] = next[C + c];
+      }
+      for (std::size_t i = lo; i < hi; ++i)
+        for (int c = 0; c < C; ++c)
+          if (active[c]) p[i * C + c] = z[i * C + c] + beta[c] * p[i * C + c];
+      // The next product reads every thread's p.
+#pragma omp barrier
     }
-    component_dots(m.rows, r, z, rz_new);
-    component_dots(m.rows, r, r, rr);
-    double beta[C];
-    for (int c = 0; c < C; ++c) beta[c] = active[c] && rz[c] > 0 ? rz_new[c] / rz[c] : 0, rz[c] = rz_new[c];
-#pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < n; ++k) {
-      const int c = static_cast<int>(k % C);
-      if (active[c]) p[k] = z[k] + beta[c] * p[k];
-    }
+    if (t == 0) result.iterations = iterations, result.converged = converged;
   }
+  return result;
 }
 
 template class LinearSolver<1>;

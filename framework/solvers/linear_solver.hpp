@@ -1,30 +1,50 @@
 // The linear-solver component: preconditioned conjugate gradients for the symmetric positive
 // definite systems of the SPH step (the implicit viscosity now; the implicit pressure next).
+//
+// One OpenMP parallel region per solve: each thread owns a contiguous range of rows (particles are
+// sorted by cell, so a range is a compact piece of the domain) and the threads meet at three
+// barriers per iteration, not at the forks and joins of a region per vector operation. Dot products
+// are summed per thread and then over the threads in thread order, and the incomplete factorisation
+// is per thread range: a solve with a fixed thread count is bit-reproducible.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace cf {
 
 // A symmetric matrix acting on C interleaved components (x[i C + c]): the off-diagonal entries (CSR
-// rows) are shared by the components, each component has its own diagonal. The C systems are
-// independent: the viscous operator of SPH has this shape, its wall drag differing per component.
+// rows, columns ascending) are shared by the components, each component has its own diagonal. The
+// C systems are independent: the viscous operator of SPH has this shape, its wall drag differing
+// per component. Row i's entries are [row_start[i], row_end[i]); row_end[i] <= row_start[i + 1]
+// leaves room for entries that are zero at this step.
 template <int C>
 struct ComponentMatrix {
   std::size_t rows = 0;
-  std::vector<std::uint32_t> row_start, cols;
+  std::vector<std::uint32_t> row_start, row_end, cols;
   std::vector<double> vals;  // off-diagonal entries
   std::vector<double> diag;  // rows × C
   std::size_t bytes() const {
-    return (row_start.capacity() + cols.capacity()) * sizeof(std::uint32_t) + (vals.capacity() + diag.capacity()) * sizeof(double);
+    return (row_start.capacity() + row_end.capacity() + cols.capacity()) * sizeof(std::uint32_t) +
+           (vals.capacity() + diag.capacity()) * sizeof(double);
   }
 };
+
+enum class Preconditioner {
+  jacobi,
+  // IC(0) (Meijerink & van der Vorst 1977) of each thread's diagonal block: it exists for the
+  // M-matrices of the SPH operators (off-diagonals ≤ 0, diagonally dominant).
+  incomplete_cholesky,
+};
+
+const char* to_string(Preconditioner p);
 
 struct LinearSolverSettings {
   double tolerance = 1e-6;  // a component stops at |r_c| <= tolerance |b|, |b| over all components
   int max_iterations = 2000;
+  Preconditioner preconditioner = Preconditioner::incomplete_cholesky;
 };
 
 struct LinearSolveResult {
@@ -40,9 +60,16 @@ class LinearSolver {
   std::size_t bytes() const;
 
  private:
-  void apply(const ComponentMatrix<C>& a, const double* x, double* y) const;
-  void component_dots(std::size_t n, const double* a, const double* b, double* out);
-  std::vector<double> r_, z_, p_, ap_, dot_partials_;
+  void factor(const ComponentMatrix<C>& a, std::size_t lo, std::size_t hi, int thread);
+  void precondition(const ComponentMatrix<C>& a, std::size_t lo, std::size_t hi, const double* r, double* z) const;
+
+  Preconditioner preconditioner_ = Preconditioner::jacobi;
+  std::vector<double> r_, z_, p_, ap_, partials_;
+  // Incomplete Cholesky: L's off-diagonal entries (per matrix entry and component, in the block's
+  // lower triangle), its diagonal, and per row the range of entries in that triangle.
+  std::vector<double> l_vals_, l_diag_;
+  std::vector<std::uint32_t> lower_begin_, lower_end_;
+  std::vector<std::vector<std::int64_t>> marks_;  // per thread: row entry of a column, or −1
 };
 
 }  // namespace cf

@@ -7,105 +7,132 @@ namespace cf {
 
 template <int D>
 std::size_t ImplicitViscosity<D>::bytes() const {
-  std::size_t b = matrix_.bytes() + solver_.bytes() + row_fill_.capacity() * sizeof(std::uint32_t);
-  for (const auto* v : {&pair_w_, &wall_rhs_, &vstar_, &rhs_, &picard_prev_}) b += v->capacity() * sizeof(double);
+  std::size_t b = matrix_.bytes() + solver_.bytes() + (pattern_cols_.capacity() + pattern_entry_.capacity()) * sizeof(std::uint32_t);
+  for (const auto* v : {&pair_w_, &wall_rhs_, &vstar_, &rhs_, &picard_prev_, &visc_acc_start_}) b += v->capacity() * sizeof(double);
   return b;
 }
 
-// Rows of M + Δt L over the fluid particles, at the current positions, densities and μ_app.
-// The Morris term of the explicit pass, a_i = −Σ_j m_j k_ij (v_i − v_j), gives the symmetric
-// weights w_ij = Δt m_i m_j k_ij ≥ 0; a no-slip wall particle has a known velocity, so it adds to
-// the diagonal and to the right-hand side only, as does a per-particle wall law's drag (whose
-// diagonal differs per component). The matrix is symmetric positive definite.
+// Once per neighbour list: the rows of every fluid pair the list holds, both ways (the half list
+// holds each pair once, in the row of its lower index), sorted by column.
 template <int D>
-void ImplicitViscosity<D>::assemble(const SphParticles<D>& p, const NeighborSearch& search, double dt, const double* drag,
-                                    const double* drag_velocity) {
-  const int nm = p.materials;
+void ImplicitViscosity<D>::build_pattern(const SphParticles<D>& p, const NeighborSearch& search) {
   const std::size_t n_fluid = p.fluid;
-  const double h = kernel_.h;
-  const double eta2 = 0.01 * h * h, support2 = 4 * h * h;
   const std::uint32_t* list0 = search.begin(0);
-  const std::size_t entries = search.end(n_fluid - 1) - list0;
-  std::vector<double>& diag = matrix_.diag;
-  pair_w_.assign(entries, 0.0);
-  diag.assign(n_fluid * D, 0.0);
-  wall_rhs_.assign(n_fluid * D, 0.0);
-#pragma omp parallel for schedule(static, 64)
+  std::vector<std::uint32_t>& row_start = matrix_.row_start;
+  row_start.assign(n_fluid + 1, 0);
+  for (std::size_t i = 0; i < n_fluid; ++i)
+    for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it)
+      if (*it < n_fluid) ++row_start[i + 1], ++row_start[*it + 1];
+  for (std::size_t i = 0; i < n_fluid; ++i) row_start[i + 1] += row_start[i];
+  pattern_cols_.resize(row_start[n_fluid]);
+  pattern_entry_.resize(row_start[n_fluid]);
+  std::vector<std::uint32_t> fill(row_start.begin(), row_start.end() - 1);
+  for (std::size_t i = 0; i < n_fluid; ++i)
+    for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it) {
+      const std::uint32_t j = *it, e = static_cast<std::uint32_t>(it - list0);
+      if (j >= n_fluid) continue;
+      pattern_cols_[fill[i]] = j, pattern_entry_[fill[i]++] = e;
+      pattern_cols_[fill[j]] = static_cast<std::uint32_t>(i), pattern_entry_[fill[j]++] = e;
+    }
+  // Ascending columns in every row (the incomplete factorisation reads a row's lower triangle).
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> row;
   for (std::size_t i = 0; i < n_fluid; ++i) {
-    const double mui = p.mu[i];
-    if (!(mui > 0)) continue;
+    row.clear();
+    for (std::uint32_t q = row_start[i]; q < row_start[i + 1]; ++q) row.emplace_back(pattern_cols_[q], pattern_entry_[q]);
+    std::sort(row.begin(), row.end());
+    for (std::size_t k = 0; k < row.size(); ++k) pattern_cols_[row_start[i] + k] = row[k].first, pattern_entry_[row_start[i] + k] = row[k].second;
+  }
+  matrix_.rows = n_fluid;
+  matrix_.row_end.resize(n_fluid);
+  matrix_.cols.resize(pattern_cols_.size());
+  matrix_.vals.resize(pattern_cols_.size());
+  pattern_builds_ = search.builds();
+}
+
+template <int D>
+ViscousWeights ImplicitViscosity<D>::weights(const SphParticles<D>& p, const NeighborSearch& search, double dt) {
+  if (pattern_builds_ != search.builds() || matrix_.rows != p.fluid) build_pattern(p, search);
+  const std::uint32_t* list0 = search.begin(0);
+  pair_w_.resize(search.end(p.fluid - 1) - list0);
+  matrix_.diag.resize(p.fluid * D);
+  wall_rhs_.resize(p.fluid * D);
+  const double h = kernel_.h;
+  return {dt, 0.01 * h * h, list0, pair_w_.data(), matrix_.diag.data(), wall_rhs_.data()};
+}
+
+// The weights at the current positions, densities and μ_app (a Picard iteration's).
+template <int D>
+void ImplicitViscosity<D>::pair_weights(const SphParticles<D>& p, const NeighborSearch& search, double dt) {
+  const ViscousWeights vw = weights(p, search, dt);
+  const double h = kernel_.h, support2 = 4 * h * h;
+#pragma omp parallel for schedule(static, 64)
+  for (std::size_t i = 0; i < p.fluid; ++i) {
+    for (int a = 0; a < D; ++a) vw.wall_diag[i * D + a] = 0, vw.wall_rhs[i * D + a] = 0;
     for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it) {
       const std::uint32_t j = *it;
+      vw.pair[it - vw.list0] = 0;
       double d[3] = {0, 0, 0};
       for (int a = 0; a < D; ++a) d[a] = p.x[i * D + a] - p.x[j * D + a];
       scene_.domain.min_image(d);
       const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
       if (r2 >= support2 || r2 == 0) continue;
-      const bool j_fluid = j < n_fluid;
-      double muj = mui, wall = 1;
-      if (j_fluid) muj = p.mu[j];
-      else if (groups_[p.group[j] - nm].spec->no_slip) wall = no_slip_factor(p, j, d);
-      else continue;  // free slip: no tangential coupling
-      if (!(muj > 0)) continue;
-      const double r = std::sqrt(r2);
-      const double w = -dt * p.m[i] * p.m[j] * wall * 4 * mui * muj / (mui + muj) / (p.rho[i] * p.rho[j]) *
-                       (r * kernel_.dw_dr(r)) / (r2 + eta2);
-      if (j_fluid) {
-        pair_w_[it - list0] = w;
-      } else {
-        for (int a = 0; a < D; ++a) diag[i * D + a] += w, wall_rhs_[i * D + a] += w * p.v[j * D + a];
-      }
+      add_viscous_weight(p, groups_, kernel_, vw, i, j, d, r2, it);
     }
   }
-  // Fluid pairs are listed once (half list): each adds a row entry on both sides.
-  std::vector<std::uint32_t>& row_start = matrix_.row_start;
-  matrix_.rows = n_fluid;
-  row_start.assign(n_fluid + 1, 0);
-  for (std::size_t i = 0; i < n_fluid; ++i)
-    for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it)
-      if (pair_w_[it - list0] != 0) ++row_start[i + 1], ++row_start[*it + 1];
-  for (std::size_t i = 0; i < n_fluid; ++i) row_start[i + 1] += row_start[i];
-  matrix_.cols.resize(row_start[n_fluid]);
-  matrix_.vals.resize(row_start[n_fluid]);
-  row_fill_.assign(row_start.begin(), row_start.end() - 1);
-  for (std::size_t i = 0; i < n_fluid; ++i) {
-    for (int a = 0; a < D; ++a) {
-      diag[i * D + a] += p.m[i];
-      if (drag) {
-        diag[i * D + a] += dt * p.m[i] * drag[i * D + a];
-        wall_rhs_[i * D + a] += dt * p.m[i] * drag_velocity[i * D + a];
+}
+
+// Rows of M + Δt L over the fluid particles from the pair weights: a per-particle wall law's drag
+// adds to the diagonal (per component) and the right-hand side. The matrix is symmetric positive
+// definite, and an M-matrix.
+template <int D>
+void ImplicitViscosity<D>::assemble(const SphParticles<D>& p, double dt, const double* drag, const double* drag_velocity) {
+  const std::size_t n_fluid = p.fluid;
+  std::vector<double>& diag = matrix_.diag;
+  // Each row keeps its nonzero pairs, in column order, and sums them into its diagonal.
+#pragma omp parallel for schedule(static, 64)
+    for (std::size_t i = 0; i < n_fluid; ++i) {
+      double sum = 0;
+      std::uint32_t out = matrix_.row_start[i];
+      for (std::uint32_t q = matrix_.row_start[i]; q < matrix_.row_start[i + 1]; ++q) {
+        const double w = pair_w_[pattern_entry_[q]];
+        if (w == 0) continue;
+        matrix_.cols[out] = pattern_cols_[q], matrix_.vals[out++] = -w;
+        sum += w;
+      }
+      matrix_.row_end[i] = out;
+      for (int a = 0; a < D; ++a) {
+        diag[i * D + a] += p.m[i];
+        if (drag) {
+          diag[i * D + a] += dt * p.m[i] * drag[i * D + a];
+          wall_rhs_[i * D + a] += dt * p.m[i] * drag_velocity[i * D + a];
+        }
+        diag[i * D + a] += sum;
       }
     }
-    for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it) {
-      const double w = pair_w_[it - list0];
-      if (w == 0) continue;
-      const std::uint32_t j = *it;
-      matrix_.cols[row_fill_[i]] = j, matrix_.vals[row_fill_[i]++] = -w;
-      matrix_.cols[row_fill_[j]] = static_cast<std::uint32_t>(i), matrix_.vals[row_fill_[j]++] = -w;
-      for (int a = 0; a < D; ++a) diag[i * D + a] += w, diag[j * D + a] += w;
-    }
-  }
 }
 
 // The first Picard iteration uses the μ of the corrector. The guess is v* plus the last step's
 // viscous acceleration, which is close to the answer in a steady or slowly varying flow.
 template <int D>
 void ImplicitViscosity<D>::correct(const SphParticles<D>& p, const NeighborSearch& search, double dt, const double* drag,
-                                   const double* drag_velocity, StepStats& st, const std::function<void()>& update_viscosity) {
+                                   const double* drag_velocity, bool weights_filled, StepStats& st,
+                                   const std::function<void()>& update_viscosity) {
   const ImplicitViscositySpec& iv = scene_.sph.implicit;
   const std::size_t n = p.fluid * D;
   vstar_.resize(n);
+  visc_acc_start_.assign(p.visc_acc, p.visc_acc + n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) vstar_[i] = p.vn[i] + dt * p.acc[i];
   rhs_.resize(n);
   st.converged = true;
-  const LinearSolverSettings settings{iv.tolerance, iv.max_iterations};
+  const LinearSolverSettings settings{iv.tolerance, iv.max_iterations, iv.preconditioner};
   for (int k = 0; k < iv.picard_iterations; ++k) {
     if (k > 0) {
       picard_prev_.assign(p.v, p.v + n);
       update_viscosity();
     }
-    assemble(p, search, dt, drag, drag_velocity);
+    if (k > 0 || !weights_filled) pair_weights(p, search, dt);
+    assemble(p, dt, drag, drag_velocity);
 #pragma omp parallel for schedule(static)
     for (std::size_t q = 0; q < n; ++q) {
       rhs_[q] = p.m[q / D] * vstar_[q] + wall_rhs_[q];

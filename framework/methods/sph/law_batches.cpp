@@ -112,6 +112,34 @@ void ConstitutiveBatches<D>::restore() {
 }
 
 template <int D>
+std::vector<std::vector<double>> ConstitutiveBatches<D>::start_state() const {
+  std::vector<std::vector<double>> saved;
+  std::size_t offset = 0;
+  for (size_t m = 0; m < spans_.size(); ++m)
+    for (size_t k = 0; k < state_[m].size(); ++k) {
+      const std::size_t comps = scene_.materials[m].law.plugin->info.fields[k].components;
+      const std::size_t len = (spans_[m].end - spans_[m].begin) * comps;
+      std::vector<double> field(spans_[m].end * comps, 0.0);
+      std::copy_n(backup_.begin() + offset, len, field.begin() + spans_[m].begin * comps);
+      saved.push_back(std::move(field));
+      offset += len;
+    }
+  return saved;
+}
+
+template <int D>
+void ConstitutiveBatches<D>::restore_from(const std::vector<std::vector<double>>& saved, const std::vector<std::size_t>& now) {
+  std::size_t f = 0;
+  for (size_t m = 0; m < spans_.size(); ++m)
+    for (size_t k = 0; k < state_[m].size(); ++k, ++f) {
+      const std::size_t comps = scene_.materials[m].law.plugin->info.fields[k].components;
+      const std::vector<double>& field = saved[f];
+      for (std::size_t s = 0; s < field.size() / comps; ++s)
+        for (std::size_t c = 0; c < comps; ++c) state_[m][k][now[s] * comps + c] = field[s * comps + c];
+    }
+}
+
+template <int D>
 void WallLawBatches<D>::prepare(const BoundaryContext& ctx, double search_radius, bool implicit_viscosity) {
   for (auto& grp : groups_)
     if (grp.law) {

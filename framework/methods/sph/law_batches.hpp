@@ -31,6 +31,11 @@ class ConstitutiveBatches {
   // The laws' state at the start of the step, put back with x, v and ρ when a step goes unstable.
   void back_up();
   void restore();
+  // The laws' state at the start of the step (the back-up), field by field over every particle in
+  // the current order: what a restore_from() can put back after the particles were reordered.
+  std::vector<std::vector<double>> start_state() const;
+  // Puts saved (start_state()) back; particle k of the saved order is now at index now[k].
+  void restore_from(const std::vector<std::vector<double>>& saved, const std::vector<std::size_t>& now);
   std::size_t bytes() const { return (backup_.capacity() + scratch_.capacity()) * sizeof(double); }
 
  private:

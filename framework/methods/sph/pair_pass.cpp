@@ -6,17 +6,18 @@
 namespace cf {
 
 template <int D>
-double PairPass<D>::run(const SphParticles<D>& p, const NeighborSearch& search, bool explicit_viscosity) {
+double PairPass<D>::run(const SphParticles<D>& p, const NeighborSearch& search, bool explicit_viscosity,
+                        const ViscousWeights* weights) {
   const bool periodic = scene_.domain.any_periodic();
-  if (periodic && explicit_viscosity) return pass<true, true>(p, search);
-  if (periodic) return pass<true, false>(p, search);
-  if (explicit_viscosity) return pass<false, true>(p, search);
-  return pass<false, false>(p, search);
+  if (periodic && explicit_viscosity) return pass<true, true, false>(p, search, nullptr);
+  if (explicit_viscosity) return pass<false, true, false>(p, search, nullptr);
+  if (periodic) return weights ? pass<true, false, true>(p, search, weights) : pass<true, false, false>(p, search, nullptr);
+  return weights ? pass<false, false, true>(p, search, weights) : pass<false, false, false>(p, search, nullptr);
 }
 
 template <int D>
-template <bool Periodic, bool Viscous>
-double PairPass<D>::pass(const SphParticles<D>& p, const NeighborSearch& search) {
+template <bool Periodic, bool Viscous, bool Weights>
+double PairPass<D>::pass(const SphParticles<D>& p, const NeighborSearch& search, const ViscousWeights* weights) {
   constexpr int W = D + 1;  // acceleration, density rate
   const int nm = p.materials;
   const double h = kernel_.h;
@@ -44,14 +45,18 @@ double PairPass<D>::pass(const SphParticles<D>& p, const NeighborSearch& search)
       double drho = 0;
       const double pi = p.p_rho2[i], rhoi = p.rho[i], mi = p.m[i];
       const double mui = Viscous ? p.mu[i] : 0;
+      if constexpr (Weights)
+        for (int a = 0; a < D; ++a) weights->wall_diag[i * D + a] = 0, weights->wall_rhs[i * D + a] = 0;
       for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it) {
         const std::uint32_t j = *it;
+        if constexpr (Weights) weights->pair[it - weights->list0] = 0;
         double d[3] = {0, 0, 0}, dv[D];
         for (int a = 0; a < D; ++a) d[a] = xi[a] - p.x[j * D + a], dv[a] = vi[a] - p.v[j * D + a];
         if constexpr (Periodic) dom.min_image(d);
         double r2 = 0, vr = 0;
         for (int a = 0; a < D; ++a) r2 += d[a] * d[a], vr += dv[a] * d[a];
         if (r2 >= support2 || r2 == 0) continue;
+        if constexpr (Weights) add_viscous_weight(p, groups_, kernel_, *weights, i, j, d, r2, it);
         const double r = std::sqrt(r2), inv_r = 1 / r;
         const double q = r * inv_h;
         const double fr = q < 1 ? c_inner * (2.25 * q - 3) : c_outer * (2 - q) * (2 - q) * inv_r;

@@ -75,6 +75,8 @@ class Sph final : public Method {
   void start_densities(const std::vector<SphSeed>& seeds, const std::vector<std::size_t>& order);
   void check_overlaps() const;
   void prepare_wall_laws();
+  void keep_last_converged(std::size_t fluid_values);
+  void restore_last_converged();
 
   Scene& scene_;
   CubicSpline kernel_;
@@ -94,6 +96,15 @@ class Sph final : public Method {
   PairPass<D> pair_pass_;
   ImplicitViscosity<D> implicit_viscosity_;
   PredictorCorrector<D> integrator_;
+  // The implicit solve's unconverged steps in a row, and the state at the start of the first of
+  // them: where a run that cannot get its solve to converge stops.
+  int unconverged_steps_ = 0;
+  struct Converged {
+    MethodClock clock;
+    std::vector<std::int64_t> id;
+    std::vector<double> x, v, rho, visc_acc;
+    std::vector<std::vector<double>> law_state;
+  } last_converged_;
 };
 
 template <int D>
@@ -347,7 +358,10 @@ StepRates Sph<D>::evaluate(bool commit, double dt) {
   // solve's viscous acceleration instead.
   if (viscous_ && (commit || !implicit_)) viscosity(commit, dt);
   StepRates rates;
-  rates.max_vterm = pair_pass_.run(p_, search_, viscous_ && !implicit_);
+  // The corrector's pair pass also gives the implicit viscous operator its pair weights.
+  ViscousWeights weights;
+  if (implicit_ && commit) weights = implicit_viscosity_.weights(p_, search_, dt);
+  rates.max_vterm = pair_pass_.run(p_, search_, viscous_ && !implicit_, implicit_ && commit ? &weights : nullptr);
   if (wall_laws_.any()) wall_laws_.apply(p_, search_, commit);
   if (implicit_ && !commit)
 #pragma omp parallel for schedule(static)
@@ -390,7 +404,7 @@ StepStats Sph<D>::advance(ParticleStore&) {
     // geometry and μ; positions by the trapezoid rule, as the explicit corrector does.
     const bool drag = wall_laws_.implicit_drag();
     implicit_viscosity_.correct(p_, search_, dt, drag ? wall_laws_.drag() : nullptr, drag ? wall_laws_.drag_velocity() : nullptr,
-                                st, [&] {
+                                true, st, [&] {
                                   velocity_gradient_.shear_rates(p_, search_);
                                   laws_.evaluate(p_, false, dt);
                                 });
@@ -403,10 +417,60 @@ StepStats Sph<D>::advance(ParticleStore&) {
   integrator_.wrap_periodic(p_);
   check(dt);
   pressures();
+  if (implicit_) {
+    if (st.converged) {
+      unconverged_steps_ = 0;
+    } else {
+      if (unconverged_steps_ == 0) keep_last_converged(p_.fluid * D);
+      if (++unconverged_steps_ >= scene_.sph.implicit.max_unconverged_steps) {
+        const MethodClock now{t + dt, dt, clock_.step + 1};
+        restore_last_converged();
+        throw UnstableError(fmt::format(
+            "step {} (t = {:.6g} s): the implicit viscous solve has not reached its tolerance {:g} within {} iterations for "
+            "{} steps in a row (sph.implicit.max_unconverged_steps); the state at the start of the first of them (step {}, "
+            "t = {:.6g} s) is kept",
+            now.step, now.time, scene_.sph.implicit.tolerance, scene_.sph.implicit.max_iterations, unconverged_steps_,
+            clock_.step + 1, clock_.time));
+      }
+    }
+  }
   clock_.time = t + dt;
   clock_.dt = dt;
   ++clock_.step;
   return st;
+}
+
+// The state at the start of this step (x_n, v_n, ρ_n, the laws' back-up, the last solve's viscous
+// acceleration), with the particles' ids: the list may reorder them before it is put back.
+template <int D>
+void Sph<D>::keep_last_converged(std::size_t fluid_values) {
+  Converged& c = last_converged_;
+  c.clock = clock_;
+  c.id.assign(p_.id, p_.id + p_.n);
+  c.x.assign(p_.xn, p_.xn + p_.n * D);
+  c.v.assign(p_.vn, p_.vn + p_.n * D);
+  c.rho.assign(p_.rhon, p_.rhon + p_.n);
+  const auto& acc = implicit_viscosity_.start_viscous_acceleration();
+  c.visc_acc.assign(acc.begin(), acc.begin() + fluid_values);
+  c.law_state = laws_.start_state();
+}
+
+template <int D>
+void Sph<D>::restore_last_converged() {
+  const Converged& c = last_converged_;
+  std::vector<std::size_t> index_of_id(p_.n), now(p_.n);
+  for (std::size_t i = 0; i < p_.n; ++i) index_of_id[p_.id[i]] = i;
+  for (std::size_t k = 0; k < p_.n; ++k) now[k] = index_of_id[c.id[k]];
+  for (std::size_t k = 0; k < p_.n; ++k) {
+    const std::size_t i = now[k];
+    for (int a = 0; a < D; ++a) p_.x[i * D + a] = c.x[k * D + a], p_.v[i * D + a] = c.v[k * D + a];
+    p_.rho[i] = c.rho[k];
+    if (k < p_.fluid)
+      for (int a = 0; a < D; ++a) p_.visc_acc[i * D + a] = c.visc_acc[k * D + a];
+  }
+  laws_.restore_from(c.law_state, now);
+  clock_ = c.clock;
+  pressures();
 }
 
 template <int D>
