@@ -42,8 +42,9 @@ step_ms() {  # label binary threads rep -> prints "label ms"
   $PY -c "import json,sys; s=json.load(open('$d/summary.json')); print('$1', 1e3*s['wall_s']/s['steps'], s.get('implicit_viscosity',{}).get('linear_iterations_mean'))"
 }
 
+BUSY=
 busy_start() { (while :; do :; done) & BUSY=$!; }
-busy_stop() { kill "$BUSY" 2>/dev/null; wait "$BUSY" 2>/dev/null; }
+busy_stop() { [ -n "$BUSY" ] && kill "$BUSY" 2>/dev/null && wait "$BUSY" 2>/dev/null; BUSY=; }
 trap 'busy_stop' EXIT
 
 {

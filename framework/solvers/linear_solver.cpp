@@ -16,8 +16,9 @@ constexpr std::size_t kSlot = 16;  // doubles per thread's partial sums: a cache
 template <int C>
 std::size_t LinearSolver<C>::bytes() const {
   std::size_t b = (r_.capacity() + z_.capacity() + p_.capacity() + ap_.capacity() + partials_.capacity() + l_vals_.capacity() +
-                   l_diag_.capacity()) * sizeof(double) +
-                  (lower_begin_.capacity() + lower_end_.capacity()) * sizeof(std::uint32_t);
+                   l_inv_diag_.capacity()) * sizeof(double) +
+                  (lower_begin_.capacity() + lower_end_.capacity() + upper_end_.capacity() + upper_fill_.capacity()) *
+                      sizeof(std::uint32_t);
   for (const auto& m : marks_) b += m.capacity() * sizeof(std::int64_t);
   return b;
 }
@@ -34,6 +35,9 @@ void LinearSolver<C>::factor(const ComponentMatrix<C>& a, std::size_t lo, std::s
     lower_begin_[i] = q;
     while (q < a.row_end[i] && a.cols[q] < i) ++q;
     lower_end_[i] = q;
+    upper_fill_[i] = q;
+    while (q < a.row_end[i] && a.cols[q] < hi) ++q;
+    upper_end_[i] = q;
     for (q = lower_begin_[i]; q < lower_end_[i]; ++q) mark[a.cols[q] - lo] = q;
     double d[C];
     for (int c = 0; c < C; ++c) d[c] = a.diag[i * C + c];
@@ -47,14 +51,23 @@ void LinearSolver<C>::factor(const ComponentMatrix<C>& a, std::size_t lo, std::s
         for (int c = 0; c < C; ++c) s[c] -= l_vals_[qi * C + c] * l_vals_[q2 * C + c];
       }
       for (int c = 0; c < C; ++c) {
-        l_vals_[q * C + c] = s[c] / l_diag_[k * C + c];
+        l_vals_[q * C + c] = s[c] * l_inv_diag_[k * C + c];
         d[c] -= l_vals_[q * C + c] * l_vals_[q * C + c];
       }
     }
     // An M-matrix keeps every pivot positive; rounding on a nearly singular block could not, and
     // then the row falls back to its Jacobi pivot rather than dividing by zero.
-    for (int c = 0; c < C; ++c) l_diag_[i * C + c] = d[c] > 0 ? std::sqrt(d[c]) : std::sqrt(a.diag[i * C + c]);
-    for (q = lower_begin_[i]; q < lower_end_[i]; ++q) mark[a.cols[q] - lo] = -1;
+    // Stored as 1 / l_ii: the triangular solves multiply (a division on their critical path costs
+    // more than the rest of a row).
+    for (int c = 0; c < C; ++c) l_inv_diag_[i * C + c] = 1 / std::sqrt(d[c] > 0 ? d[c] : a.diag[i * C + c]);
+    for (q = lower_begin_[i]; q < lower_end_[i]; ++q) {
+      mark[a.cols[q] - lo] = -1;
+      // Lᵀ in the upper triangle's places: row k's entry (k, i) holds l_ik. Rows i come in
+      // ascending order, and so do the columns of row k's upper entries.
+      const std::size_t k = a.cols[q];
+      const std::uint32_t u = upper_fill_[k]++;
+      for (int c = 0; c < C; ++c) l_vals_[u * C + c] = l_vals_[q * C + c];
+    }
   }
 }
 
@@ -67,20 +80,31 @@ void LinearSolver<C>::precondition(const ComponentMatrix<C>& a, std::size_t lo, 
     return;
   }
   for (std::size_t i = lo; i < hi; ++i) {
-    double s[C];
+    // Two partial sums: the loop is bound by the latency of one chain of multiply-adds.
+    double s[C], t[C] = {};
     for (int c = 0; c < C; ++c) s[c] = r[i * C + c];
-    for (std::uint32_t q = lower_begin_[i]; q < lower_end_[i]; ++q) {
-      const std::size_t k = a.cols[q];
-      for (int c = 0; c < C; ++c) s[c] -= l_vals_[q * C + c] * z[k * C + c];
+    std::uint32_t q = lower_begin_[i];
+    for (; q + 1 < lower_end_[i]; q += 2) {
+      const std::size_t k = a.cols[q], k2 = a.cols[q + 1];
+      for (int c = 0; c < C; ++c) s[c] -= l_vals_[q * C + c] * z[k * C + c], t[c] -= l_vals_[(q + 1) * C + c] * z[k2 * C + c];
     }
-    for (int c = 0; c < C; ++c) z[i * C + c] = s[c] / l_diag_[i * C + c];
+    if (q < lower_end_[i])
+      for (int c = 0; c < C; ++c) s[c] -= l_vals_[q * C + c] * z[a.cols[q] * C + c];
+    for (int c = 0; c < C; ++c) z[i * C + c] = (s[c] + t[c]) * l_inv_diag_[i * C + c];
   }
+  // Lᵀ z = y row by row from the last, gathering the finished z_j (j > i) through row i's upper
+  // entries (a gather: no chain of stores into the same z_k).
   for (std::size_t i = hi; i-- > lo;) {
-    for (int c = 0; c < C; ++c) z[i * C + c] /= l_diag_[i * C + c];
-    for (std::uint32_t q = lower_begin_[i]; q < lower_end_[i]; ++q) {
-      const std::size_t k = a.cols[q];
-      for (int c = 0; c < C; ++c) z[k * C + c] -= l_vals_[q * C + c] * z[i * C + c];
+    double s[C], t[C] = {};
+    for (int c = 0; c < C; ++c) s[c] = z[i * C + c];
+    std::uint32_t q = lower_end_[i];
+    for (; q + 1 < upper_end_[i]; q += 2) {
+      const std::size_t k = a.cols[q], k2 = a.cols[q + 1];
+      for (int c = 0; c < C; ++c) s[c] -= l_vals_[q * C + c] * z[k * C + c], t[c] -= l_vals_[(q + 1) * C + c] * z[k2 * C + c];
     }
+    if (q < upper_end_[i])
+      for (int c = 0; c < C; ++c) s[c] -= l_vals_[q * C + c] * z[a.cols[q] * C + c];
+    for (int c = 0; c < C; ++c) z[i * C + c] = (s[c] + t[c]) * l_inv_diag_[i * C + c];
   }
 }
 
@@ -95,8 +119,8 @@ LinearSolveResult LinearSolver<C>::solve(const ComponentMatrix<C>& a, const doub
   r_.resize(n), z_.resize(n), p_.resize(n), ap_.resize(n);
   partials_.assign(2 * static_cast<std::size_t>(threads) * kSlot, 0.0);
   if (preconditioner_ == Preconditioner::incomplete_cholesky) {
-    l_vals_.resize(a.cols.size() * C), l_diag_.resize(n);
-    lower_begin_.resize(rows), lower_end_.resize(rows);
+    l_vals_.resize(a.cols.size() * C), l_inv_diag_.resize(n);
+    lower_begin_.resize(rows), lower_end_.resize(rows), upper_end_.resize(rows), upper_fill_.resize(rows);
     marks_.resize(threads);
   }
   double* r = r_.data();
@@ -117,11 +141,16 @@ LinearSolveResult LinearSolver<C>::solve(const ComponentMatrix<C>& a, const doub
         for (int k = 0; k < count; ++k) out[k] += slot(s, u)[k];
     };
     auto multiply = [&](const double* v, double* y, std::size_t i) {
-      double s[C];
+      double s[C], u[C] = {};  // two partial sums, as in precondition()
       for (int c = 0; c < C; ++c) s[c] = a.diag[i * C + c] * v[i * C + c];
-      for (std::uint32_t q = a.row_start[i]; q < a.row_end[i]; ++q)
+      std::uint32_t q = a.row_start[i];
+      for (; q + 1 < a.row_end[i]; q += 2) {
+        const std::size_t k = a.cols[q], k2 = a.cols[q + 1];
+        for (int c = 0; c < C; ++c) s[c] += a.vals[q] * v[k * C + c], u[c] += a.vals[q + 1] * v[k2 * C + c];
+      }
+      if (q < a.row_end[i])
         for (int c = 0; c < C; ++c) s[c] += a.vals[q] * v[a.cols[q] * C + c];
-      for (int c = 0; c < C; ++c) y[i * C + c] = s[c];
+      for (int c = 0; c < C; ++c) y[i * C + c] = s[c] + u[c];
     };
     if (preconditioner_ == Preconditioner::incomplete_cholesky) factor(a, lo, hi, t);
     for (std::size_t i = lo; i < hi; ++i) {

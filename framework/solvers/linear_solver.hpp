@@ -65,10 +65,12 @@ class LinearSolver {
 
   Preconditioner preconditioner_ = Preconditioner::jacobi;
   std::vector<double> r_, z_, p_, ap_, partials_;
-  // Incomplete Cholesky: L's off-diagonal entries (per matrix entry and component, in the block's
-  // lower triangle), its diagonal, and per row the range of entries in that triangle.
-  std::vector<double> l_vals_, l_diag_;
-  std::vector<std::uint32_t> lower_begin_, lower_end_;
+  // Incomplete Cholesky: L's off-diagonal entries per matrix entry and component (l_ik in the
+  // block's lower triangle, and again as Lᵀ in the upper one), the inverse of its diagonal, and per
+  // row the ranges of the block's lower [lower_begin, lower_end) and upper [lower_end, upper_end)
+  // entries.
+  std::vector<double> l_vals_, l_inv_diag_;
+  std::vector<std::uint32_t> lower_begin_, lower_end_, upper_end_, upper_fill_;
   std::vector<std::vector<std::int64_t>> marks_;  // per thread: row entry of a column, or −1
 };
 
