@@ -107,8 +107,9 @@ def main():
         if mode == "implicit":
             ratio = f"{by_key[(case, stiff, 'explicit')]['wall_s'] / s['wall_s']:.1f}"
         lines.append(f"| {case} | {stiff} | {mode} | {s['steps']} | {s['dt_min_s']:.3g} | {s['wall_s']:.2f} | {its} | {err} | {ratio} |")
+    solver = next(s["implicit_viscosity"] for _, _, mode, s in rows if mode == "implicit")
     lines += ["", "The implicit step is the acoustic one (`dt_limiter_steps` has no `viscous` entry); the explicit one "
-              "is 0.125 H^2 rho / mu_max. CG: Jacobi-preconditioned conjugate gradients, tolerance 1e-6 relative "
+              f"is 0.125 H^2 rho / mu_max. The solve: {solver['method']}, tolerance {solver['tolerance']:g} relative "
               "to the right-hand side, one Picard iteration (mu lagged from the corrector).", ""]
     os.makedirs(args.docs, exist_ok=True)
     md = os.path.join(args.docs, "implicit_viscosity.md")

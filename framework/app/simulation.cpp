@@ -320,7 +320,7 @@ class Runner {
       const ImplicitViscositySpec& iv = s.sph.implicit;
       const double solves = double(c.at("linear_solves"));
       j["implicit_viscosity"] = {{"method", fmt::format("backward Euler, conjugate gradients, {} preconditioner",
-                                                        iv.preconditioner == Preconditioner::jacobi ? "Jacobi" : "incomplete Cholesky (IC(0) per thread block)")},
+                                                        to_string(iv.preconditioner))},
                                  {"preconditioner", to_string(iv.preconditioner)},
                                  {"max_unconverged_steps", iv.max_unconverged_steps},
                                  {"tolerance", iv.tolerance},

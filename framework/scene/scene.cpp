@@ -598,9 +598,8 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
       iv.max_iterations = static_cast<int>(im.integer("max_iterations", Range::closed(1, 100000), iv.max_iterations));
       iv.picard_iterations = static_cast<int>(im.integer("picard_iterations", Range::closed(1, 100), iv.picard_iterations));
       iv.picard_tolerance = im.quantity("picard_tolerance", "", {0, 1, false, false}, iv.picard_tolerance);
-      iv.preconditioner = im.word("preconditioner", {"jacobi", "incomplete_cholesky"}, to_string(iv.preconditioner)) == "jacobi"
-                              ? Preconditioner::jacobi
-                              : Preconditioner::incomplete_cholesky;
+      preconditioner_from_string(im.word("preconditioner", preconditioner_names(), to_string(iv.preconditioner)),
+                                 iv.preconditioner);
       iv.max_unconverged_steps =
           static_cast<int>(im.integer("max_unconverged_steps", Range::closed(1, 1000000), iv.max_unconverged_steps));
     }

@@ -7,10 +7,77 @@
 
 namespace cf {
 
-const char* to_string(Preconditioner p) { return p == Preconditioner::jacobi ? "jacobi" : "incomplete_cholesky"; }
+const std::vector<std::string>& preconditioner_names() {
+  static const std::vector<std::string> names{"jacobi", "incomplete_cholesky", "diagonal_incomplete_cholesky"};
+  return names;
+}
+
+const char* to_string(Preconditioner p) { return preconditioner_names()[static_cast<int>(p)].c_str(); }
+
+bool preconditioner_from_string(const std::string& name, Preconditioner& p) {
+  const auto& names = preconditioner_names();
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) return false;
+  p = static_cast<Preconditioner>(it - names.begin());
+  return true;
+}
 
 namespace {
 constexpr std::size_t kSlot = 16;  // doubles per thread's partial sums: a cache line apart at least
+
+// out_c = Σ_{q in [begin, end)} coefficient(q, c) z[cols[q] C + c], in two partial sums: a row's
+// loop is bound by the latency of one chain of multiply-adds.
+template <int C, class Coefficient>
+inline void gather(const std::uint32_t* cols, std::uint32_t begin, std::uint32_t end, Coefficient coefficient, const double* z,
+                   double* out) {
+  double s[C] = {}, t[C] = {};
+  std::uint32_t q = begin;
+  for (; q + 1 < end; q += 2) {
+    const std::size_t k = cols[q], k2 = cols[q + 1];
+    for (int c = 0; c < C; ++c) s[c] += coefficient(q, c) * z[k * C + c], t[c] += coefficient(q + 1, c) * z[k2 * C + c];
+  }
+  if (q < end)
+    for (int c = 0; c < C; ++c) s[c] += coefficient(q, c) * z[cols[q] * C + c];
+  for (int c = 0; c < C; ++c) out[c] = s[c] + t[c];
+}
+// The factor's two triangular solves on the rows [lo, hi). Diagonal (DIC): (D̃ + L) u = r, then
+// z = u − D̃⁻¹ U z with A's own off-diagonal entries; else (IC(0)): L u = r, then Lᵀ z = u with L's
+// entries (Lᵀ stored in the upper triangle). inv_diag is 1/d̃ or 1/l_ii. The backward sweep
+// gathers the finished z_j (j > i) from the last row.
+template <int C, bool Diagonal>
+void triangular_solves(const ComponentMatrix<C>& a, const double* l_vals, const double* inv_diag, const std::uint32_t* lower_begin,
+                       const std::uint32_t* lower_end, const std::uint32_t* upper_end, std::size_t lo, std::size_t hi,
+                       const double* r, double* z) {
+  auto coefficient = [&](std::uint32_t q, int c) {
+    if constexpr (Diagonal) return a.vals[q];
+    else return l_vals[q * C + c];
+  };
+  for (std::size_t i = lo; i < hi; ++i) {
+    double g[C];
+    gather<C>(a.cols.data(), lower_begin[i], lower_end[i], coefficient, z, g);
+    for (int c = 0; c < C; ++c) z[i * C + c] = (r[i * C + c] - g[c]) * inv_diag[i * C + c];
+  }
+  for (std::size_t i = hi; i-- > lo;) {
+    double g[C];
+    gather<C>(a.cols.data(), lower_end[i], upper_end[i], coefficient, z, g);
+    for (int c = 0; c < C; ++c) {
+      if constexpr (Diagonal) z[i * C + c] -= g[c] * inv_diag[i * C + c];
+      else z[i * C + c] = (z[i * C + c] - g[c]) * inv_diag[i * C + c];
+    }
+  }
+}
+}  // namespace
+
+// Row i's entries in the block [lo, hi): lower [lower_begin, lower_end), upper [lower_end, upper_end).
+template <int C>
+void LinearSolver<C>::block_ranges(const ComponentMatrix<C>& a, std::size_t lo, std::size_t hi, std::size_t i) {
+  std::uint32_t q = a.row_start[i];
+  while (q < a.row_end[i] && a.cols[q] < lo) ++q;
+  lower_begin_[i] = q;
+  while (q < a.row_end[i] && a.cols[q] < i) ++q;
+  lower_end_[i] = q;
+  while (q < a.row_end[i] && a.cols[q] < hi) ++q;
+  upper_end_[i] = q;
 }
 
 template <int C>
@@ -30,14 +97,9 @@ void LinearSolver<C>::factor(const ComponentMatrix<C>& a, std::size_t lo, std::s
   std::vector<std::int64_t>& mark = marks_[thread];
   mark.assign(hi - lo, -1);
   for (std::size_t i = lo; i < hi; ++i) {
-    std::uint32_t q = a.row_start[i];
-    while (q < a.row_end[i] && a.cols[q] < lo) ++q;
-    lower_begin_[i] = q;
-    while (q < a.row_end[i] && a.cols[q] < i) ++q;
-    lower_end_[i] = q;
-    upper_fill_[i] = q;
-    while (q < a.row_end[i] && a.cols[q] < hi) ++q;
-    upper_end_[i] = q;
+    block_ranges(a, lo, hi, i);
+    upper_fill_[i] = lower_end_[i];
+    std::uint32_t q;
     for (q = lower_begin_[i]; q < lower_end_[i]; ++q) mark[a.cols[q] - lo] = q;
     double d[C];
     for (int c = 0; c < C; ++c) d[c] = a.diag[i * C + c];
@@ -71,7 +133,23 @@ void LinearSolver<C>::factor(const ComponentMatrix<C>& a, std::size_t lo, std::s
   }
 }
 
-// z = M⁻¹ r on the rows [lo, hi): Jacobi, or the block's forward and backward triangular solves.
+// DIC of the block [lo, hi): d̃_i = a_ii − Σ_{k<i} a_ik² / d̃_k over the block's lower triangle.
+template <int C>
+void LinearSolver<C>::factor_diagonal(const ComponentMatrix<C>& a, std::size_t lo, std::size_t hi) {
+  for (std::size_t i = lo; i < hi; ++i) {
+    block_ranges(a, lo, hi, i);
+    double d[C];
+    for (int c = 0; c < C; ++c) d[c] = a.diag[i * C + c];
+    for (std::uint32_t q = lower_begin_[i]; q < lower_end_[i]; ++q) {
+      const std::size_t k = a.cols[q];
+      for (int c = 0; c < C; ++c) d[c] -= a.vals[q] * a.vals[q] * l_inv_diag_[k * C + c];
+    }
+    // As for IC(0): a pivot that rounding made non-positive falls back to Jacobi's.
+    for (int c = 0; c < C; ++c) l_inv_diag_[i * C + c] = 1 / (d[c] > 0 ? d[c] : a.diag[i * C + c]);
+  }
+}
+
+// z = M⁻¹ r on the rows [lo, hi): Jacobi, or the block factor's triangular solves.
 template <int C>
 void LinearSolver<C>::precondition(const ComponentMatrix<C>& a, std::size_t lo, std::size_t hi, const double* r,
                                    double* z) const {
@@ -79,33 +157,12 @@ void LinearSolver<C>::precondition(const ComponentMatrix<C>& a, std::size_t lo, 
     for (std::size_t k = lo * C; k < hi * C; ++k) z[k] = r[k] / a.diag[k];
     return;
   }
-  for (std::size_t i = lo; i < hi; ++i) {
-    // Two partial sums: the loop is bound by the latency of one chain of multiply-adds.
-    double s[C], t[C] = {};
-    for (int c = 0; c < C; ++c) s[c] = r[i * C + c];
-    std::uint32_t q = lower_begin_[i];
-    for (; q + 1 < lower_end_[i]; q += 2) {
-      const std::size_t k = a.cols[q], k2 = a.cols[q + 1];
-      for (int c = 0; c < C; ++c) s[c] -= l_vals_[q * C + c] * z[k * C + c], t[c] -= l_vals_[(q + 1) * C + c] * z[k2 * C + c];
-    }
-    if (q < lower_end_[i])
-      for (int c = 0; c < C; ++c) s[c] -= l_vals_[q * C + c] * z[a.cols[q] * C + c];
-    for (int c = 0; c < C; ++c) z[i * C + c] = (s[c] + t[c]) * l_inv_diag_[i * C + c];
-  }
-  // Lᵀ z = y row by row from the last, gathering the finished z_j (j > i) through row i's upper
-  // entries (a gather: no chain of stores into the same z_k).
-  for (std::size_t i = hi; i-- > lo;) {
-    double s[C], t[C] = {};
-    for (int c = 0; c < C; ++c) s[c] = z[i * C + c];
-    std::uint32_t q = lower_end_[i];
-    for (; q + 1 < upper_end_[i]; q += 2) {
-      const std::size_t k = a.cols[q], k2 = a.cols[q + 1];
-      for (int c = 0; c < C; ++c) s[c] -= l_vals_[q * C + c] * z[k * C + c], t[c] -= l_vals_[(q + 1) * C + c] * z[k2 * C + c];
-    }
-    if (q < upper_end_[i])
-      for (int c = 0; c < C; ++c) s[c] -= l_vals_[q * C + c] * z[a.cols[q] * C + c];
-    for (int c = 0; c < C; ++c) z[i * C + c] = (s[c] + t[c]) * l_inv_diag_[i * C + c];
-  }
+  if (preconditioner_ == Preconditioner::diagonal_incomplete_cholesky)
+    triangular_solves<C, true>(a, l_vals_.data(), l_inv_diag_.data(), lower_begin_.data(), lower_end_.data(), upper_end_.data(),
+                               lo, hi, r, z);
+  else
+    triangular_solves<C, false>(a, l_vals_.data(), l_inv_diag_.data(), lower_begin_.data(), lower_end_.data(), upper_end_.data(),
+                                lo, hi, r, z);
 }
 
 // Conjugate gradients, the C components in lock-step (their matrices share the off-diagonal part),
@@ -118,8 +175,9 @@ LinearSolveResult LinearSolver<C>::solve(const ComponentMatrix<C>& a, const doub
   preconditioner_ = settings.preconditioner;
   r_.resize(n), z_.resize(n), p_.resize(n), ap_.resize(n);
   partials_.assign(2 * static_cast<std::size_t>(threads) * kSlot, 0.0);
-  if (preconditioner_ == Preconditioner::incomplete_cholesky) {
-    l_vals_.resize(a.cols.size() * C), l_inv_diag_.resize(n);
+  if (preconditioner_ != Preconditioner::jacobi) {
+    if (preconditioner_ == Preconditioner::incomplete_cholesky) l_vals_.resize(a.cols.size() * C);
+    l_inv_diag_.resize(n);
     lower_begin_.resize(rows), lower_end_.resize(rows), upper_end_.resize(rows), upper_fill_.resize(rows);
     marks_.resize(threads);
   }
@@ -141,18 +199,12 @@ LinearSolveResult LinearSolver<C>::solve(const ComponentMatrix<C>& a, const doub
         for (int k = 0; k < count; ++k) out[k] += slot(s, u)[k];
     };
     auto multiply = [&](const double* v, double* y, std::size_t i) {
-      double s[C], u[C] = {};  // two partial sums, as in precondition()
-      for (int c = 0; c < C; ++c) s[c] = a.diag[i * C + c] * v[i * C + c];
-      std::uint32_t q = a.row_start[i];
-      for (; q + 1 < a.row_end[i]; q += 2) {
-        const std::size_t k = a.cols[q], k2 = a.cols[q + 1];
-        for (int c = 0; c < C; ++c) s[c] += a.vals[q] * v[k * C + c], u[c] += a.vals[q + 1] * v[k2 * C + c];
-      }
-      if (q < a.row_end[i])
-        for (int c = 0; c < C; ++c) s[c] += a.vals[q] * v[a.cols[q] * C + c];
-      for (int c = 0; c < C; ++c) y[i * C + c] = s[c] + u[c];
+      double g[C];
+      gather<C>(a.cols.data(), a.row_start[i], a.row_end[i], [&](std::uint32_t q, int) { return a.vals[q]; }, v, g);
+      for (int c = 0; c < C; ++c) y[i * C + c] = a.diag[i * C + c] * v[i * C + c] + g[c];
     };
     if (preconditioner_ == Preconditioner::incomplete_cholesky) factor(a, lo, hi, t);
+    if (preconditioner_ == Preconditioner::diagonal_incomplete_cholesky) factor_diagonal(a, lo, hi);
     for (std::size_t i = lo; i < hi; ++i) {
       multiply(x, ap, i);
       for (int c = 0; c < C; ++c) r[i * C + c] = b[i * C + c] - ap[i * C + c];

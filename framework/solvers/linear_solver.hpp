@@ -32,14 +32,21 @@ struct ComponentMatrix {
   }
 };
 
+// The factorisations are of each thread's diagonal block of rows; both exist for the M-matrices of
+// the SPH operators (off-diagonals ≤ 0, diagonally dominant).
 enum class Preconditioner {
   jacobi,
-  // IC(0) (Meijerink & van der Vorst 1977) of each thread's diagonal block: it exists for the
-  // M-matrices of the SPH operators (off-diagonals ≤ 0, diagonally dominant).
+  // IC(0) (Meijerink & van der Vorst 1977): L with the sparsity of A's lower triangle.
   incomplete_cholesky,
+  // DIC: (D̃ + L_A) D̃⁻¹ (D̃ + L_Aᵀ) with A's own off-diagonal entries and D̃ chosen so that the
+  // product's diagonal is A's (Pommerell 1992 calls it D-ILU); a factorisation of one pass.
+  diagonal_incomplete_cholesky,
 };
 
 const char* to_string(Preconditioner p);
+// The preconditioner a name stands for; false if it names none.
+bool preconditioner_from_string(const std::string& name, Preconditioner& p);
+const std::vector<std::string>& preconditioner_names();
 
 struct LinearSolverSettings {
   double tolerance = 1e-6;  // a component stops at |r_c| <= tolerance |b|, |b| over all components
@@ -60,7 +67,9 @@ class LinearSolver {
   std::size_t bytes() const;
 
  private:
+  void block_ranges(const ComponentMatrix<C>& a, std::size_t lo, std::size_t hi, std::size_t i);
   void factor(const ComponentMatrix<C>& a, std::size_t lo, std::size_t hi, int thread);
+  void factor_diagonal(const ComponentMatrix<C>& a, std::size_t lo, std::size_t hi);
   void precondition(const ComponentMatrix<C>& a, std::size_t lo, std::size_t hi, const double* r, double* z) const;
 
   Preconditioner preconditioner_ = Preconditioner::jacobi;
