@@ -14,7 +14,7 @@ namespace cf {
 namespace {
 
 constexpr const char* kChoice = "CFSIM_OPENMP_WAIT";  // cfsim's own choice, for the re-executed run
-constexpr int kBoundedSpin = 1000;
+constexpr int kBoundedSpin = 20000;
 
 // Tasks runnable now besides this one (procs_running of /proc/stat counts it), the least of a few
 // samples so that a kernel thread's blip is not taken for load; -1 where it cannot be read.

@@ -5,9 +5,12 @@
 // on a machine whose cores are taken by other work, a thread then spins through its time slice
 // while the thread it waits for has no core, and every barrier costs a slice. When neither variable
 // is set, cfsim picks a policy and executes itself again with it: passive (sleep at once) when other
-// tasks are runnable at the start, so the cores are not free; otherwise a spin bounded to 1 000
-// pauses (tens of microseconds), which keeps the barriers of a step cheap on free cores and bounds
-// the loss if other work starts later.
+// tasks are runnable at the start, so the cores are not free; otherwise a spin bounded to 20 000
+// pauses (under a millisecond), long enough that the threads of a step's short serial parts are
+// still spinning when the next loop starts (a sleeping thread costs a wake-up at every loop), and
+// short enough to bound the loss if other work starts later. On the full L-flow with 2 threads,
+// 20 000 pauses measured 1.73x the 1-thread speed, 1 000 pauses 1.41x, libgomp's default 1.60x
+// (docs/benchmarks.md).
 #pragma once
 
 #include <string>

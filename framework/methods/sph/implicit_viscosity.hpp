@@ -29,9 +29,10 @@ struct ViscousWeights {
 // pass, a_i = −Σ_j m_j k_ij (v_i − v_j), gives the symmetric weight w_ij = Δt m_i m_j k_ij ≥ 0
 // (stored negated, as −Δt L's entry); a no-slip wall particle has a known velocity, so it adds to
 // row i's diagonal and right-hand side only. `entry` is the pair's position in the half list.
+// fr = (∂W/∂r) / r at the pair's distance (the pair pass has it already).
 template <int D>
-inline void add_viscous_weight(const SphParticles<D>& p, const std::vector<BoundaryGroup>& groups, const CubicSpline& kernel,
-                               const ViscousWeights& vw, std::size_t i, std::uint32_t j, const double* d, double r2,
+inline void add_viscous_weight(const SphParticles<D>& p, const std::vector<BoundaryGroup>& groups, const ViscousWeights& vw,
+                               std::size_t i, std::uint32_t j, const double* d, double r2, double fr,
                                const std::uint32_t* entry) {
   const double mui = p.mu[i];
   if (!(mui > 0)) return;
@@ -41,9 +42,7 @@ inline void add_viscous_weight(const SphParticles<D>& p, const std::vector<Bound
   else if (groups[p.group[j] - p.materials].spec->no_slip) wall = no_slip_factor(p, j, d);
   else return;  // free slip: no tangential coupling
   if (!(muj > 0)) return;
-  const double r = std::sqrt(r2);
-  const double w = -vw.dt * p.m[i] * p.m[j] * wall * 4 * mui * muj / (mui + muj) / (p.rho[i] * p.rho[j]) *
-                   (r * kernel.dw_dr(r)) / (r2 + vw.eta2);
+  const double w = -vw.dt * p.m[i] * p.m[j] * wall * 4 * mui * muj * (r2 * fr) / ((mui + muj) * p.rho[i] * p.rho[j] * (r2 + vw.eta2));
   if (j_fluid) {
     vw.pair[entry - vw.list0] = w;
   } else {

@@ -13,6 +13,13 @@ struct CubicSpline {
     if (q < 2) return alpha * 0.25 * (2 - q) * (2 - q) * (2 - q);
     return 0;
   }
+  // (∂W/∂r) / r, as the pair loops write it: α/H² (2.25 q − 3) for q < 1, −0.75 α/H (2 − q)² / r for q < 2.
+  double dw_dr_over_r(double r) const {
+    const double q = r / h;
+    if (q < 1) return alpha / (h * h) * (2.25 * q - 3);
+    if (q < 2) return -0.75 * alpha / h * (2 - q) * (2 - q) / r;
+    return 0;
+  }
   double dw_dr(double r) const {  // ∂W/∂r
     const double q = r / h;
     if (q < 1) return alpha * (-3 * q + 2.25 * q * q) / h;

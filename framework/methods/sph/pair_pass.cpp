@@ -56,10 +56,10 @@ double PairPass<D>::pass(const SphParticles<D>& p, const NeighborSearch& search,
         double r2 = 0, vr = 0;
         for (int a = 0; a < D; ++a) r2 += d[a] * d[a], vr += dv[a] * d[a];
         if (r2 >= support2 || r2 == 0) continue;
-        if constexpr (Weights) add_viscous_weight(p, groups_, kernel_, *weights, i, j, d, r2, it);
         const double r = std::sqrt(r2), inv_r = 1 / r;
         const double q = r * inv_h;
         const double fr = q < 1 ? c_inner * (2.25 * q - 3) : c_outer * (2 - q) * (2 - q) * inv_r;
+        if constexpr (Weights) add_viscous_weight(p, groups_, *weights, i, j, d, r2, fr, it);
         const double mj = p.m[j];
         const bool j_fluid = j < n_fluid;
         drho += mj * vr * fr;

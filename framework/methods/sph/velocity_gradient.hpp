@@ -20,13 +20,14 @@ class VelocityGradient {
       : domain_(domain), kernel_(kernel), groups_(groups) {}
   // Writes p.gamma for the fluid particles.
   void shear_rates(const SphParticles<D>& p, const NeighborSearch& search);
-  std::size_t bytes() const { return slabs_.bytes(); }
+  std::size_t bytes() const { return slabs_.bytes() + volume_.capacity() * sizeof(double); }
 
  private:
   const Domain& domain_;
   const CubicSpline& kernel_;
   const std::vector<BoundaryGroup>& groups_;
   PairSlabs slabs_;
+  std::vector<double> volume_;  // m / ρ per particle
 };
 
 }  // namespace cf
