@@ -175,6 +175,20 @@ LinearSolveResult LinearSolver<C>::solve(const ComponentMatrix<C>& a, const doub
   preconditioner_ = settings.preconditioner;
   r_.resize(n), z_.resize(n), p_.resize(n), ap_.resize(n);
   partials_.assign(2 * static_cast<std::size_t>(threads) * kSlot, 0.0);
+  // Each thread's rows carry the same number of entries (+1 for the diagonal): the work of the
+  // product and of the triangular solves is per entry, and free-surface rows have fewer.
+  bounds_.assign(threads + 1, rows);
+  bounds_[0] = 0;
+  {
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < rows; ++i) total += a.row_end[i] - a.row_start[i] + 1;
+    std::size_t seen = 0;
+    int next = 1;
+    for (std::size_t i = 0; i < rows && next < threads; ++i) {
+      seen += a.row_end[i] - a.row_start[i] + 1;
+      while (next < threads && seen * threads >= total * next) bounds_[next++] = i + 1;
+    }
+  }
   if (preconditioner_ != Preconditioner::jacobi) {
     if (preconditioner_ == Preconditioner::incomplete_cholesky) l_vals_.resize(a.cols.size() * C);
     l_inv_diag_.resize(n);
@@ -189,7 +203,7 @@ LinearSolveResult LinearSolver<C>::solve(const ComponentMatrix<C>& a, const doub
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
-    const std::size_t lo = rows * t / threads, hi = rows * (t + 1) / threads;
+    const std::size_t lo = bounds_[t], hi = bounds_[t + 1];
     // Slot 0 and slot 1 alternate, so a thread may write the next sums while another still reads.
     auto slot = [&](int s, int thread) { return partials_.data() + (static_cast<std::size_t>(s) * threads + thread) * kSlot; };
     // Every thread adds the threads' partial sums in thread order: all get the same bits.

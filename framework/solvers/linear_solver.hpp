@@ -1,9 +1,9 @@
 // The linear-solver component: preconditioned conjugate gradients for the symmetric positive
 // definite systems of the SPH step (the implicit viscosity now; the implicit pressure next).
 //
-// One OpenMP parallel region per solve: each thread owns a contiguous range of rows (particles are
-// sorted by cell, so a range is a compact piece of the domain) and the threads meet at three
-// barriers per iteration, not at the forks and joins of a region per vector operation. Dot products
+// One OpenMP parallel region per solve: each thread owns a contiguous range of rows with the same
+// number of matrix entries (particles are sorted by cell, so a range is a compact piece of the
+// domain) and the threads meet at three barriers per iteration, not at the forks and joins of a region per vector operation. Dot products
 // are summed per thread and then over the threads in thread order, and the incomplete factorisation
 // is per thread range: a solve with a fixed thread count is bit-reproducible.
 #pragma once
@@ -74,6 +74,7 @@ class LinearSolver {
 
   Preconditioner preconditioner_ = Preconditioner::jacobi;
   std::vector<double> r_, z_, p_, ap_, partials_;
+  std::vector<std::size_t> bounds_;  // thread t's rows: [bounds_[t], bounds_[t + 1])
   // Incomplete Cholesky: L's off-diagonal entries per matrix entry and component (l_ik in the
   // block's lower triangle, and again as Lᵀ in the upper one), the inverse of its diagonal, and per
   // row the ranges of the block's lower [lower_begin, lower_end) and upper [lower_end, upper_end)
