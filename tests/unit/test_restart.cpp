@@ -90,10 +90,11 @@ TEST(Restart, KilledAfterTheSettleStageAndResumedEndsBitIdentical) {
                   "spread.csv");
 }
 
-// The implicit viscous solve starts from the last step's viscous acceleration, a restart field.
+// The implicit viscous solve starts from the last step's viscous acceleration, a restart field. To
+// t = 5 s: the run must last over a second of wall time to be killed mid-way (2.5 s measured).
 TEST(Restart, KilledAndResumedImplicitViscosityEndsBitIdentical) {
   kill_and_resume("implicit", source_path("configs/verification/gravity_current.yaml"),
-                  " --set time.end=2 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q", "front.csv");
+                  " --set time.end=5 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q", "front.csv");
 }
 
 // A standing-time scene (clumps and bonds made at the start) killed and resumed: first checks on a
