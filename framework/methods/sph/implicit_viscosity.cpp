@@ -65,7 +65,7 @@ template <int D>
 void ImplicitViscosity<D>::pair_weights(const SphParticles<D>& p, const NeighborSearch& search, double dt) {
   const ViscousWeights vw = weights(p, search, dt);
   const double h = kernel_.h, support2 = 4 * h * h;
-#pragma omp parallel for schedule(static, 64)
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < p.fluid; ++i) {
     for (int a = 0; a < D; ++a) vw.wall_diag[i * D + a] = 0, vw.wall_rhs[i * D + a] = 0;
     for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it) {
@@ -89,7 +89,7 @@ void ImplicitViscosity<D>::assemble(const SphParticles<D>& p, double dt, const d
   const std::size_t n_fluid = p.fluid;
   std::vector<double>& diag = matrix_.diag;
   // Each row keeps its nonzero pairs, in column order, and sums them into its diagonal.
-#pragma omp parallel for schedule(static, 64)
+#pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n_fluid; ++i) {
       double sum = 0;
       std::uint32_t out = matrix_.row_start[i];

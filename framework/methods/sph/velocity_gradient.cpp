@@ -22,7 +22,7 @@ void VelocityGradient<D>::shear_rates(const SphParticles<D>& p, const NeighborSe
     for (std::size_t i = 0; i < p.n; ++i) volume_[i] = p.m[i] / p.rho[i];
     slabs_.clear_own();
     double* acc = slabs_.slab();
-#pragma omp for schedule(static, 64)
+#pragma omp for schedule(static)
     for (std::size_t i = 0; i < p.fluid; ++i) {
       double xi[D], vi[D], own[W] = {};
       for (int a = 0; a < D; ++a) xi[a] = p.x[i * D + a], vi[a] = p.v[i * D + a];
@@ -63,7 +63,7 @@ void VelocityGradient<D>::shear_rates(const SphParticles<D>& p, const NeighborSe
       for (int k = 0; k < W; ++k) out[k] += own[k];
     }
 #pragma omp barrier
-#pragma omp for schedule(static, 64)
+#pragma omp for schedule(static)
     for (std::size_t i = 0; i < p.fluid; ++i) {
       Mat B, G;
       for (int a = 0, k = 0; a < D; ++a)
