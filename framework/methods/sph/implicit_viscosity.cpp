@@ -90,25 +90,25 @@ void ImplicitViscosity<D>::assemble(const SphParticles<D>& p, double dt, const d
   std::vector<double>& diag = matrix_.diag;
   // Each row keeps its nonzero pairs, in column order, and sums them into its diagonal.
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n_fluid; ++i) {
-      double sum = 0;
-      std::uint32_t out = matrix_.row_start[i];
-      for (std::uint32_t q = matrix_.row_start[i]; q < matrix_.row_start[i + 1]; ++q) {
-        const double w = pair_w_[pattern_entry_[q]];
-        if (w == 0) continue;
-        matrix_.cols[out] = pattern_cols_[q], matrix_.vals[out++] = -w;
-        sum += w;
-      }
-      matrix_.row_end[i] = out;
-      for (int a = 0; a < D; ++a) {
-        diag[i * D + a] += p.m[i];
-        if (drag) {
-          diag[i * D + a] += dt * p.m[i] * drag[i * D + a];
-          wall_rhs_[i * D + a] += dt * p.m[i] * drag_velocity[i * D + a];
-        }
-        diag[i * D + a] += sum;
-      }
+  for (std::size_t i = 0; i < n_fluid; ++i) {
+    double sum = 0;
+    std::uint32_t out = matrix_.row_start[i];
+    for (std::uint32_t q = matrix_.row_start[i]; q < matrix_.row_start[i + 1]; ++q) {
+      const double w = pair_w_[pattern_entry_[q]];
+      if (w == 0) continue;
+      matrix_.cols[out] = pattern_cols_[q], matrix_.vals[out++] = -w;
+      sum += w;
     }
+    matrix_.row_end[i] = out;
+    for (int a = 0; a < D; ++a) {
+      diag[i * D + a] += p.m[i];
+      if (drag) {
+        diag[i * D + a] += dt * p.m[i] * drag[i * D + a];
+        wall_rhs_[i * D + a] += dt * p.m[i] * drag_velocity[i * D + a];
+      }
+      diag[i * D + a] += sum;
+    }
+  }
 }
 
 // The first Picard iteration uses the μ of the corrector. The guess is v* plus the last step's
