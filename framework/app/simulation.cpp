@@ -163,7 +163,7 @@ class Runner {
           c["unconverged_steps"] += !st.converged;
           // The first step of each run of unconverged solves is a warning; the method stops the
           // run when the run of them grows too long.
-          if (!st.converged && !unconverged_before_) warn_unconverged(clock, st);
+          if (!st.converged && !unconverged_before_) warn_unconverged(clock);
           unconverged_before_ = !st.converged;
         }
         bool sampled = false;
@@ -209,7 +209,7 @@ class Runner {
  private:
   double wall(Clock::time_point start) const { return wall_before_ + std::chrono::duration<double>(Clock::now() - start).count(); }
 
-  void warn_unconverged(const MethodClock& clock, const StepStats& st) {
+  void warn_unconverged(const MethodClock& clock) {
     constexpr std::size_t kMaxListed = 20;
     const ImplicitViscositySpec& iv = p_.scene.sph.implicit;
     ++unconverged_runs_;
