@@ -15,10 +15,6 @@
 namespace cf {
 namespace {
 
-double gravity_magnitude(const Scene& s) {
-  return std::sqrt(s.gravity[0] * s.gravity[0] + s.gravity[1] * s.gravity[1] + s.gravity[2] * s.gravity[2]);
-}
-
 // Checks a probe's keys and reads its numbers with defaults.
 class ProbeArgs {
  public:

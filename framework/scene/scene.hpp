@@ -3,6 +3,7 @@
 // ranges, and resolve_plugins() checks each plugin's own parameters once the plugin is loaded.
 #pragma once
 
+#include <cmath>
 #include <limits>
 #include <map>
 #include <memory>
@@ -261,6 +262,11 @@ struct Scene {
 
   std::vector<PluginUse*> plugin_uses();
 };
+
+// |g|, m/s².
+inline double gravity_magnitude(const Scene& s) {
+  return std::sqrt(s.gravity[0] * s.gravity[0] + s.gravity[1] * s.gravity[1] + s.gravity[2] * s.gravity[2]);
+}
 
 // Overrides from the command line: "key.path=value" (value parsed as YAML).
 using Overrides = std::vector<std::string>;

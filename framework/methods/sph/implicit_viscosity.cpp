@@ -76,7 +76,8 @@ void ImplicitViscosity<D>::pair_weights(const SphParticles<D>& p, const Neighbor
       scene_.domain.min_image(d);
       const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
       if (r2 >= support2 || r2 == 0) continue;
-      add_viscous_weight(p, groups_, vw, i, j, d, r2, kernel_.dw_dr_over_r(std::sqrt(r2)), it);
+      const double r = std::sqrt(r2);
+      add_viscous_weight(p, groups_, vw, i, j, d, r2, kernel_.gradient_factor(r, 1 / r), it);
     }
   }
 }

@@ -14,7 +14,7 @@ namespace cf {
 template <int D>
 NormalStress<D>::NormalStress(const Scene& scene)
     : scene_(scene), h_(scene.sph.smoothing_ratio * scene.sph.spacing), dx_(scene.sph.spacing) {
-  g_ = std::sqrt(scene.gravity[0] * scene.gravity[0] + scene.gravity[1] * scene.gravity[1] + scene.gravity[2] * scene.gravity[2]);
+  g_ = gravity_magnitude(scene);
   for (const auto& m : scene.materials) {
     rho0_.push_back(m.density);
     hydrostatic_.push_back(m.hydrostatic_normal_stress);

@@ -24,9 +24,6 @@ double PairPass<D>::pass(const SphParticles<D>& p, const NeighborSearch& search,
   const double alpha_c0_h = scene_.sph.artificial_viscosity * scene_.sph.sound_speed * h;
   const double eta2 = 0.01 * h * h;
   const double support2 = 4 * h * h;
-  const double inv_h = 1 / h;
-  // ∇_i W = fr (x_i − x_j): fr = c_inner (2.25 q − 3) for q < 1, c_outer (2 − q)² / r for q < 2.
-  const double c_inner = kernel_.alpha / (h * h), c_outer = -0.75 * kernel_.alpha / h;
   const Domain& dom = scene_.domain;
   const std::size_t n = p.n, n_fluid = p.fluid;
   double max_vterm = 0;
@@ -59,8 +56,7 @@ double PairPass<D>::pass(const SphParticles<D>& p, const NeighborSearch& search,
         for (int a = 0; a < D; ++a) r2 += d[a] * d[a], vr += dv[a] * d[a];
         if (r2 >= support2 || r2 == 0) continue;
         const double r = std::sqrt(r2), inv_r = 1 / r;
-        const double q = r * inv_h;
-        const double fr = q < 1 ? c_inner * (2.25 * q - 3) : c_outer * (2 - q) * (2 - q) * inv_r;
+        const double fr = kernel_.gradient_factor(r, inv_r);  // ∇_i W = fr (x_i − x_j)
         if constexpr (Weights) add_viscous_weight(p, groups_, *weights, i, j, d, r2, fr, it);
         const double mj = p.m[j];
         const bool j_fluid = j < n_fluid;

@@ -72,7 +72,6 @@ class Sph final : public Method {
   void pressures() { tait_pressures(eos_, p_.group, p_.rho, p_.p, p_.n); }
   void check(double dt);
   void restore_last_good();
-  void start_densities(const std::vector<SphSeed>& seeds, const std::vector<std::size_t>& order);
   void check_overlaps() const;
   void prepare_wall_laws();
   void keep_last_converged(std::size_t fluid_values);
@@ -200,8 +199,7 @@ void Sph<D>::setup(ParticleStore& store) {
   p_.n = seeds.size();
   store.resize(p_.n);
   bind(store);
-  const double g = std::sqrt(scene_.gravity[0] * scene_.gravity[0] + scene_.gravity[1] * scene_.gravity[1] +
-                             scene_.gravity[2] * scene_.gravity[2]);
+  const double g = gravity_magnitude(scene_);
   // Hydrostatic start: depth below each region's free surface, along gravity.
   std::vector<double> surface(scene_.regions.size(), std::numeric_limits<double>::infinity());
   auto along_g = [&](const Vec3& x) {
@@ -280,8 +278,7 @@ void Sph<D>::check_overlaps() const {
 template <int D>
 void Sph<D>::prepare_wall_laws() {
   const int nm = p_.materials;
-  const double g = std::sqrt(scene_.gravity[0] * scene_.gravity[0] + scene_.gravity[1] * scene_.gravity[1] +
-                             scene_.gravity[2] * scene_.gravity[2]);
+  const double g = gravity_magnitude(scene_);
   BoundaryContext ctx;
   ctx.dim = D;
   ctx.spacing = dx_;
@@ -522,8 +519,7 @@ void Sph<D>::explain(std::ostream& out) const {
                      search_.radius() - 2 * h_);
   double hmax = 0;
   for (std::size_t i = 0; i < p_.fluid; ++i) hmax = std::max(hmax, p_.x[i * D + D - 1]);
-  const double g = std::sqrt(scene_.gravity[0] * scene_.gravity[0] + scene_.gravity[1] * scene_.gravity[1] +
-                             scene_.gravity[2] * scene_.gravity[2]);
+  const double g = gravity_magnitude(scene_);
   double lo = hmax;
   for (std::size_t i = 0; i < p_.fluid; ++i) lo = std::min(lo, p_.x[i * D + D - 1]);
   const double height = hmax - lo + dx_;

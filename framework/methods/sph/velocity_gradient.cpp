@@ -13,9 +13,7 @@ void VelocityGradient<D>::shear_rates(const SphParticles<D>& p, const NeighborSe
   slabs_.prepare(p.fluid, W);
   volume_.resize(p.n);
   const double h = kernel_.h;
-  const double support2 = 4 * h * h, inv_h = 1 / h;
-  // ∂W/∂r / r = c_inner (2.25 q − 3) for q < 1, c_outer (2 − q)² / r for q < 2 (as in the pair pass).
-  const double c_inner = kernel_.alpha / (h * h), c_outer = -0.75 * kernel_.alpha / h;
+  const double support2 = 4 * h * h;
 #pragma omp parallel
   {
 #pragma omp for schedule(static)
@@ -40,8 +38,8 @@ void VelocityGradient<D>::shear_rates(const SphParticles<D>& p, const NeighborSe
           if (groups_[p.group[j] - p.materials].spec->no_slip) wall = no_slip_factor(p, j, d);
           else continue;  // free slip: the wall does not shear the fluid
         }
-        const double r = std::sqrt(r2), q = r * inv_h;
-        const double fr = q < 1 ? c_inner * (2.25 * q - 3) : c_outer * (2 - q) * (2 - q) / r;  // ∇_i W = fr (x_i − x_j)
+        const double r = std::sqrt(r2);
+        const double fr = kernel_.gradient_factor(r, 1 / r);  // ∇_i W = fr (x_i − x_j)
         const double fi = volume_[j] * fr, fj = vol_i * fr;
         // Both sides get V (x_other − x_self) ⊗ ∇_self W = −V d ⊗ (fr d), and likewise for v.
         double bb[SB], gg[D * D];
