@@ -40,7 +40,7 @@ file(GLOB verification_sources CONFIGURE_DEPENDS verification/*.cpp)
 if(verification_sources)
   cfsim_test(verification_tests LABEL verification SOURCES ${verification_sources} support/support.cpp)
 endif()
-# The workability tests' quick scenes against the dissertation's experiments (issue 6), in CI.
+# The workability tests' quick scenes against the dissertation's experiments, in CI.
 file(GLOB validation_sources CONFIGURE_DEPENDS validation/*.cpp)
 if(validation_sources)
   cfsim_test(validation_tests LABEL validation TIMEOUT 1200 SOURCES ${validation_sources} support/support.cpp)

@@ -4,7 +4,7 @@ with another rolling resistance or with the parallel-bond values of Tables 4.2/4
 one unit factor, and prints the spread.
 
 The factor multiplies every bond stiffness and strength together (k_n0, k_s0, the standing-time
-growth dk_n, dk_s, sigma_c, tau_c): one reading of the tables' units (SPEC 5.2 units note); the
+growth dk_n, dk_s, sigma_c, tau_c): one reading of the tables' units (taken as SI, the bond is negligible); the
 first calibration in docs/calibration_dem.md varied it. The scenes carry factor 1 (the tables as
 SI) and the calibrated rolling resistance. Usage:
 
@@ -21,7 +21,7 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-# Table 4.2 (k_n0, k_s0, sigma_c, tau_c) (SPEC 5.2); Table 4.3's stiffness growth comes from the
+# Table 4.2 (k_n0, k_s0, sigma_c, tau_c) of the dissertation; Table 4.3's stiffness growth comes from the
 # series' preset, scaled by the same factor.
 # The walls of the flow-table scenes (dem.walls).
 WALLS = ["table", "cone", "fence", "collar"]

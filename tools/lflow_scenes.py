@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Writes the L-flow scenes of configs/lflow/ (issue 6; SPEC §5.4, §5.5, §5.7).
+"""Writes the L-flow scenes of configs/lflow/ (dissertation §3.5 and §5.4, Tables 3.1 and 5.1).
 
 The L-box geometry is this project's reconstruction (the dissertation's Fig. 3.8 is missing): every
 dimension is an argument here, and each written scene states the values it was made with. A scene
@@ -14,7 +14,7 @@ import argparse
 import math
 import os
 
-# Table 5.1 (SPEC §5.4) and the Table 3.1 masses per m^3 (SPEC §5.1): density = sum of the masses.
+# Table 5.1 and the Table 3.1 masses per m^3 of the dissertation: density = sum of the masses.
 MORTARS = {
     5: dict(wc=0.40, density=2198, tau0=1254, eta_b=833),
     6: dict(wc=0.45, density=2158, tau0=379, eta_b=560),
@@ -66,9 +66,9 @@ def scene(series, model, a, dim=2):
     name = f"lflow_series{series}_{model}" + ("_3d" if three else "")
     lines = []
     w = lines.append
-    w(f"# L-flow test (dissertation 3.5, 5.4; SPEC §5.5) of mortar No.{series} (W/C {m['wc']}): {MODELS[model]}.")
+    w(f"# L-flow test (dissertation 3.5, 5.4) of mortar No.{series} (W/C {m['wc']}): {MODELS[model]}.")
     w("# Written by tools/lflow_scenes.py; change a dimension there, not here (it appears in several places).")
-    w("# GEOMETRY RECONSTRUCTED (SPEC §5.7; the source's Fig. 3.8 is missing): x along the channel from the")
+    w("# GEOMETRY RECONSTRUCTED (from dissertation 3.5; its Fig. 3.8 is missing): x along the channel from the")
     w("# chamber's back wall, y up, the gate's inner face at x = chamber_length.")
     w(f"#   chamber_length {fmt(Lc)} m, fill_height {fmt(Hf)} m (2.5 L over a {fmt(W)} m width), chamber_height {fmt(Hch)} m,")
     w(f"#   channel_height {fmt(Hc)} m (the gate's opening; the fixed front wall above it), channel_length {fmt(Lch)} m,")
@@ -77,17 +77,17 @@ def scene(series, model, a, dim=2):
     w("#   No channel roof: the mortar stays far below channel_height once it has left the opening.")
     w("#   The gate slides up through the front wall's rows (both are boundary particles; where they overlap")
     w("#   during the lift, above the opening, the wall is counted twice by the fluid next to it).")
-    w(f"# Mortar density {m['density']} kg/m^3: the sum of the Table 3.1 masses per m^3 (SPEC §5.1).")
+    w(f"# Mortar density {m['density']} kg/m^3: the sum of the Table 3.1 masses per m^3 (dissertation 3.2).")
     if model == "bingham_slip":
         w(f"# Bingham tau0 = {m['tau0']} Pa, eta_b = {m['eta_b']} Pa.s (Table 5.1). The source gives no regularisation;")
         w(f"# beta = {fmt(a.beta)} s: the yield term (1 - exp(-beta gamma_dot)) is within 1 % of Bingham's above")
         w(f"# gamma_dot = {fmt(math.log(100) / a.beta)} 1/s, and the creep of an unyielded region (viscosity eta_b + tau0 beta)")
-        w("# is far below the 0.015 m/s stop speed. (SPEC asks beta >= 460 s for 1 % above 0.01 1/s; with the")
+        w("# is far below the 0.015 m/s stop speed. (1 % above 0.01 1/s would need beta >= 460 s; with the")
         w("# implicit solve that costs more CG iterations: docs/lflow_results.md gives the sensitivity.)")
     if model != "bingham_slip":
         w(f"# VGM (Table 5.1 preset mortar_no{series}), sigma_n = max(p, 0), the source's stress branch rule.")
     w(f"# Resolution: dx = {fmt(dx)} m gives {round(Lc / dx)} x {round(Hf / dx - 0.5 + 1e-9)} = "
-      f"{round(Lc / dx) * round(Hf / dx - 0.5 + 1e-9)} mortar particles in 2D (the source: 2376, SPEC §5.5).")
+      f"{round(Lc / dx) * round(Hf / dx - 0.5 + 1e-9)} mortar particles in 2D (the source: 2376, dissertation 5.4).")
     w(f"# c0 = {fmt(a.sound_speed)} m/s as in the draft series (g L / c0^2 ~ 1 %: see the run's warning).")
     w("# Stop: the front (farthest mortar particle beyond the gate face) moves slower than 0.015 m/s (the")
     w(f"# source's criterion) over {fmt(a.stop_window)} s, looked at only once the gate is up (t >= {fmt(a.gate_time)} s).")
@@ -123,7 +123,7 @@ def scene(series, model, a, dim=2):
     w(f"  - {{type: front, name: front, axis: x, origin: {fmt(Lc)}, stop_speed: 0.015, stop_window: {fmt(a.stop_window)}, "
       f"stop_after: {fmt(a.gate_time)}, print_interval: 0.25}}")
     if model != "bingham_slip":
-        w("  # tau_f* and eta_t over the moving particles (SPEC §5.5: Figs. 5.6-5.8), and in the lower and the upper half")
+        w("  # tau_f* and eta_t over the moving particles (dissertation 5.4: Figs. 5.6-5.8), and in the lower and the upper half")
         w("  # of the column in the chamber (tau_f* is larger low in the column).")
         w("  - {type: field_means, name: vgm_means, fields: [tau_f_star, eta_t, normal_stress], min_speed: 0.015}")
         w(f"  - {{type: field_means, name: vgm_low, fields: [tau_f_star, eta_t], min_speed: 0.015, max: {vec(*zw(Lc, Hf / 2))}}}")

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Runs the stiff and extreme SPH cases of issue 4 (configs/stability/) and writes their table into
+"""Runs the stiff and extreme SPH cases (configs/stability/) and writes their table into
 docs/stability.md, between the markers <!-- stability-table:begin --> and <!-- stability-table:end -->
 (the text around them is kept): case, parameters, smallest step reached against the acoustic step,
 steps, wall time, the case's error and its density error.

@@ -1,4 +1,4 @@
-# The flow-table family for tools/compare.py (issue 6; SPEC §5.6): the JIS cone lifted without
+# The flow-table family for tools/compare.py (dissertation §3.3, §4.4): the JIS cone lifted without
 # jolting, in the standing-time DEM for series 1-4 at their first test time (6 min), each filled by
 # its own settling stage from three seeds; and in SPH (3D, vgm) for mortar No.5. The experimental
 # spreads are Table 3.1's. Series 1 is the DEM calibration target (docs/calibration_dem.md): the

@@ -1,5 +1,5 @@
 # Flow-table test (JIS R 5201 mortar flow, no jolting) of mortar series 3 (20 % fly ash) in the standing-time DEM
-# (issue 6; SPEC §4, §5.2, §5.6, §5.7). The geometry is this project's reconstruction, not the
+# (dissertation §3.3, §4.2-4.4, Tables 4.1-4.3). The geometry is this project's reconstruction, not the
 # dissertation's (its figures are missing): a truncated cone, inner diameter 100 mm at the bottom
 # (on the table), 70 mm at the top, 60 mm high (0.344 L), on a 500 mm table; every dimension is a
 # value below. Experiment: spread 295 mm (Table 3.1). Differs from dem_series1.yaml only by the Table 4.3
@@ -8,7 +8,7 @@
 # Fill: a settling stage (top-level settle:). Particles (r uniform 1-2 mm, rho 2088 kg/m^3) start
 # on a loose jittered lattice in the cone and in a fill collar (an open tube of the cone's top
 # diameter, there only while settling) above it, fall under the raised DEM gravity (12.25 m/s^2,
-# SPEC §5.2) with the cone held, until the mean kinetic energy per particle falls below the bound;
+# dissertation §4.4) with the cone held, until the mean kinetic energy per particle falls below the bound;
 # the bed is struck off level with the cone's rim (centres above 60 mm removed), the clock starts
 # at 0, and then the standing-time set-up (clumps, bonds) is made in the settled contacts.
 # Contacts: Table 4.1 per entity combined by series_min (particle-particle k_n 250, k_s 100 N/m,

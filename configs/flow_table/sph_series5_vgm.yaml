@@ -1,8 +1,8 @@
-# Flow-table test (JIS R 5201 mortar flow, no jolting; dissertation 3.3; SPEC §5.6, §5.7) in 3D SPH:
+# Flow-table test (JIS R 5201 mortar flow, no jolting; dissertation 3.3) in 3D SPH:
 # mortar No.5 (W/C 0.40, Table 3.1 spread 168 mm) with the vgm law (Table 5.1 preset) on a table with
 # Murata's slip resistance (Table 5.1, No.5); the cone (moving boundary particles, free slip) is lifted
 # vertically and clears the mortar within 3 s.
-# GEOMETRY RECONSTRUCTED (SPEC §5.7; the source's Fig. 3.3 is missing): truncated cone, inner diameter
+# GEOMETRY RECONSTRUCTED (from JIS R 5201; the source's Fig. 3.3 is missing): truncated cone, inner diameter
 # 100 mm at the table (z = 0), 70 mm at the top, 60 mm high (0.344 L), centred at x = y = 0. The cone
 # wall is three spacings thick, from z = 0 to z = 60 mm (regions.1: the cone of 50 mm + 3 dx at the base
 # less the mortar's cone). It rises at 30 mm/s for 3 s (90 mm): its rim clears the mortar's top (60 mm)

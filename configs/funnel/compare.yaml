@@ -1,6 +1,6 @@
-# The funnel family for tools/compare.py (issue 6): series 1-4 at the dissertation's standing
+# The funnel family for tools/compare.py: series 1-4 at the dissertation's standing
 # times, three seeds each. The prepare step settles one bed per seed (the fill); every case of that
-# seed runs on it. Geometry reconstructed (SPEC §5.7). Three parameter sets:
+# seed runs on it. Geometry reconstructed (the source's Fig. 3.5 is missing). Three parameter sets:
 #  * sNN_MM: the calibrated base set the scenes carry (Tables 4.2/4.3 read as SI, rolling
 #    resistance mu_r = 0.1 calibrated on the series 1 flow-table spread; docs/calibration_dem.md;
 #    never on a funnel result);

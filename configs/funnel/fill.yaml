@@ -1,4 +1,4 @@
-# Funnel test, step 1 of 2: filling (SPEC §5.7, §5.2; dissertation 3.4, 4.5). The geometry is this
+# Funnel test, step 1 of 2: filling (dissertation 3.4, 4.4, 4.5). The geometry is this
 # project's RECONSTRUCTION (the dissertation's Fig. 3.5 is missing): a conical funnel of top inner
 # diameter 100 mm, outlet 20 mm, cone height 71 mm, on a straight outlet tube 20 mm across and 20 mm
 # long (0.230 L in the cone, 0.236 L with the tube). The outlet's lower end is at z = 0.100 m; the

@@ -1,4 +1,4 @@
-# Funnel test, step 2 of 2: the outflow of the standing-time DEM (issue 6; SPEC §5.3, §5.7;
+# Funnel test, step 2 of 2: the outflow of the standing-time DEM (the funnel flow of
 # dissertation 3.4, 4.5). The geometry is this project's RECONSTRUCTION (Fig. 3.5 of the source is
 # missing): a conical funnel, top inner diameter 100 mm, outlet 20 mm, cone height 71 mm, on a
 # straight outlet tube 20 mm across and 20 mm long whose lower end is at z = 0.100 m; both walls are

@@ -1,8 +1,8 @@
-# The L-flow family for tools/compare.py (issue 6; SPEC §5.5): mortars No.5-7 (series 5-7), each with
+# The L-flow family for tools/compare.py (dissertation §3.5, §5.4): mortars No.5-7 (series 5-7), each with
 # VGM and regularized Bingham against Murata's wall slip resistance, and VGM with free-slip and with
 # no-slip walls. The dissertation's curves are in missing figures: its numbers are only the stop
 # criterion, the orderings below and the ±12 % (VGM) / -20..+22 % (Bingham) bands against curves we
-# do not have. "about 6 cm" for the final distances of No.6 and No.7 is read as 60 cm (SPEC §5.5:
+# do not have. "about 6 cm" for the final distances of No.6 and No.7 is read as 60 cm (the
 # 2.5 L spread over a 100 mm channel); it is the one number, and an uncertain one.
 family: lflow
 title: L-flow, SPH (2D)

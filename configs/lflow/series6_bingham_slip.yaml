@@ -1,6 +1,6 @@
-# L-flow test (dissertation 3.5, 5.4; SPEC §5.5) of mortar No.6 (W/C 0.45): regularized Bingham (Papanastasiou) with Murata's slip resistance on every wall.
+# L-flow test (dissertation 3.5, 5.4) of mortar No.6 (W/C 0.45): regularized Bingham (Papanastasiou) with Murata's slip resistance on every wall.
 # Written by tools/lflow_scenes.py; change a dimension there, not here (it appears in several places).
-# GEOMETRY RECONSTRUCTED (SPEC §5.7; the source's Fig. 3.8 is missing): x along the channel from the
+# GEOMETRY RECONSTRUCTED (from dissertation 3.5; its Fig. 3.8 is missing): x along the channel from the
 # chamber's back wall, y up, the gate's inner face at x = chamber_length.
 #   chamber_length 0.1 m, fill_height 0.25 m (2.5 L over a 0.1 m width), chamber_height 0.3 m,
 #   channel_height 0.15 m (the gate's opening; the fixed front wall above it), channel_length 0.7 m,
@@ -8,13 +8,13 @@
 #   No channel roof: the mortar stays far below channel_height once it has left the opening.
 #   The gate slides up through the front wall's rows (both are boundary particles; where they overlap
 #   during the lift, above the opening, the wall is counted twice by the fluid next to it).
-# Mortar density 2158 kg/m^3: the sum of the Table 3.1 masses per m^3 (SPEC §5.1).
+# Mortar density 2158 kg/m^3: the sum of the Table 3.1 masses per m^3 (dissertation 3.2).
 # Bingham tau0 = 379 Pa, eta_b = 560 Pa.s (Table 5.1). The source gives no regularisation;
 # beta = 100 s: the yield term (1 - exp(-beta gamma_dot)) is within 1 % of Bingham's above
 # gamma_dot = 0.0460517 1/s, and the creep of an unyielded region (viscosity eta_b + tau0 beta)
-# is far below the 0.015 m/s stop speed. (SPEC asks beta >= 460 s for 1 % above 0.01 1/s; with the
+# is far below the 0.015 m/s stop speed. (1 % above 0.01 1/s would need beta >= 460 s; with the
 # implicit solve that costs more CG iterations: docs/lflow_results.md gives the sensitivity.)
-# Resolution: dx = 0.00322581 m gives 31 x 77 = 2387 mortar particles in 2D (the source: 2376, SPEC §5.5).
+# Resolution: dx = 0.00322581 m gives 31 x 77 = 2387 mortar particles in 2D (the source: 2376, dissertation 5.4).
 # c0 = 16 m/s as in the draft series (g L / c0^2 ~ 1 %: see the run's warning).
 # Stop: the front (farthest mortar particle beyond the gate face) moves slower than 0.015 m/s (the
 # source's criterion) over 0.5 s, looked at only once the gate is up (t >= 2.5 s).

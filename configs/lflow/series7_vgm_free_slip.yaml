@@ -1,6 +1,6 @@
-# L-flow test (dissertation 3.5, 5.4; SPEC §5.5) of mortar No.7 (W/C 0.55): vgm with free-slip walls (no slip resistance: the source's 'nss' case).
+# L-flow test (dissertation 3.5, 5.4) of mortar No.7 (W/C 0.55): vgm with free-slip walls (no slip resistance: the source's 'nss' case).
 # Written by tools/lflow_scenes.py; change a dimension there, not here (it appears in several places).
-# GEOMETRY RECONSTRUCTED (SPEC §5.7; the source's Fig. 3.8 is missing): x along the channel from the
+# GEOMETRY RECONSTRUCTED (from dissertation 3.5; its Fig. 3.8 is missing): x along the channel from the
 # chamber's back wall, y up, the gate's inner face at x = chamber_length.
 #   chamber_length 0.1 m, fill_height 0.25 m (2.5 L over a 0.1 m width), chamber_height 0.3 m,
 #   channel_height 0.15 m (the gate's opening; the fixed front wall above it), channel_length 0.7 m,
@@ -8,9 +8,9 @@
 #   No channel roof: the mortar stays far below channel_height once it has left the opening.
 #   The gate slides up through the front wall's rows (both are boundary particles; where they overlap
 #   during the lift, above the opening, the wall is counted twice by the fluid next to it).
-# Mortar density 2084 kg/m^3: the sum of the Table 3.1 masses per m^3 (SPEC §5.1).
+# Mortar density 2084 kg/m^3: the sum of the Table 3.1 masses per m^3 (dissertation 3.2).
 # VGM (Table 5.1 preset mortar_no7), sigma_n = max(p, 0), the source's stress branch rule.
-# Resolution: dx = 0.00322581 m gives 31 x 77 = 2387 mortar particles in 2D (the source: 2376, SPEC §5.5).
+# Resolution: dx = 0.00322581 m gives 31 x 77 = 2387 mortar particles in 2D (the source: 2376, dissertation 5.4).
 # c0 = 16 m/s as in the draft series (g L / c0^2 ~ 1 %: see the run's warning).
 # Stop: the front (farthest mortar particle beyond the gate face) moves slower than 0.015 m/s (the
 # source's criterion) over 0.5 s, looked at only once the gate is up (t >= 2.5 s).
@@ -40,7 +40,7 @@ time: {end: 30}
 output: {vtk_interval: 0.25, probe_interval: 0.05, checkpoint_interval: "10 min"}
 probes:
   - {type: front, name: front, axis: x, origin: 0.1, stop_speed: 0.015, stop_window: 0.5, stop_after: 2.5, print_interval: 0.25}
-  # tau_f* and eta_t over the moving particles (SPEC §5.5: Figs. 5.6-5.8), and in the lower and the upper half
+  # tau_f* and eta_t over the moving particles (dissertation 5.4: Figs. 5.6-5.8), and in the lower and the upper half
   # of the column in the chamber (tau_f* is larger low in the column).
   - {type: field_means, name: vgm_means, fields: [tau_f_star, eta_t, normal_stress], min_speed: 0.015}
   - {type: field_means, name: vgm_low, fields: [tau_f_star, eta_t], min_speed: 0.015, max: [0.1, 0.125]}

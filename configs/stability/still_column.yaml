@@ -1,6 +1,6 @@
 # Sound speed at 10x and 0.3x the Morris et al. choice (docs/stability.md): a 0.25 m x 0.25 m column
 # of water at rest in a tank, starting from the hydrostatic density. The scene's c0 = 16 m/s is
-# SPEC §1's choice for a 0.25 m column, c0^2 >= g L / delta with delta = 1 %: the hydrostatic
+# the Morris et al. (1997) choice for a 0.25 m column, c0^2 >= g L / delta with delta = 1 %: the hydrostatic
 # density variation g L / c0^2 is 0.93 %. --set sph.sound_speed=160 (10x: 100 times stiffer, 10
 # times smaller step, g L / c0^2 = 1e-4) or 4.8 (0.3x: cfsim warns, g L / c0^2 = 10 %).
 name: still_column

@@ -1,4 +1,4 @@
-# Plane Poiseuille flow of a Bingham fluid (SPEC §5.8), Bercovier-Engelman, epsilon = 0.4 1/s (mu_max = 11 eta_b).
+# Plane Poiseuille flow of a Bingham fluid (analytic solution), Bercovier-Engelman, epsilon = 0.4 1/s (mu_max = 11 eta_b).
 # Channel 2h = 0.1 m, periodic along x, driven by a body force F = 1.6 m/s^2 (G = rho F = 1600
 # Pa/m); tau0 = 40 Pa gives a plug of half-width y0 = tau0/G = h/2 moving at
 # u_plug = G (h - y0)^2 / (2 eta_b) = 0.05 m/s. Steady profile against the analytic plug flow.

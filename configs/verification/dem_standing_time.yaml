@@ -1,4 +1,4 @@
-# The standing-time set-up of the td-DEM (issue 5; framework/methods/dem/STANDING_TIME.md): 512
+# The standing-time set-up of the td-DEM (framework/methods/dem/STANDING_TIME.md): 512
 # touching spheres (radius 1 mm on a 2 mm lattice, 8 x 8 x 8) of the series-1 mortar after 26 min.
 # At set-up N_h = 512 N_h/N (4-23) particles become clumps of 5 touching particles, every pair of
 # free touching particles gets a parallel bond with k_n(t), k_s(t) (4-27, 4-28). No gravity: the

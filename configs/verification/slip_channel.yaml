@@ -1,4 +1,4 @@
-# Steady plane Poiseuille flow over walls with Murata slip resistance (SPEC §1, 5-13): water
+# Steady plane Poiseuille flow over walls with Murata slip resistance (dissertation §5.2.5, 5-13): water
 # between two murata_slip plates L = 1 mm apart, periodic along x, driven by a body force F from rest.
 # By force balance each wall carries tau_w = rho F L/2 = 5e-4 Pa; above the slip yield stress
 # tau_sy = 2e-4 Pa the fluid slips at u_slip = (tau_w - tau_sy)/eta_s = 1.25e-4 m/s, and the profile

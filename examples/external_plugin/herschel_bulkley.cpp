@@ -1,6 +1,6 @@
 // herschel_bulkley — a constitutive law built out of tree against an installed cfsim.
 //
-// Herschel–Bulkley (SPEC §2, dissertation 2-6):   tau = tau0 + K gamma_dot^n.
+// Herschel–Bulkley (dissertation §2.3.1, 2-6):   tau = tau0 + K gamma_dot^n.
 // Both terms of mu_app = tau/gamma_dot are unbounded at rest (tau0/gamma_dot always, K gamma_dot^(n-1)
 // for n < 1), so the law is regularised:
 //   * the yield term the Papanastasiou way: tau0 (1 - exp(-m gamma_dot)) / gamma_dot, which tends

@@ -1,4 +1,4 @@
-// Reference solutions the verification scenes are measured against (SPEC §5.8).
+// Reference solutions the verification scenes are measured against (each names its source).
 #pragma once
 
 #include <array>

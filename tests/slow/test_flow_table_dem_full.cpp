@@ -1,4 +1,4 @@
-// DEM flow table of series 1 at the dissertation's size (issue 6 acceptance; SPEC §5.6): r uniform
+// DEM flow table of series 1 at the dissertation's size (the acceptance run; dissertation §4.4): r uniform
 // 1-2 mm in the reconstructed JIS cone, filled by the settle stage, the calibrated base set
 // (docs/calibration_dem.md). The spread must be within 5 % of the experiment's 210 mm (Table 3.1).
 // Slow: about 10^9 particle-steps.

@@ -1,4 +1,4 @@
-// SPH flow table (issue 6; SPEC §5.6, §5.7): configs/flow_table/sph_series5_vgm.yaml, mortar No.5
+// SPH flow table (dissertation §3.3): configs/flow_table/sph_series5_vgm.yaml, mortar No.5
 // (vgm) in 3D at dx = 5 mm, the cone lifted in 3 s. About 16 thousand particles and 10^5 steps:
 // hours on two cores, so slow. What it is held to: the run ends by the spread's stop criterion, the
 // mortar spread beyond the cone's 100 mm base, and the spread is round (the four radii agree).

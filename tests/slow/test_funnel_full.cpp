@@ -1,4 +1,4 @@
-// The full funnel (issue 6): the dissertation's geometry with r 1-2 mm, the standing-time DEM of
+// The full funnel: the dissertation's geometry with r 1-2 mm, the standing-time DEM of
 // configs/funnel without a variant and with its calibrated base set; series 1 and series 4 at 6
 // and 46 min, three seeds each: the outflow rate falls beyond the seed spread. Hours of CPU (slow
 // label, out of CI).

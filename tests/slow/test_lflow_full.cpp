@@ -1,4 +1,4 @@
-// L-flow test at the dissertation's resolution (issue 6, SPEC §5.5): the full variants of
+// L-flow test at the dissertation's resolution (dissertation §3.5, §5.4): the full variants of
 // configs/lflow/ (2D, dx = 0.1/31 m, 31 x 77 = 2387 mortar particles; the source has 2376), each
 // run until the front stops. Hours on two cores: label slow. Results: docs/lflow_results.md. These
 // are the dissertation's claims, not yet what the code gives: the one full case run so far (series 5,
@@ -25,7 +25,8 @@ double full_distance_mm(const std::string& config) {
 
 }  // namespace
 
-// SPEC §5.5: the final distance grows with W/C for both laws with slip resistance.
+// Dissertation §5.4 (corrected: the text prints "increase with the decrease of W/C"): the final
+// distance grows with W/C for both laws with slip resistance.
 TEST(LFlowFull, FinalDistanceGrowsWithWaterCementRatio) {
   for (const char* model : {"vgm_slip", "bingham_slip"}) {
     std::map<int, double> d;

@@ -22,7 +22,7 @@ conf::LawCase make_case(std::string plugin, std::map<std::string, double> params
   return c;
 }
 
-// Parameter sets for the laws we know; mortar-like values (SPEC §5 scale), the regularisation at its
+// Parameter sets for the laws we know; mortar-like values (Table 5.1 scale), the regularisation at its
 // default and at a stiff setting, and tau0 = 0.
 std::vector<conf::LawCase> known_cases() {
   return {

@@ -1,6 +1,6 @@
 // The field_means probe: means of per-particle fields over the moving fluid particles against time
 // (the dissertation's Figs. 5.6-5.8: mean tau_f* and eta_t of VGM against flow time), through the
-// cfsim program; and with it the hydrostatic normal stress of a material (SPEC §2).
+// cfsim program; and with it the hydrostatic normal stress of a material (ρ0 |g| times the depth).
 #include <gtest/gtest.h>
 
 #include <cmath>

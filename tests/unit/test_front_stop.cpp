@@ -1,5 +1,5 @@
 // A probe ends a run: the front probe's stop criterion (the L-flow's "flow regarded as stopped when
-// the front speed < 0.015 m/s", SPEC §5.5), its lines on stdout, and the field_means box, through
+// the front speed < 0.015 m/s", dissertation §5.4), its lines on stdout, and the field_means box, through
 // the cfsim program.
 #include <gtest/gtest.h>
 

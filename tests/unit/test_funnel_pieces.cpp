@@ -1,4 +1,4 @@
-// The pieces of the funnel scene (issue 6): open frustum walls (a shell with no end caps), walls
+// The pieces of the funnel scene: open frustum walls (a shell with no end caps), walls
 // holding particles on the inside of a closed frustum and cylinder, a wall removed at a given time
 // (the plug, active_until), the balance probe against free fall, points files with radii and the
 // strike-off of given points by `minus` (a bed resting on a wall is accepted), output.points, and

@@ -1,4 +1,4 @@
-// Standing-time model (dissertation 4.3, SPEC §4): the check values SPEC §4–5 prints. Each
+// Standing-time model (dissertation 4.3): check values of (4-14)..(4-28) with the Table 4.3 inputs. Each
 // tolerance is half a unit in the last printed digit — the rounding of the printed value.
 #include <cmath>
 #include <string>
@@ -24,7 +24,7 @@ TEST(StandingTime, ActivationEnergyOfThePlainCementIs44977) {
 }
 
 TEST(StandingTime, CorrectedAdmixtureFactorGivesTheTableValues) {
-  // Series 3: 20 % fly ash with 4 % CaO -> printed 0.811 (SPEC erratum: the (1 - CaO/0.40) form).
+  // Series 3: 20 % fly ash with 4 % CaO -> 0.811 (corrected (4-16): the source drops the (1 - CaO/0.40) factor).
   EXPECT_NEAR(admixture_factor(0.2, 0.04, 0.0), 0.811, 0.0005);
   // The text's uncorrected form, 1 - 1.05 P_FA P_CaO/0.40 = 0.979, is what the erratum rules out.
   EXPECT_GT(std::abs(admixture_factor(0.2, 0.04, 0.0) - 0.979), 0.1);
@@ -42,7 +42,7 @@ TEST(StandingTime, PresetEnergiesAgreeWithFormulaWhereTheTableDoes) {
         << name;
   }
   // Series 3's 36593 matches neither f_e = 0.8 (35982) nor 0.811 (36476): the preset keeps the
-  // table's value (SPEC §5.2), which these two checks pin down.
+  // table's value (Table 4.3), which these two checks pin down.
   const MortarPreset& s3 = mortar_preset("series_3");
   EXPECT_DOUBLE_EQ(s3.inputs.activation_energy, 36593);
   EXPECT_GT(std::abs(activation_energy(0.811, 0.09, 0.09, 335) - 36593), 100);
@@ -96,7 +96,7 @@ TEST(StandingTime, EquivalentAgeAtTheReferenceTemperatureIsTheAge) {
 }
 
 TEST(StandingTime, ClumpedFractionOfSeries1) {
-  // SPEC §4 worked check: N_h/N = 0.0819 at 26 min and 0.1448 at 46 min (T = 22 °C, t_i = 360 min).
+  // Worked check of (4-23): N_h/N = 0.0819 at 26 min and 0.1448 at 46 min (T = 22 °C, t_i = 360 min).
   EXPECT_NEAR(clumped_fraction(series1(), 26 * kMin), 0.0819, 0.00005);
   EXPECT_NEAR(clumped_fraction(series1(), 46 * kMin), 0.1448, 0.00005);
 }
@@ -121,7 +121,7 @@ TEST(StandingTime, ClumpedFractionCapsAtOneAtInitialSetting) {
 }
 
 TEST(StandingTime, DispersedFractionCheckValues) {
-  // SPEC §4: N = 1e13 1/m³, T = 295.15 K, η = 0.001 Pa·s.
+  // (4-24, 4-25) with Table 4.3's N = 1e13 1/m³, η = 0.001 Pa·s, and T = 295.15 K.
   const double minutes[] = {6, 11, 16, 21, 26, 36, 46};
   const double printed[] = {0.962, 0.933, 0.906, 0.880, 0.855, 0.810, 0.769};
   for (int k = 0; k < 7; ++k)
@@ -130,14 +130,14 @@ TEST(StandingTime, DispersedFractionCheckValues) {
 }
 
 TEST(StandingTime, FlocculatedFractionOfSeries1) {
-  // SPEC §4: 0.019, 0.063, 0.086 at 6, 26, 46 min.
+  // (4-26): 0.019, 0.063, 0.086 at 6, 26, 46 min.
   EXPECT_NEAR(flocculated_fraction(series1(), 6 * kMin), 0.019, 0.0005);
   EXPECT_NEAR(flocculated_fraction(series1(), 26 * kMin), 0.063, 0.0005);
   EXPECT_NEAR(flocculated_fraction(series1(), 46 * kMin), 0.086, 0.0005);
 }
 
 TEST(StandingTime, FlocculatedFractionIsClippedAtZeroAfterAbout164Minutes) {
-  // Unclipped, 1 - N_h/N - N_d/N crosses zero near 164 min for series 1 (SPEC §4).
+  // Unclipped, 1 - N_h/N - N_d/N crosses zero near 164 min for series 1 ((4-26)).
   const StandingTimeInputs& in = series1();
   auto raw = [&](double t) {
     return 1 - clumped_fraction(in, t) - dispersed_fraction(t, in.number_concentration, in.temperature_c, in.water_viscosity);

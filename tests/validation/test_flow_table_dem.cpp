@@ -1,4 +1,4 @@
-// DEM flow table (issue 6; SPEC §5.6, §5.7): the quick variant of configs/flow_table/dem_series1.yaml
+// DEM flow table (dissertation §3.3, §4.4): the quick variant of configs/flow_table/dem_series1.yaml
 // (r 2-4 mm, about 1 600 particles), filled by the settle stage, the cone lifted, run until the
 // spread probe says the spreading has stopped. What a bed this coarse can honestly be held to: the
 // cone is filled and struck off, the flow starts and stops within the run, and the spread is within

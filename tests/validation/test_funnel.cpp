@@ -1,4 +1,4 @@
-// Validation of the funnel family (issue 6, SPEC §5.3), quick variant of configs/funnel (fill and
+// Validation of the funnel family (dissertation §3.4, §4.5), quick variant of configs/funnel (fill and
 // funnel) with the scenes' calibrated base set, clump seeds 1-3 on one settled bed (fill seed 1):
 // the outflow rate falls from the first to the last standing time by more than the spread of the
 // three realisations, in series 1 (6 to 46 min) and series 4 (6 to 46 min). Series 2 and 3 fall

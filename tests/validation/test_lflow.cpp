@@ -1,4 +1,4 @@
-// L-flow test (issue 6; SPEC §5.5): the quick variants of configs/lflow/ (dx = 1 cm, 10 x 25 mortar
+// L-flow test (dissertation §3.5, §5.4): the quick variants of configs/lflow/ (dx = 1 cm, 10 x 25 mortar
 // particles in 2D) against what the dissertation reports that a run this coarse can honestly be held
 // to: the orderings, not its (missing) curves. Each case runs until the front probe's stop criterion
 // (front speed < 0.015 m/s over 0.5 s, looked at once the gate is up at 2.5 s) ends it.
@@ -37,7 +37,8 @@ Case run_quick(const std::string& config) {
 
 }  // namespace
 
-// SPEC §5.5 (with its erratum): the final distance grows with W/C, No.5 < No.6 < No.7. No.5 and
+// Dissertation §5.4 (corrected: the text prints the reverse): the final distance grows with W/C,
+// No.5 < No.6 < No.7. No.5 and
 // No.6 stop in the channel. No.7 does not at this size: its front keeps moving at about 0.03 m/s
 // until it meets the channel's end wall (700 mm beyond the gate), so what is asserted for it is
 // that it runs the channel's length (the criterion then fires at the wall, which is no stop of the
@@ -80,7 +81,7 @@ TEST(LFlowQuick, Series6NoSlipWallsHoldTheMortarBackSlipResistanceIsNearFreeSlip
   // is small beside its failure stress (hundreds of pascals): the distance is that of free slip, to
   // within the jitter of the stop time (the front creeps near the threshold speed at the end).
   EXPECT_NEAR(slip.distance_mm, free_slip.distance_mm, 0.05 * free_slip.distance_mm);
-  // SPEC §5.5: tau_f* falls with flow time and is larger low in the column than high in it.
+  // Dissertation §5.4: tau_f* falls with flow time and is larger low in the column than high in it.
   const auto& m = slip.metrics;
   EXPECT_LT(m["vgm_means_tau_f_star_last"].get<double>(), m["vgm_means_tau_f_star_first"].get<double>());
   EXPECT_GT(m["vgm_low_tau_f_star_first"].get<double>(), m["vgm_high_tau_f_star_first"].get<double>());

@@ -1,4 +1,4 @@
-// The settle stage (scene settle:, SPEC §5.2 "fill the containers by a settling step"): a cup filled
+// The settle stage (scene settle:; the source gives only the particle counts, dissertation §4.4): a cup filled
 // by settling through a collar, struck off at its rim, then clumped and bonded by the standing-time
 // model in the settled contacts (configs/verification/dem_settle_fill.yaml).
 #include <gtest/gtest.h>
@@ -36,7 +36,7 @@ TEST(DemSettle, FillsTheCupStrikesItOffAndStartsTheClockAtZero) {
   EXPECT_NEAR(s["simulated_time_s"].get<double>(), 1e-4, 1e-12);
   // A random packing in the cup: the particles' volume over the cup's (radius 15 mm, 20 mm) with
   // radii uniform in 1-1.5 mm, E[r^3] = (1.5^4 - 1)/(4 x 0.5) mm^3. Against a wall a packing is
-  // looser than in bulk (0.55-0.64, issue 5 test 6), and the strike-off leaves the top layer
+  // looser than in bulk (0.55-0.64, case (6) of test_dem_verification.cpp), and the strike-off leaves the top layer
   // partly empty: 0.50-0.64.
   const double v_mean = 4.0 / 3.0 * M_PI * (std::pow(1.5e-3, 4) - std::pow(1e-3, 4)) / (4 * 0.5e-3);
   const double fraction = n * v_mean / (M_PI * 0.015 * 0.015 * 0.02);

@@ -1,4 +1,4 @@
-// The standing-time set-up of the DEM (issue 5, dem.standing_time): on the 343-sphere bed of
+// The standing-time set-up of the DEM (dem.standing_time): on the 343-sphere bed of
 // configs/verification/dem_standing_time.yaml (series_1 mortar, clumps of 5) the set-up makes
 // round(N_h / 5) disjoint clumps of 5 touching particles with N_h from (4-23) for that N, bonds
 // exactly the pairs of free particles within the bond gap, gives the bonds k_n(t), k_s(t) of
@@ -234,7 +234,7 @@ TEST(DemStandingTime, SummaryAndExplainCarryTheFiguresAndTheBondStiffnesses) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = read_json(out + "/summary.json");
   const auto& m = j["metrics"];
-  EXPECT_NEAR(m["standing_time.clumped_fraction"].get<double>(), 0.0819, 5e-5);  // SPEC §4 check value
+  EXPECT_NEAR(m["standing_time.clumped_fraction"].get<double>(), 0.0819, 5e-5);  // (4-23) check value
   EXPECT_NEAR(m["standing_time.kn_N_per_m3.paste-paste"].get<double>(), kn_closed_form(26), 1e-6);
   EXPECT_GT(m["standing_time.flocculated_fraction"].get<double>(), 0);
   EXPECT_GT(m["standing_time.equivalent_age_s"].get<double>(), 26 * 60);  // 22 °C ages faster than 20 °C

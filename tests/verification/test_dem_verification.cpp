@@ -1,4 +1,4 @@
-// DEM verification (issue 5): the method and the `linear` contact against analytic results. Each
+// DEM verification: the method and the `linear` contact against analytic results. Each
 // case is a scene under configs/verification/ that cfsim runs; its probe puts the error against the
 // analytic value (written in the scene, which derives it) into summary.json beside wall_s, and the
 // test reads it from there:

@@ -1,4 +1,4 @@
-// The stiff and extreme cases of issue 4 at coarse size (docs/stability.md has the table, made by
+// The stiff and extreme SPH cases at coarse size (docs/stability.md has the table, made by
 // tools/stability_report.py). Each case: the run reaches its end time without NaN or blow-up, the
 // adaptive step stays above the floor stated with it, the density error stays within its bound,
 // and the physical answer is right. Bounds are ~1.1-1.5x the measured value or a physical limit,

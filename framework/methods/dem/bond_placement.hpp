@@ -1,4 +1,4 @@
-// Which pairs carry a parallel bond at the start of the flow. SPEC §4's default (`bond_placement:
+// Which pairs carry a parallel bond at the start of the flow. The default (`bond_placement:
 // free_pairs`): every pair of non-clumped particles in contact or within a small, configurable gap.
 // The dissertation's Fig. 4.2 (b) bonds only two *flocculated* particles (`bond_placement:
 // flocculated`): N_f of (4-26) particles, taken as flocs of touching free particles, and a bond

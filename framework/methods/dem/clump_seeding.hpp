@@ -1,4 +1,4 @@
-// Clumps of the standing-time model (SPEC §4): N_h particles turned into rigid clumps of a fixed
+// Clumps of the standing-time model (dissertation 4.3.1): N_h particles turned into rigid clumps of a fixed
 // size, each a randomly drawn seed particle and its nearest touching neighbours.
 //
 // Growth: breadth-first over the contact graph, ring by ring (the seed's touching neighbours,

@@ -94,7 +94,7 @@ StandingTimeState evaluate(const StandingTimeInputs& in, double t) {
 
 namespace {
 
-// Table 4.3 as SPEC §5.2 reads it (merged cells spread over the rows they cover), with W/CM from
+// Table 4.3 with its merged cells spread over the rows they cover, with W/CM from
 // Table 3.1 and the base stiffnesses of Table 4.2 (5500 and 600 N/m³, taken as SI per area).
 MortarPreset series(const std::string& name, const std::string& description, double water_binder, double e,
                     double setting_min, double f_e, double interval_min, double dkn, double dks) {

@@ -1,4 +1,4 @@
-// The standing-time model of the td-DEM (dissertation 4.3, SPEC §4): how many particles are
+// The standing-time model of the td-DEM (dissertation 4.3): how many particles are
 // clumped by hydrates (N_h), how many are flocculated (N_f), and the parallel-bond stiffnesses
 // k_n(t), k_s(t) after a mortar has stood for a time t at temperature T.
 //
@@ -27,7 +27,7 @@ double arrhenius_factor(double activation_energy, double temperature_c);
 // (4-14) t_e = t · exp[E/R (1/293 − 1/(273 + T))].
 double equivalent_age(double t, double activation_energy, double temperature_c);
 
-// (4-16), corrected (SPEC §4 erratum): f_e = 1 − 1.05 P_FA (1 − P_FA,CaO/0.40) + 0.40 P_slag.
+// (4-16), corrected (the source drops (1 − …)): f_e = 1 − 1.05 P_FA (1 − P_FA,CaO/0.40) + 0.40 P_slag.
 // Fractions by mass: fly-ash and slag replacement ratios, CaO content of the fly ash.
 double admixture_factor(double fly_ash_fraction, double fly_ash_cao_fraction, double slag_fraction);
 
@@ -57,7 +57,7 @@ struct StandingTimeInputs {
   double kn0 = 0, ks0 = 0;          // bond stiffnesses per area at t = 0, N/m³
   double dkn = 0, dks = 0;          // Δk^pb: their growth at full flocculation, N/m³
   // Origin of the hydration clock, s: α, N_h and the c·α term of N_f use max(t − origin, 0).
-  // SPEC §4 ambiguity: the text says there are no clumps at the first test (6 min) while (4-23)
+  // Ambiguous in the source: 4.5.1 says there are no clumps at the first test (6 min) while (4-23)
   // gives N_h/N = 0.019 there; origin = 360 s reproduces the text, 0 (default) the formula.
   // Flocculation (N_d) always starts at mixing.
   double clock_origin = 0;
@@ -86,7 +86,7 @@ struct StandingTimeState {
 // Validates, then evaluates every formula at standing time t (s, ≥ 0).
 StandingTimeState evaluate(const StandingTimeInputs& in, double t);
 
-// A named mortar of the dissertation: series 1–4 of Table 4.3 (SPEC §5.2 reading).
+// A named mortar of the dissertation: series 1–4 of Table 4.3 (merged cells spread over the rows they cover).
 struct MortarPreset {
   std::string name;         // "series_1" .. "series_4"
   std::string description;

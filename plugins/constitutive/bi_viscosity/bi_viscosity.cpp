@@ -1,4 +1,4 @@
-// bi_viscosity — Bingham with a viscosity cap below yield (SPEC §2, Fig. 2.5):
+// bi_viscosity — Bingham with a viscosity cap below yield (dissertation §2.3.1, Fig. 2.5):
 //     mu_app = mu_y                      for gamma_dot <  gamma_c,
 //     mu_app = eta_b + tau0 / gamma_dot  for gamma_dot >= gamma_c,
 // with mu_y = ratio * eta_b and gamma_c = tau0 / (mu_y - eta_b), so the stress is continuous at

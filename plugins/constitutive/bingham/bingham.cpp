@@ -1,4 +1,4 @@
-// bingham — the ideal Bingham law tau = tau0 + eta_b * gamma_dot (SPEC §2, 2-3), made computable
+// bingham — the ideal Bingham law tau = tau0 + eta_b * gamma_dot (dissertation §2.3.1, 2-3), made computable
 // by the smooth algebraic regularisation of Bercovier & Engelman (1980):
 //     mu_app = eta_b + tau0 / sqrt(gamma_dot^2 + eps^2),
 // finite (eta_b + tau0/eps) at rest and within tau0 * eps^2 / (2 gamma_dot^2) of the ideal stress

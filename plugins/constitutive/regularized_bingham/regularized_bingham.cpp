@@ -1,4 +1,4 @@
-// regularized_bingham — Papanastasiou (1987) (SPEC §2, 2-4 and 5-21, sign erratum applied):
+// regularized_bingham — Papanastasiou (1987) (dissertation 2-4, 5-21, sign of the exponent corrected):
 //     mu_app = eta_b + tau0 * (1 - exp(-beta * gamma_dot)) / gamma_dot,
 // limit eta_b + tau0 * beta at rest. (1 - e^-x)/x is evaluated as -expm1(-x)/x, which keeps full
 // precision down to x -> 0 (no cancellation), and as 1 - x/2 below x = 1e-8.

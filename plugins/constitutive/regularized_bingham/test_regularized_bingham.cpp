@@ -121,8 +121,8 @@ TEST(RegularizedBinghamPlugin, ConvergesToIdealBinghamAsBetaGrows) {
     EXPECT_LE(worst, previous) << "beta = " << beta;
     previous = worst;
   }
-  // SPEC §2: the regularisation error is < 1 % above 0.01 1/s once beta >= ln(100)/0.01 = 460.5 s
-  // (the SPEC rounds this to 460 s; at exactly 460 s the error is 1.005 %).
+  // The regularisation error is < 1 % above 0.01 1/s once beta >= ln(100)/0.01 = 460.5 s
+  // (at exactly 460 s the error is 1.005 %).
   auto error_at_g_min = [&](double beta) {
     auto law = make(kTau0, kEta, beta);
     const double ideal = kTau0 + kEta * g_min;

@@ -1,4 +1,4 @@
-// Unit tests of the `vgm` plugin (SPEC §2, 5-23..5-26, 2-14, 3-7), loaded the way a scene loads it.
+// Unit tests of the `vgm` plugin (dissertation 5-23..5-26, 2-14, 3-7), loaded the way a scene loads it.
 // Particles are driven step by step as the engine drives them: each step one evaluation with
 // commit = true and dt; the law evaluates with the state the step starts with, then advances it.
 //     tau_f = sn tan(theta_f + phi) + C_w1;  pre: mu = tau_f / gdf;
@@ -28,7 +28,7 @@ struct Mortar {
   const char* preset;
   double tau_f_table, sigma_n_table, gdf, eta, c_w1, phi, theta_f, kappa;
 };
-// Table 5.1 (SPEC §5.4), typed in here independently of the plugin's presets.
+// Table 5.1 of the dissertation, typed in here independently of the plugin's presets.
 const Mortar kNo5{"mortar_no5", 1538, 2412, 0.20, 772, 400, 0.157, 0.284, 2.2};
 const Mortar kNo6{"mortar_no6", 569, 2372, 0.18, 558, 150, 0.054, 0.121, 1.5};
 const Mortar kNo7{"mortar_no7", 302, 2300, 0.16, 455, 90, 0.030, 0.062, 0.7};
@@ -233,7 +233,7 @@ TEST(VgmPlugin, RateRuleFailsExactlyAtTheFailureRateWhateverTheHistory) {
 }
 
 TEST(VgmPlugin, FreshFlowCurveJumpsUpByEtaTGammaDotFAtFailure) {
-  // SPEC §2: at gdf the branches differ by eta_t gdf = 161, 101, 73 Pa for No.5-7 (fresh state).
+  // (5-23) against (5-25): at gdf the branches differ by eta_t gdf = 161, 101, 73 Pa for No.5-7 (fresh state).
   const double spec_jump[] = {161, 101, 73};
   int k = 0;
   for (const Mortar* m : {&kNo5, &kNo6, &kNo7}) {
@@ -242,7 +242,7 @@ TEST(VgmPlugin, FreshFlowCurveJumpsUpByEtaTGammaDotFAtFailure) {
     const double below = p.peek(m->gdf * (1 - 1e-12), sn) * m->gdf * (1 - 1e-12), at = p.peek(m->gdf, sn) * m->gdf;
     EXPECT_NEAR(below, tau_f(*m, sn), 1e-9 * below);
     EXPECT_NEAR(at - below, eta_t(*m, m->theta_f) * m->gdf, 1e-9 * at);
-    EXPECT_NEAR(at - below, spec_jump[k++], 0.5) << m->preset;  // the SPEC rounds to 1 Pa
+    EXPECT_NEAR(at - below, spec_jump[k++], 0.5) << m->preset;  // the values above are rounded to 1 Pa
   }
 }
 

@@ -1,4 +1,4 @@
-// clump — the hydration bond of SPEC §4: a rigid, unbreakable link between particles. It computes
+// clump — the hydration bond of dissertation §4.2.2: a rigid, unbreakable link between particles. It computes
 // no force: a scene's dem.clumps name it, and the DEM method merges each listed group into one
 // rigid body (mass the sum, inertia tensor of the group, quaternion orientation) whose internal
 // contacts are never computed; the members meet other particles through the pair's contact law.

@@ -1,4 +1,4 @@
-// linear — Hookean spring–dashpot contact with tangential history and Coulomb slip (SPEC §4); the
+// linear — Hookean spring–dashpot contact with tangential history and Coulomb slip (dissertation §4.2.2); the
 // algebra is linear_kernel.hpp. Dashpots c = 2 C sqrt(m_eff k) from critical-damping ratios C_n, C_s
 // (PFC's reading of Table 4.2), or C_n from a restitution coefficient e: C_n = −ln e / sqrt(π² + ln² e).
 //

@@ -1,4 +1,4 @@
-// Parallel bond of Potyondy & Cundall (2004), dissertation (4-3..4-11), SPEC §4: a disc of
+// Parallel bond of Potyondy & Cundall (2004), dissertation (4-3..4-11): a disc of
 // elastic springs of radius r̄ = λ min(r_i, r_j) glued across the contact of two particles,
 // carrying force and moment in parallel with their linear contact, until it breaks.
 //
@@ -10,7 +10,7 @@
 //   Δθ_s = (Ω − (Ω·n) n) Δt  (bending)                   ΔM_s = −k_n I Δθ_s   (4-6)
 // F_n is positive in compression. F_s, M_n n and M_s are the loads the bond puts on j; those on i
 // are their negatives (the force acts at the contact point; the method adds its lever arms).
-// Largest stresses on the bond's rim, beam theory (4-10, 4-11, with SPEC's sign erratum):
+// Largest stresses on the bond's rim, beam theory (4-10, 4-11, sign corrected: the source prints +F_n/A):
 //   σ = −F_n/A + |M_s| r̄ / I   (tension positive: compression never breaks a bond)
 //   τ = |F_s|/A + |M_n| r̄ / J
 // The bond breaks when σ ≥ σ_c or τ ≥ τ_c, and then carries nothing, for good: breakage is

@@ -1,4 +1,4 @@
-// Parallel bond (Potyondy & Cundall 2004; dissertation 4-3..4-11; SPEC §4). The kernel: two bonded
+// Parallel bond (Potyondy & Cundall 2004; dissertation 4-3..4-11). The kernel: two bonded
 // particles pulled apart, sheared, twisted and bent at a constant relative rate. Each load path
 // checks the stiffness against k A, k J or k I, and the breaking point against the analytic one:
 //   tension  δ_b = σ_c / k_n,        F_b = σ_c A
@@ -214,7 +214,7 @@ TEST(ParallelBondKernel, ShearForceFollowsTheTurningContactPlane) {
 }
 
 TEST(ParallelBondKernel, TableValuesNeedATenthOfAMetreOfOpening) {
-  // SPEC §5.2 note on units: with Table 4.2 in SI (k_n0 = 5500 N/m³, σ_c = 550 Pa) the bond breaks
+  // Units: with Table 4.2 in SI (k_n0 = 5500 N/m³, σ_c = 550 Pa) the bond breaks
   // in tension only after δ = σ_c/k_n = 0.1 m, and adds k_n A ≈ 0.0043 N/m for r̄ = 0.5 mm.
   const pb::Params table{5500, 600, 550, 22};
   const pb::Section s = pb::section_3d(pb::bond_radius(0.5, kRi, kRj));
