@@ -38,13 +38,13 @@ experiments:
   - {case: no5_vgm_slip, metric: front_stopped, value: true, source: "ch. 5.4: every L-flow stops"}
   - {case: no6_vgm_slip, metric: front_stopped, value: true, source: "ch. 5.4"}
   - {case: no7_vgm_slip, metric: front_stopped, value: true, source: "ch. 5.4"}
-  - {case: no6_vgm_slip, metric: front_distance_mm, value: 600, source: "ch. 5.4 'about 6 cm', read as 60 cm (SPEC §5.5)"}
-  - {case: no7_vgm_slip, metric: front_distance_mm, value: 600, source: "ch. 5.4 'about 6 cm', read as 60 cm (SPEC §5.5)"}
+  - {case: no6_vgm_slip, metric: front_distance_mm, value: 600, source: "ch. 5.4 'about 6 cm', read as 60 cm"}
+  - {case: no7_vgm_slip, metric: front_distance_mm, value: 600, source: "ch. 5.4 'about 6 cm', read as 60 cm"}
 trends:
   - {name: "final distance grows with W/C, VGM + slip", metric: front_distance_mm, order: increasing,
-     cases: [no5_vgm_slip, no6_vgm_slip, no7_vgm_slip], source: "SPEC §5.5 erratum"}
+     cases: [no5_vgm_slip, no6_vgm_slip, no7_vgm_slip], source: "ch. 5.4, corrected (the text prints the reverse)"}
   - {name: "final distance grows with W/C, Bingham + slip", metric: front_distance_mm, order: increasing,
-     cases: [no5_bingham_slip, no6_bingham_slip, no7_bingham_slip], source: "SPEC §5.5 erratum"}
+     cases: [no5_bingham_slip, no6_bingham_slip, no7_bingham_slip], source: "ch. 5.4, corrected (the text prints the reverse)"}
   - {name: "No.6: VGM goes slightly further than Bingham", metric: front_distance_mm, order: increasing,
      cases: [no6_bingham_slip, no6_vgm_slip], source: "ch. 5.4"}
   - {name: "No.7: VGM goes slightly further than Bingham", metric: front_distance_mm, order: increasing,

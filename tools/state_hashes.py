@@ -1,14 +1,15 @@
 #!/usr/bin/python3
-"""The final state hash of every SPH verification, stability and validation scene, run in
-deterministic mode for a fixed number of steps: a refactoring of the SPH step that must change no
-result is checked by comparing two builds' hashes.
+"""The final state hash of every verification, stability and validation scene, run in
+deterministic mode for a fixed number of steps: a refactoring that must change no result is checked
+by comparing two builds' hashes.
 
 Usage (from the repository root, after building):
-    /usr/bin/python3 tools/sph_state_hashes.py [--cfsim build/bin/cfsim] [--steps 400] [--threads 1]
-                                              [--write hashes.json] [--compare hashes.json]
-The scenes: every configs/{verification,stability,lflow,flow_table} file with `method: sph` (its
-`quick` variant where it has one) and every case of tools/stability_report.py (the stiff sweeps, with
-their --set values). --compare exits 1 if any hash differs from the file's.
+    /usr/bin/python3 tools/state_hashes.py [--cfsim build/bin/cfsim] [--steps 400] [--threads 1]
+                                          [--methods sph,dem] [--write hashes.json] [--compare hashes.json]
+The scenes: every configs/{verification,stability,lflow,flow_table,funnel} file of the given methods
+(its `quick` variant where it has one) and, for sph, every case of tools/stability_report.py (the
+stiff sweeps, with their --set values). A DEM scene's settle stage runs whole; the step limit counts
+the flow after it. --compare exits 1 if any hash differs from the file's.
 """
 import argparse
 import glob
@@ -18,20 +19,23 @@ import subprocess
 import sys
 import tempfile
 
+import yaml
+
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import stability_report  # noqa: E402  (its CASES are the stiff suite)
 
 
-def sph_scenes():
+def scenes(methods):
     cases = []
-    for folder in ("verification", "stability", "lflow", "flow_table"):
+    for folder in ("verification", "stability", "lflow", "flow_table", "funnel"):
         for path in sorted(glob.glob(f"configs/{folder}/*.yaml")):
             text = open(path).read()
-            if "method: sph" not in text:
+            method = yaml.safe_load(text).get("method")
+            if method not in methods:
                 continue
             variant = ["--variant", "quick"] if "\n  quick:" in text else []
             cases.append((os.path.splitext(path)[0].removeprefix("configs/"), path, variant))
-    for c in stability_report.CASES:
+    for c in stability_report.CASES if "sph" in methods else []:
         sets = []
         for s in c["sets"]:
             sets += ["--set", s]
@@ -56,11 +60,12 @@ def main():
     ap.add_argument("--cfsim", default="build/bin/cfsim")
     ap.add_argument("--steps", type=int, default=400)
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--methods", default="sph,dem", help="comma-separated: sph, dem")
     ap.add_argument("--write")
     ap.add_argument("--compare")
     a = ap.parse_args()
     hashes = {}
-    for name, scene, extra in sph_scenes():
+    for name, scene, extra in scenes(a.methods.split(",")):
         hashes[name] = run(a.cfsim, scene, extra, a.steps, a.threads)
         print(f"{hashes[name]:<18} {name}", flush=True)
     if a.write:
