@@ -1,19 +1,19 @@
 add_library(cfcore STATIC
-  core/errors.cpp core/units.cpp core/particle_store.cpp
+  core/errors.cpp core/log.cpp core/units.cpp core/particle_store.cpp
   neighbors/neighbor_search.cpp
   geometry/shapes.cpp geometry/fill.cpp
   plugin/registry.cpp
-  scene/yaml_cursor.cpp scene/scene.cpp
+  scene/yaml_cursor.cpp scene/scene.cpp scene/run_model.cpp
   methods/sph/sph.cpp methods/sph/kernel.cpp methods/sph/seeding.cpp methods/sph/velocity_gradient.cpp
   methods/sph/pair_pass.cpp methods/sph/law_batches.cpp methods/sph/normal_stress.cpp methods/sph/integrator.cpp
   methods/sph/implicit_viscosity.cpp solvers/linear_solver.cpp
-  methods/dem/dem.cpp
+  methods/dem/dem.cpp methods/dem/dem_section.cpp methods/sph/sph_section.cpp methods/registry.cpp
   probes/analytic.cpp probes/probes.cpp
   io/atomic_file.cpp io/vtk_writer.cpp io/checkpoint.cpp
   app/simulation.cpp app/wait_policy.cpp)
 target_include_directories(cfcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(cfcore cfsim_version)
-target_link_libraries(cfcore PUBLIC cfsim::plugin_api Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(cfcore PUBLIC cfsim::plugin_api Eigen3::Eigen yaml-cpp fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json
                                     OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS}
                              PRIVATE ${VTK_LIBRARIES})
 

@@ -54,23 +54,9 @@ class HerschelBulkley final : public cf::ConstitutiveLaw {
   double tau0_, k_, n_, m_, rate_min_;
 };
 
-cf::ParamSpec param(const char* name, const char* unit, const char* what, double def, double min, bool min_incl,
-                    double max = std::numeric_limits<double>::infinity()) {
-  cf::ParamSpec p;
-  p.name = std::string(name);
-  p.unit = std::string(unit);
-  p.description = std::string(what);
-  p.default_value = def;
-  p.min = min;
-  p.min_inclusive = min_incl;
-  p.max = max;
-  return p;
-}
-
 }  // namespace
 
 CF_PLUGIN_ENTRY(registrar) {
-  const double required = std::numeric_limits<double>::quiet_NaN();
   cf::PluginInfo info;
   info.kind = cf::PluginKind::constitutive;
   info.name = "herschel_bulkley";
@@ -78,12 +64,11 @@ CF_PLUGIN_ENTRY(registrar) {
   info.summary = "Herschel-Bulkley, Papanastasiou-regularised yield term, rate floor on the power law (example plugin)";
   info.formula = "mu_app = K max(gamma_dot, gamma_min)^(n-1) + tau0 (1 - exp(-m gamma_dot)) / gamma_dot; "
                  "ideal: tau = tau0 + K gamma_dot^n";
-  info.params = {param("yield_stress", "Pa", "yield stress tau0", required, 0, true),
-                 param("consistency", "Pa.s^n", "consistency K (a plain SI number)", required, 0, false),
-                 param("flow_index", "", "flow index n (< 1 shear-thinning, > 1 shear-thickening)", required, 0, false, 2),
-                 param("regularization_time", "s", "m of the exponential yield regularisation (larger: closer to ideal)", 1000,
-                       0, false),
-                 param("min_shear_rate", "1/s", "gamma_min: the power-law term is Newtonian below it", 1e-3, 0, false)};
+  info.params = {cf::ParamSpec::number("yield_stress", "Pa", "yield stress tau0").at_least(0),
+                 cf::ParamSpec::number("consistency", "Pa.s^n", "consistency K (a plain SI number)").above(0),
+                 cf::ParamSpec::number("flow_index", "", "flow index n (< 1 shear-thinning, > 1 shear-thickening)").above(0).at_most(2),
+                 cf::ParamSpec::number("regularization_time", "s", "m of the exponential yield regularisation (larger: closer to ideal)").defaults_to(1000).above(0),
+                 cf::ParamSpec::number("min_shear_rate", "1/s", "gamma_min: the power-law term is Newtonian below it").defaults_to(1e-3).above(0)};
   cf::Preset demo;
   demo.name = "demo_paste";
   demo.description = "illustrative shear-thinning paste, not a measured material";

@@ -7,6 +7,7 @@
 #include "app/simulation.hpp"
 #include "app/wait_policy.hpp"
 #include "core/errors.hpp"
+#include "core/log.hpp"
 #include "plugin/registry.hpp"
 #include "scene/yaml_cursor.hpp"
 #include "version.hpp"
@@ -66,13 +67,15 @@ int plugins_command(const std::string& name) {
 
 int main(int argc, char** argv) {
   cf::choose_openmp_wait_policy(argv);
-  CLI::App app{"cfsim — particle simulation of fresh concrete and mortar (SPH)", "cfsim"};
+  CLI::App app{"cfsim — particle simulation of fresh concrete and mortar: SPH for the paste as a viscoplastic fluid, "
+               "DEM for grains, bonds and clumps",
+               "cfsim"};
   app.set_version_flag("--version", std::string(cf::kVersion) + " (" + cf::kGitRevision + ")");
   app.require_subcommand(1);
 
   cf::RunOptions opts;
-  std::string scene, resume_dir, plugin_name;
-  bool explain = false;
+  std::string scene, resume_dir, plugin_name, log_level;
+  bool explain = false, verbose = false;
 
   auto* run = app.add_subcommand("run", "run a scene");
   run->add_option("scene", scene, "scene YAML file");
@@ -82,7 +85,10 @@ int main(int argc, char** argv) {
   run->add_option("--variant", opts.variant, "apply one of the scene's variants (e.g. quick) before --set");
   run->add_option("--resume", resume_dir, "continue the run whose checkpoint is in this folder");
   run->add_flag("--explain", explain, "print the plugins, fields, bytes per particle and resolved values, then stop");
-  run->add_flag("-q,--quiet", opts.quiet, "no progress line");
+  run->add_flag("-q,--quiet", opts.quiet, "no progress line; only warnings and errors on the terminal (--log-level warning)");
+  run->add_flag("-v,--verbose", verbose, "debug messages too (--log-level debug)");
+  run->add_option("--log-level", log_level, "terminal log level: trace, debug, info (default), warning, error, off; the "
+                                            "output folder's cfsim.log records info and above, or more when this asks for more");
 
   auto* validate = app.add_subcommand("validate", "check a scene without running it");
   validate->add_option("scene", scene, "scene YAML file")->required();
@@ -94,6 +100,15 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
+    if (!log_level.empty()) {
+      try {
+        cf::set_log_level(cf::parse_log_level(log_level));
+      } catch (const std::invalid_argument& e) {
+        throw cf::InputError(std::string("--log-level: ") + e.what());
+      }
+    }
+    else if (verbose) cf::set_log_level(spdlog::level::debug);
+    else if (opts.quiet) cf::set_log_level(spdlog::level::warn);
     if (*plugins) return plugins_command(plugin_name);
     if (*validate) {
       cf::validate_scene(scene, opts.overrides, opts.variant);
@@ -113,6 +128,7 @@ int main(int argc, char** argv) {
   } catch (const cf::InputError& e) {
     std::cerr << "cfsim: " << e.what() << "\n";
     return 2;
+
   } catch (const std::exception& e) {
     std::cerr << "cfsim: internal error: " << e.what() << "\n";
     return 1;

@@ -71,8 +71,8 @@ void write_checkpoint(const std::string& dir, const ParticleStore& store, const 
   w.put(st.dt_min), w.put(st.dt_max);
   w.put<std::uint64_t>(st.limiter_steps.size());
   for (const auto& [k, v] : st.limiter_steps) w.str(k), w.put<std::int64_t>(v);
-  w.put<std::uint64_t>(st.solver_counters.size());
-  for (const auto& [k, v] : st.solver_counters) w.str(k), w.put<std::int64_t>(v);
+  w.put<std::uint64_t>(st.method_counters.size());
+  for (const auto& [k, v] : st.method_counters) w.str(k), w.put<std::int64_t>(v);
   w.put<std::uint64_t>(store.size());
   std::uint64_t nfields = 0;
   for (const auto& d : store.fields()) nfields += d.restart;
@@ -126,10 +126,10 @@ void read_checkpoint(const std::string& dir, ParticleStore& store, RunState& st)
     std::string name = r.str();
     st.limiter_steps[name] = r.get<std::int64_t>();
   }
-  st.solver_counters.clear();
+  st.method_counters.clear();
   for (auto k = r.get<std::uint64_t>(); k > 0; --k) {
     std::string name = r.str();
-    st.solver_counters[name] = r.get<std::int64_t>();
+    st.method_counters[name] = r.get<std::int64_t>();
   }
   const auto n = r.get<std::uint64_t>();
   store.resize(n);

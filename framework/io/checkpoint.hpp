@@ -20,7 +20,7 @@ struct RunState {
   double wall_before = 0;  // wall seconds spent before this (resumed) sitting
   double dt_min = 1e300, dt_max = 0;  // over the steps so far (the final, shortened step excluded)
   std::map<std::string, std::int64_t> limiter_steps;  // which condition limited how many steps
-  std::map<std::string, std::int64_t> solver_counters;  // implicit viscosity: solves, iterations
+  std::map<std::string, std::int64_t> method_counters;  // Method::counters()
   std::vector<std::vector<std::vector<double>>> probe_rows;
   std::vector<std::pair<double, std::string>> vtk_entries;
   std::map<std::string, double> method_state;  // the method's own figures (Method::saved_state)

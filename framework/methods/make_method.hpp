@@ -6,17 +6,17 @@
 
 #include "core/errors.hpp"
 #include "methods/method.hpp"
-#include "scene/scene.hpp"
+#include "scene/run_model.hpp"
 
 namespace cf {
 
 template <template <int> class MethodForDimension>
-std::unique_ptr<Method> make_for_dimension(Scene& scene) {
+std::unique_ptr<Method> make_for_dimension(const RunModel& model) {
   try {
-    if (scene.domain.dim == 2) return std::make_unique<MethodForDimension<2>>(scene);
-    return std::make_unique<MethodForDimension<3>>(scene);
+    if (model.scene().domain.dim == 2) return std::make_unique<MethodForDimension<2>>(model);
+    return std::make_unique<MethodForDimension<3>>(model);
   } catch (const std::invalid_argument& e) {  // the neighbour search refuses the domain
-    throw InputError(SourceLocation{scene.file, 0, 0, "domain"}, e.what());
+    throw InputError(SourceLocation{model.scene().file, 0, 0, "domain"}, e.what());
   }
 }
 

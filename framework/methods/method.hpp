@@ -3,6 +3,8 @@
 
 #include <cstdint>
 #include <map>
+
+#include <nlohmann/json_fwd.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -21,10 +23,7 @@ struct MethodClock {
 struct StepStats {
   double dt = 0;
   std::string limiter;  // which condition set the step: "acoustic", "force", "viscous", "dt_max", "end"
-  // Implicit viscous solve of this step (viscous_solves 0: none): linear iterations summed over its
-  // Picard iterations, and whether every linear solve reached its tolerance.
-  int viscous_solves = 0, linear_iterations = 0, linear_iterations_max = 0;
-  bool converged = true;
+  std::vector<std::string> warnings;  // found in this step; the runner logs them and keeps them for summary.json
 };
 
 class Method {
@@ -35,7 +34,7 @@ class Method {
   // Start of a step: rebuilds the neighbour list (reordering the particles) if they moved too far.
   // Returns true if it did. The positions the list was built from are a restart field, so a
   // resumed run rebuilds the same list and continues bit for bit from any step.
-  virtual bool prepare(ParticleStore& store) = 0;
+  virtual bool begin_step(ParticleStore& store) = 0;
   // Advances one step; throws UnstableError with a diagnostic naming the step, the particle and
   // the quantity, with the store put back to the last good state.
   virtual StepStats advance(ParticleStore& store) = 0;
@@ -51,9 +50,19 @@ class Method {
   virtual MethodClock& clock() = 0;
   virtual void explain(std::ostream& out) const = 0;
   virtual std::size_t auxiliary_bytes() const = 0;  // neighbour lists and other non-field memory
-  virtual std::size_t fluid_count() const = 0;
+  // The particles of the scene's materials (SPH fluid, DEM grains), stored first; those after them
+  // are walls' particles (SPH boundary particles).
+  virtual std::size_t material_particle_count() const = 0;
   // The method's own end-of-run figures for summary.json's metrics (DEM: energies, contacts).
   virtual std::map<std::string, double> metrics() const { return {}; }
+  // How many particles of each kind, for summary.json's `particles` (e.g. fluid and boundary, or
+  // grains); the total is the store's size.
+  virtual std::map<std::string, std::size_t> particle_counts() const = 0;
+  // Counters of the run so far that a checkpoint carries (an implicit solve's iterations), and the
+  // sections of summary.json the method adds from them.
+  virtual std::map<std::string, std::int64_t> counters() const { return {}; }
+  virtual void restore_counters(const std::map<std::string, std::int64_t>& /*saved*/) {}
+  virtual void report(nlohmann::json& /*summary*/) const {}
   // Set-up findings the user must see (printed at the start, in summary.json's warnings).
   virtual std::vector<std::string> warnings() const { return {}; }
 };

@@ -60,6 +60,38 @@ struct ParamSpec {
   enum class Combine { equal, series, min, max, mean } combine = Combine::equal;
 
   bool required() const { return std::isnan(default_value); }
+
+  // Builder, so that a plugin states each parameter in one expression:
+  //   ParamSpec::number("yield_stress", "Pa", "Bingham yield stress tau0").at_least(0)
+  //   ParamSpec::number("restitution", "", "e").defaults_to(1).above(0).at_most(1)
+  //   ParamSpec::choice("damping", {"ratio", "restitution"}, "how the dashpot is given")
+  // A number is required until it gets a default; a choice defaults to its first word.
+  static ParamSpec number(std::string name, std::string unit, std::string description) {
+    ParamSpec p;
+    p.name = std::move(name), p.unit = std::move(unit), p.description = std::move(description);
+    return p;
+  }
+  static ParamSpec choice(std::string name, std::vector<std::string> words, std::string description) {
+    ParamSpec p;
+    p.name = std::move(name), p.description = std::move(description);
+    p.default_value = 0, p.min = 0, p.max = static_cast<double>(words.size()) - 1;
+    p.choices = std::move(words);
+    return p;
+  }
+  ParamSpec defaults_to(double v) const { return with([&](ParamSpec& p) { p.default_value = v; }); }
+  ParamSpec at_least(double v) const { return with([&](ParamSpec& p) { p.min = v, p.min_inclusive = true; }); }
+  ParamSpec above(double v) const { return with([&](ParamSpec& p) { p.min = v, p.min_inclusive = false; }); }
+  ParamSpec at_most(double v) const { return with([&](ParamSpec& p) { p.max = v, p.max_inclusive = true; }); }
+  ParamSpec below(double v) const { return with([&](ParamSpec& p) { p.max = v, p.max_inclusive = false; }); }
+  ParamSpec combined_by(Combine c) const { return with([&](ParamSpec& p) { p.combine = c; }); }
+
+ private:
+  template <class F>
+  ParamSpec with(F set) const {
+    ParamSpec p = *this;
+    set(p);
+    return p;
+  }
 };
 
 // A per-particle (or per-contact) array the plugin owns and the engine allocates, reorders,

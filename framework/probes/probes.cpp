@@ -11,20 +11,27 @@
 #include "methods/sph/equation_of_state.hpp"
 #include "plugin/registry.hpp"
 #include "probes/analytic.hpp"
+#include "scene/yaml_cursor.hpp"
 
 namespace cf {
 namespace {
 
-// Checks a probe's keys and reads its numbers with defaults.
+// Checks a probe's keys and reads its values: numbers are quantities in the unit each read names
+// ("0.5 s", "15 mm/s" or plain SI), with the scene's error style.
 class ProbeArgs {
  public:
-  ProbeArgs(const ProbeSpec& spec, std::vector<std::string> numbers, std::vector<std::string> words,
+  ProbeArgs(const Scene& scene, const ProbeSpec& spec, std::vector<std::string> numbers, std::vector<std::string> words,
             std::vector<std::string> lists, std::vector<std::string> word_lists = {})
       : spec_(spec) {
+    ctx_.file = scene.file;
+    ctx_.overridden.insert(scene.overridden.begin(), scene.overridden.end());
     std::vector<std::string> all = numbers;
     all.insert(all.end(), words.begin(), words.end());
     all.insert(all.end(), lists.begin(), lists.end());
     all.insert(all.end(), word_lists.begin(), word_lists.end());
+    // A number given with its unit is read as a word; it is checked when it is read.
+    std::vector<std::string> scalars = words;
+    scalars.insert(scalars.end(), numbers.begin(), numbers.end());
     auto check = [&](const auto& given, const std::vector<std::string>& allowed, const char* what) {
       for (const auto& [k, v] : given) {
         if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
@@ -37,15 +44,18 @@ class ProbeArgs {
       }
     };
     check(spec.numbers, numbers, "a number");
-    check(spec.words, words, "a word");
+    check(spec.words, scalars, "a word");
     check(spec.lists, lists, "a list of numbers");
     check(spec.word_lists, word_lists, "a list of words");
   }
-  double number(const std::string& k, std::optional<double> fallback = std::nullopt) const {
-    auto it = spec_.numbers.find(k);
-    if (it != spec_.numbers.end()) return it->second;
-    if (!fallback) throw InputError(where(k), fmt::format("a {} probe with this reference needs '{}'", spec_.type, k));
-    return *fallback;
+  bool has(const std::string& k) const { return spec_.node[k].IsDefined(); }
+  // A quantity in `unit` (its SI unit, "" for a pure number).
+  double number(const std::string& k, const std::string& unit, std::optional<double> fallback = std::nullopt) const {
+    if (!has(k)) {
+      if (!fallback) throw InputError(where(k), fmt::format("a {} probe with this reference needs '{}'", spec_.type, k));
+      return *fallback;
+    }
+    return cursor().child(k).quantity(unit, Range{});
   }
   std::string word(const std::string& k, const std::vector<std::string>& choices, const std::string& fallback) const {
     auto it = spec_.words.find(k);
@@ -54,9 +64,9 @@ class ProbeArgs {
       throw InputError(where(k), fmt::format("'{}' is not one of {}", it->second, fmt::join(choices, ", ")));
     return it->second;
   }
-  std::vector<double> list(const std::string& k) const {
-    auto it = spec_.lists.find(k);
-    return it == spec_.lists.end() ? std::vector<double>{} : it->second;
+  std::vector<double> list(const std::string& k, const std::string& unit) const {
+    if (!spec_.lists.count(k)) return {};
+    return cursor().child(k).list(unit, Range{});
   }
   const std::vector<std::string>& words(const std::string& k) const {
     auto it = spec_.word_lists.find(k);
@@ -78,14 +88,16 @@ class ProbeArgs {
   }
 
  private:
+  YamlCursor cursor() const { return YamlCursor(spec_.node, spec_.key_path, &ctx_); }
   const ProbeSpec& spec_;
+  YamlContext ctx_;
 };
 
 // Farthest fluid particle along an axis: the surge front of a dam break, the L-flow front.
 class FrontProbe final : public Probe {
  public:
   FrontProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), dx_(s.sph.spacing) {
-    ProbeArgs a(spec, {"origin", "column_width", "viscosity", "density", "fit_after", "stop_speed", "stop_window", "stop_after", "print_interval"},
+    ProbeArgs a(s, spec, {"origin", "column_width", "viscosity", "density", "fit_after", "stop_speed", "stop_window", "stop_after", "print_interval"},
                 {"axis", "reference"}, {});
     name_ = spec.name;
     // "-x" measures against the axis: the front of a spread on the far side of its centre.
@@ -94,23 +106,23 @@ class FrontProbe final : public Probe {
     const std::string axis = a.word("axis", axes, "x");
     sign_ = axis[0] == '-' ? -1 : 1;
     axis_ = axis.back() - 'x';
-    origin_ = a.number("origin", 0.0);
-    stop_speed_ = a.number("stop_speed", 0.0);
-    stop_window_ = a.number("stop_window", 0.5);
-    stop_after_ = a.number("stop_after", 0.0);
-    print_interval_ = a.number("print_interval", 0.0);
+    origin_ = a.number("origin", "m", 0.0);
+    stop_speed_ = a.number("stop_speed", "m/s", 0.0);
+    stop_window_ = a.number("stop_window", "s", 0.5);
+    stop_after_ = a.number("stop_after", "s", 0.0);
+    print_interval_ = a.number("print_interval", "s", 0.0);
     if (stop_speed_ < 0) throw InputError(a.where("stop_speed"), fmt::format("stop_speed must be >= 0 m/s (0: never stop), got {:g}", stop_speed_));
     if (stop_window_ <= 0) throw InputError(a.where("stop_window"), fmt::format("stop_window must be > 0 s, got {:g}", stop_window_));
     if (stop_after_ < 0) throw InputError(a.where("stop_after"), fmt::format("stop_after must be >= 0 s, got {:g}", stop_after_));
     if (print_interval_ < 0) throw InputError(a.where("print_interval"), fmt::format("print_interval must be >= 0 s (0: no lines), got {:g}", print_interval_));
     const std::string ref = a.word("reference", {"none", "martin_moyce", "huppert"}, "none");
     reference_ = ref == "martin_moyce" ? Reference::martin_moyce : ref == "huppert" ? Reference::huppert : Reference::none;
-    if (reference_ == Reference::martin_moyce) width_ = a.number("column_width");
+    if (reference_ == Reference::martin_moyce) width_ = a.number("column_width", "m");
     if (reference_ == Reference::huppert) {
       if (dim_ != 2) throw InputError(spec.where, "reference huppert is the 2D (planar) similarity solution: use dimension 2");
-      viscosity_ = a.number("viscosity");
-      density_ = a.number("density");
-      fit_after_ = a.number("fit_after");
+      viscosity_ = a.number("viscosity", "Pa.s");
+      density_ = a.number("density", "kg/m^3");
+      fit_after_ = a.number("fit_after", "s");
     }
     g_ = gravity_magnitude(s);
   }
@@ -267,9 +279,9 @@ class HydrostaticProbe final : public Probe {
  public:
   HydrostaticProbe(const Scene& s, const ProbeSpec& spec)
       : dim_(s.domain.dim), dx_(s.sph.spacing), eos_(s.sph.sound_speed, s.materials[0].density) {
-    ProbeArgs a(spec, {"settle"}, {}, {});
+    ProbeArgs a(s, spec, {"settle"}, {}, {});
     name_ = spec.name;
-    settle_ = a.number("settle", 0.5);
+    settle_ = a.number("settle", "s", 0.5);
     g_ = gravity_magnitude(s);
     rho0_ = s.materials[0].density;
   }
@@ -338,8 +350,9 @@ class HydrostaticProbe final : public Probe {
 // 1997), the steady Bingham plug flow, or steady Newtonian flow over walls with Murata slip.
 class ProfileProbe final : public Probe {
  public:
-  ProfileProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim) {
-    ProbeArgs a(spec, {"wall", "width", "force", "viscosity", "density", "yield_stress", "steady_after", "slip_yield_stress",
+  ProfileProbe(const RunModel& model, const ProbeSpec& spec) : dim_(model.scene().domain.dim) {
+    const Scene& s = model.scene();
+    ProbeArgs a(s, spec, {"wall", "width", "force", "viscosity", "density", "yield_stress", "steady_after", "slip_yield_stress",
                        "slip_viscosity"},
                 {"component", "across", "reference"}, {"times"});
     name_ = spec.name;
@@ -348,33 +361,34 @@ class ProfileProbe final : public Probe {
     const std::string ref = a.word("reference", {"poiseuille", "bingham_poiseuille", "slip_poiseuille"}, "poiseuille");
     bingham_ = ref == "bingham_poiseuille";
     slip_ = ref == "slip_poiseuille";
-    wall_ = a.number("wall");
-    width_ = a.number("width");
-    force_ = a.number("force");
+    wall_ = a.number("wall", "m");
+    width_ = a.number("width", "m");
+    force_ = a.number("force", "m/s^2");
     if (bingham_) {
-      density_ = a.number("density");
-      eta_ = a.number("viscosity");
-      tau0_ = a.number("yield_stress");
-      steady_after_ = a.number("steady_after", 0.0);
-      const auto& info = s.materials[0].law.plugin->info;
+      density_ = a.number("density", "kg/m^3");
+      eta_ = a.number("viscosity", "Pa.s");
+      tau0_ = a.number("yield_stress", "Pa");
+      steady_after_ = a.number("steady_after", "s", 0.0);
+      const LoadedLaw& law = model.law(s.materials[0].law);
+      const auto& info = law.info();
       if (!info.fields.empty() || info.needs_normal_stress)
         throw InputError(spec.where, fmt::format("the bingham_poiseuille reference needs a law without state or normal "
                                                  "stress; '{}' has them", info.name));
-      tabulate_law_solution(*s.materials[0].law.constitutive);
+      tabulate_law_solution(*law.constitutive);
     } else if (slip_) {
       // Both walls carry the body force: τ_w = ρ F L/2, and the wall slips where τ_w > τ_sy.
-      nu_ = a.number("viscosity");
-      density_ = a.number("density");
-      steady_after_ = a.number("steady_after", 0.0);
+      nu_ = a.number("viscosity", "m^2/s");
+      density_ = a.number("density", "kg/m^3");
+      steady_after_ = a.number("steady_after", "s", 0.0);
       if (steady_after_ > s.time.end)
         throw InputError(spec.key_where.count("steady_after") ? spec.key_where.at("steady_after") : spec.where,
                          fmt::format("steady_after = {:g} s is after the end of the run (time.end = {:g} s)", steady_after_, s.time.end));
-      const double tau_sy = a.number("slip_yield_stress"), eta_s = a.number("slip_viscosity");
+      const double tau_sy = a.number("slip_yield_stress", "Pa"), eta_s = a.number("slip_viscosity", "Pa.s/m");
       const double tau_w = density_ * force_ * 0.5 * width_;
       slip_velocity_ = tau_w > tau_sy ? (tau_w - tau_sy) / eta_s : 0.0;
     } else {
-      nu_ = a.number("viscosity");
-      times_ = a.list("times");
+      nu_ = a.number("viscosity", "m^2/s");
+      times_ = a.list("times", "s");
     }
   }
   double parabola(double y) const { return force_ / (2 * nu_) * (y - wall_) * (width_ - (y - wall_)); }
@@ -484,7 +498,7 @@ class ProfileProbe final : public Probe {
       errors.push_back({{"name", name_ + "_vs_bingham_plug_flow"},
                         {"norm", norm + when},
                         {"value", worst},
-                        {"reference", "steady ideal-Bingham plane Poiseuille flow (SPEC 5.8): discretisation + regularisation"}});
+                        {"reference", "steady ideal-Bingham plane Poiseuille flow (analytic solution): discretisation + regularisation"}});
       errors.push_back({{"name", name_ + "_vs_law_steady_flow"},
                         {"norm", norm + when},
                         {"value", worst_law},
@@ -524,9 +538,9 @@ class ProfileProbe final : public Probe {
 class MotionProbe final : public Probe {
  public:
   MotionProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), dx_(s.sph.spacing), gravity_(s.gravity) {
-    ProbeArgs a(spec, {"after"}, {"reference"}, {});
+    ProbeArgs a(s, spec, {"after"}, {"reference"}, {});
     name_ = spec.name;
-    after_ = a.number("after", 0.0);
+    after_ = a.number("after", "s", 0.0);
     free_fall_ = a.word("reference", {"none", "free_fall"}, "none") == "free_fall";
     for (const auto& m : s.materials) rho0_.push_back(m.density);
   }
@@ -621,17 +635,18 @@ class MotionProbe final : public Probe {
 // field averages over the particles of the materials that use that law; an engine field over all.
 class FieldMeansProbe final : public Probe {
  public:
-  FieldMeansProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim) {
-    ProbeArgs a(spec, {"min_speed"}, {}, {"min", "max"}, {"fields"});
+  FieldMeansProbe(const RunModel& model, const ProbeSpec& spec) : dim_(model.scene().domain.dim) {
+    const Scene& s = model.scene();
+    ProbeArgs a(s, spec, {"min_speed"}, {}, {"min", "max"}, {"fields"});
     name_ = spec.name;
-    // The speed below which the source calls a flow stopped (SPEC §5.5).
-    min_speed_ = a.number("min_speed", 0.015);
+    // The speed below which the source calls a flow stopped (dissertation §5.4).
+    min_speed_ = a.number("min_speed", "m/s", 0.015);
     if (!(min_speed_ >= 0)) throw InputError(a.where("min_speed"), fmt::format("min_speed must be >= 0 m/s, got {:g}", min_speed_));
     // An optional box (min, max; either may be given): only the particles inside it at a sample count,
     // e.g. the lower and the upper half of a column.
     for (int c = 0; c < 3; ++c) lo_[c] = -std::numeric_limits<double>::infinity(), hi_[c] = -lo_[c];
     for (const char* k : {"min", "max"}) {
-      const auto v = a.list(k);
+      const auto v = a.list(k, "m");
       if (v.empty()) continue;
       if (static_cast<int>(v.size()) != dim_) throw InputError(a.where(k), fmt::format("'{}' needs {} coordinates, got {}", k, dim_, v.size()));
       for (int c = 0; c < dim_; ++c) (k[1] == 'i' ? lo_ : hi_)[c] = v[c];
@@ -643,15 +658,15 @@ class FieldMeansProbe final : public Probe {
     // What may be named: each law's one-component fields (bare or as <law>.<field>), and the engine's.
     std::vector<std::string> valid = kEngineFields;
     for (const auto& m : s.materials)
-      for (const auto& f : m.law.plugin->info.fields)
-        for (const std::string& n : {f.name, m.law.plugin->info.name + "." + f.name})
+      for (const auto& f : model.law(m.law).info().fields)
+        for (const std::string& n : {f.name, model.law(m.law).info().name + "." + f.name})
           if (f.components == 1 && std::find(valid.begin(), valid.end(), n) == valid.end()) valid.push_back(n);
     for (const auto& w : asked) {
       Column col;
       col.label = w;
       col.materials.assign(s.materials.size(), false);
       for (std::size_t m = 0; m < s.materials.size(); ++m) {
-        const auto& info = s.materials[m].law.plugin->info;
+        const auto& info = model.law(s.materials[m].law).info();
         for (const auto& f : info.fields) {
           if (f.components != 1 || (w != f.name && w != info.name + "." + f.name)) continue;
           const std::string field = info.name + "." + f.name;
@@ -745,22 +760,22 @@ class FieldMeansProbe final : public Probe {
 class BalanceProbe final : public Probe {
  public:
   BalanceProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim) {
-    ProbeArgs a(spec, {"level", "start", "flow_fraction", "stall_time", "stall_rate", "empty_fraction"}, {"axis", "stop"}, {});
+    ProbeArgs a(s, spec, {"level", "start", "flow_fraction", "stall_time", "stall_rate", "empty_fraction"}, {"axis", "stop"}, {});
     name_ = spec.name;
     axis_ = a.axis("axis", dim_ - 1, dim_);
-    level_ = a.number("level");
-    start_ = a.number("start", 0.0);
-    flow_fraction_ = a.number("flow_fraction", 0.95);
-    stall_time_ = a.number("stall_time", 1.0);
-    stall_rate_ = a.number("stall_rate", -1.0);
-    empty_fraction_ = a.number("empty_fraction", 0.01);
+    level_ = a.number("level", "m");
+    start_ = a.number("start", "s", 0.0);
+    flow_fraction_ = a.number("flow_fraction", "", 0.95);
+    stall_time_ = a.number("stall_time", "s", 1.0);
+    stall_rate_ = a.number("stall_rate", "kg/s", -1.0);
+    empty_fraction_ = a.number("empty_fraction", "", 0.01);
     stop_ = a.word("stop", {"yes", "no"}, "yes") == "yes";
     auto check = [&](const char* k, double v, bool ok, const char* range) {
       if (!ok) throw InputError(a.where(k), fmt::format("{} must be {}, got {:g}", k, range, v));
     };
     check("flow_fraction", flow_fraction_, flow_fraction_ > 0 && flow_fraction_ <= 1, "in (0, 1]");
     check("stall_time", stall_time_, stall_time_ > 0, "> 0 s");
-    if (spec.numbers.count("stall_rate")) check("stall_rate", stall_rate_, stall_rate_ > 0, "> 0 kg/s");
+    if (a.has("stall_rate")) check("stall_rate", stall_rate_, stall_rate_ > 0, "> 0 kg/s");
     check("empty_fraction", empty_fraction_, empty_fraction_ >= 0 && empty_fraction_ < 1, "in [0, 1)");
     where_ = spec.where;
   }
@@ -848,7 +863,7 @@ class BalanceProbe final : public Probe {
   SourceLocation where_;
 };
 
-// The spread of a flow-table test (SPEC §5.7): the mean of `directions` diameters through the
+// The spread of a flow-table test (dissertation §3.3): the mean of `directions` diameters through the
 // centre, each the extent of the particles on the table (centre within `layer` of its surface)
 // lying within `band` of that diameter's line, from the outer edge on one side to the outer edge
 // on the other (a particle's radius, or half a spacing, beyond its centre). Walking out from the
@@ -860,23 +875,23 @@ class BalanceProbe final : public Probe {
 class SpreadProbe final : public Probe {
  public:
   SpreadProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), half_spacing_(0.5 * s.sph.spacing) {
-    ProbeArgs a(spec, {"table", "layer", "band", "gap", "directions", "stop_speed", "hold", "after"}, {"up", "end_run"}, {"centre"});
+    ProbeArgs a(s, spec, {"table", "layer", "band", "gap", "directions", "stop_speed", "hold", "after"}, {"up", "end_run"}, {"centre"});
     name_ = spec.name;
     up_ = a.axis("up", dim_ - 1, dim_);
-    table_ = a.number("table", 0.0);
+    table_ = a.number("table", "m", 0.0);
     // 10 mm: the bottom of a spread mortar; a grain thrown up or carried on the lifted cone is not
     // part of the spread.
-    layer_ = a.number("layer", 0.01);
+    layer_ = a.number("layer", "m", 0.01);
     // 5 mm either side of the line: a few grains of 1-2 mm (or SPH spacings) wide.
-    band_ = a.number("band", 0.005);
-    // 10 mm: 2.5 of the largest grain diameters of the flow-table mortar (SPEC §5.2, r <= 2 mm).
-    gap_ = a.number("gap", 0.01);
-    const double dirs = a.number("directions", dim_ == 3 ? 4 : 1);
+    band_ = a.number("band", "m", 0.005);
+    // 10 mm: 2.5 of the largest grain diameters of the flow-table mortar (Table 4.1, r <= 2 mm).
+    gap_ = a.number("gap", "m", 0.01);
+    const double dirs = a.number("directions", "", dim_ == 3 ? 4 : 1);
     // A settled spread creeps by a grain now and then: 5 mm/s of the radius held for 0.5 s lets it
     // grow by at most 2.5 mm (5 mm, 2.4 % of the 210 mm spread of series 1) in the last half second.
-    stop_speed_ = a.number("stop_speed", 0.005);
-    hold_ = a.number("hold", 0.5);
-    after_ = a.number("after", 0.0);
+    stop_speed_ = a.number("stop_speed", "m/s", 0.005);
+    hold_ = a.number("hold", "s", 0.5);
+    after_ = a.number("after", "s", 0.0);
     end_run_ = a.word("end_run", {"true", "false"}, "true") == "true";
     auto positive = [&](const char* k, double v) {
       if (!(v > 0)) throw InputError(a.where(k), fmt::format("{} must be > 0, got {:g}", k, v));
@@ -887,7 +902,7 @@ class SpreadProbe final : public Probe {
     if (dirs != std::floor(dirs) || dirs < 1 || dirs > 36)
       throw InputError(a.where("directions"), fmt::format("directions is a whole number of diameters in 1..36, got {:g}", dirs));
     directions_ = static_cast<int>(dirs);
-    const std::vector<double> c = a.list("centre");
+    const std::vector<double> c = a.list("centre", "m");
     if (!c.empty() && static_cast<int>(c.size()) != dim_ - 1)
       throw InputError(a.where("centre"), fmt::format("centre is the {} in-plane coordinate{} of the spread's centre", dim_ - 1,
                                                       dim_ == 3 ? "s" : ""));
@@ -1005,14 +1020,14 @@ void require_dem(const Scene& s, const ProbeSpec& spec) {
 
 // A particle id (ids count the particles from 0 in region order, as the regions create them).
 std::int64_t particle_id(const ProbeArgs& a, const std::string& k) {
-  const double v = a.number(k);
+  const double v = a.number(k, "");
   if (!(v >= 0) || v != std::floor(v)) throw InputError(a.where(k), fmt::format("{} is a particle id, a whole number >= 0, got {:g}", k, v));
   return static_cast<std::int64_t>(v);
 }
 // A list of particle ids; empty when not given.
 std::vector<std::int64_t> particle_ids(const ProbeArgs& a, const std::string& k) {
   std::vector<std::int64_t> ids;
-  for (double v : a.list(k)) {
+  for (double v : a.list(k, "")) {
     if (!(v >= 0) || v != std::floor(v))
       throw InputError(a.where(k), fmt::format("{} lists particle ids, whole numbers >= 0, got {:g}", k, v));
     ids.push_back(static_cast<std::int64_t>(v));
@@ -1116,11 +1131,11 @@ std::pair<double, double> pair_gap(const Kinematics& p, const Kinematics& q) {
 class ImpactProbe final : public Probe {
  public:
   ImpactProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), where_(spec.where) {
-    ProbeArgs a(spec, {"particle", "other", "reference_restitution", "reference_duration"}, {"wall"}, {});
+    ProbeArgs a(s, spec, {"particle", "other", "reference_restitution", "reference_duration"}, {"wall"}, {});
     require_dem(s, spec);
     name_ = spec.name;
     particle_ = particle_id(a, "particle");
-    const bool pair = spec.numbers.count("other") > 0, wall = spec.words.count("wall") > 0;
+    const bool pair = a.has("other"), wall = a.has("wall");
     if (pair == wall)
       throw InputError(spec.where, "an impact probe needs one partner for 'particle': 'other' (a particle id) or 'wall' (a wall's name)");
     if (pair) {
@@ -1132,13 +1147,13 @@ class ImpactProbe final : public Probe {
     if (s.output.probe_interval > 0)
       throw InputError(spec.where, fmt::format("an impact probe times the contact within a step: it needs output.probe_interval: 0 "
                                                "(every step), not {:g} s", s.output.probe_interval));
-    if (spec.numbers.count("reference_restitution")) {
-      e_ref_ = a.number("reference_restitution");
+    if (a.has("reference_restitution")) {
+      e_ref_ = a.number("reference_restitution", "");
       if (!(*e_ref_ >= 0 && *e_ref_ <= 1))
         throw InputError(a.where("reference_restitution"), fmt::format("reference_restitution must be in [0, 1], got {:g}", *e_ref_));
     }
-    if (spec.numbers.count("reference_duration")) {
-      tc_ref_ = a.number("reference_duration");
+    if (a.has("reference_duration")) {
+      tc_ref_ = a.number("reference_duration", "s");
       if (!(*tc_ref_ > 0)) throw InputError(a.where("reference_duration"), fmt::format("reference_duration must be > 0 s, got {:g}", *tc_ref_));
     }
   }
@@ -1223,7 +1238,7 @@ class SeparationProbe final : public Probe {
   enum class Motion { opening, sliding, twisting, bending };
 
   SeparationProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), where_(spec.where) {
-    ProbeArgs a(spec, {"particle", "other", "reference_speed_ratio"}, {"motion"}, {});
+    ProbeArgs a(s, spec, {"particle", "other", "reference_speed_ratio"}, {"motion"}, {});
     require_dem(s, spec);
     name_ = spec.name;
     particle_ = particle_id(a, "particle");
@@ -1233,8 +1248,8 @@ class SeparationProbe final : public Probe {
     motion_ = motion == "sliding" ? Motion::sliding : motion == "twisting" ? Motion::twisting : motion == "bending" ? Motion::bending : Motion::opening;
     if (motion_ == Motion::twisting && dim_ == 2)
       throw InputError(a.where("motion"), "discs (2D) spin about z alone and cannot twist about their line of centres; use bending");
-    if (spec.numbers.count("reference_speed_ratio")) {
-      ref_ = a.number("reference_speed_ratio");
+    if (a.has("reference_speed_ratio")) {
+      ref_ = a.number("reference_speed_ratio", "");
       if (!(*ref_ >= 0)) throw InputError(a.where("reference_speed_ratio"), fmt::format("reference_speed_ratio must be >= 0, got {:g}", *ref_));
     }
   }
@@ -1303,29 +1318,29 @@ class SeparationProbe final : public Probe {
 class AccelerationProbe final : public Probe {
  public:
   AccelerationProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), where_(spec.where), g_(gravity_magnitude(s)) {
-    ProbeArgs a(spec, {"from", "to", "reference", "reference_spin"}, {"axis", "spin_axis", "wall"}, {"particles"});
+    ProbeArgs a(s, spec, {"from", "to", "reference", "reference_spin"}, {"axis", "spin_axis", "wall"}, {"particles"});
     require_dem(s, spec);
     name_ = spec.name;
     const auto ids = particle_ids(a, "particles");
     ids_.insert(ids.begin(), ids.end());
     axis_ = a.axis("axis", 0, dim_);
-    from_ = a.number("from", 0.0);
-    to_ = a.number("to", s.time.end);
+    from_ = a.number("from", "s", 0.0);
+    to_ = a.number("to", "s", s.time.end);
     if (!(from_ >= 0)) throw InputError(a.where("from"), fmt::format("from must be >= 0 s, got {:g}", from_));
     if (!(to_ > from_)) throw InputError(a.where("to"), fmt::format("to must be after from = {:g} s, got {:g}", from_, to_));
-    if (spec.words.count("spin_axis")) {
+    if (a.has("spin_axis")) {
       // A disc spins about z alone.
       spin_ = dim_ == 3 ? a.axis("spin_axis", 2, 3) : a.word("spin_axis", {"z"}, "z")[0] - 'x';
       has_spin_ = true;
     }
-    if (spec.numbers.count("reference")) ref_ = a.number("reference");
-    if (spec.numbers.count("reference_spin")) {
+    if (a.has("reference")) ref_ = a.number("reference", "m/s^2");
+    if (a.has("reference_spin")) {
       if (!has_spin_) throw InputError(a.where("reference_spin"), "reference_spin needs spin_axis (the axis the spin is about)");
-      spin_ref_ = a.number("reference_spin");
+      spin_ref_ = a.number("reference_spin", "1/s^2");
     }
     if (ref_ && *ref_ == 0 && g_ == 0)
       throw InputError(a.where("reference"), "a reference acceleration of 0 is measured against |g|, and this scene has no gravity");
-    if (spec.words.count("wall")) {
+    if (a.has("wall")) {
       if (ids_.size() != 1) throw InputError(a.where("wall"), "the slip on a wall is of one particle: list one id under particles");
       wall_ = wall_frame(named_wall(s, a, spec.words.at("wall")));
     }
@@ -1402,7 +1417,7 @@ class AccelerationProbe final : public Probe {
 class ConservationProbe final : public Probe {
  public:
   ConservationProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), where_(spec.where) {
-    ProbeArgs a(spec, {}, {}, {"particles"});
+    ProbeArgs a(s, spec, {}, {}, {"particles"});
     require_dem(s, spec);
     name_ = spec.name;
     const auto ids = particle_ids(a, "particles");
@@ -1470,11 +1485,11 @@ class ConservationProbe final : public Probe {
 class BedProbe final : public Probe {
  public:
   BedProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), gravity_(s.gravity) {
-    ProbeArgs a(spec, {"margin", "grid", "packing_min", "packing_max"}, {"up"}, {"min", "max"});
+    ProbeArgs a(s, spec, {"margin", "grid", "packing_min", "packing_max"}, {"up"}, {"min", "max"});
     require_dem(s, spec);
     name_ = spec.name;
     for (const char* k : {"min", "max"}) {
-      const auto v = a.list(k);
+      const auto v = a.list(k, "m");
       if (static_cast<int>(v.size()) != dim_)
         throw InputError(a.where(k), fmt::format("'{}' is a corner of the container: {} coordinates, got {}", k, dim_, v.size()));
       for (int c = 0; c < dim_; ++c) (k[1] == 'i' ? lo_ : hi_)[c] = v[c];
@@ -1482,13 +1497,13 @@ class BedProbe final : public Probe {
     for (int c = 0; c < dim_; ++c)
       if (!(lo_[c] < hi_[c])) throw InputError(a.where("max"), fmt::format("the container is empty along axis {}: min {:g} >= max {:g}", c, lo_[c], hi_[c]));
     up_ = a.axis("up", dim_ - 1, dim_);
-    margin_ = a.number("margin", 0.0);
+    margin_ = a.number("margin", "m", 0.0);
     if (!(margin_ >= 0)) throw InputError(a.where("margin"), fmt::format("margin must be >= 0 m, got {:g}", margin_));
-    const double g = a.number("grid", 40);
+    const double g = a.number("grid", "", 40);
     if (g != std::floor(g) || g < 2 || g > 200) throw InputError(a.where("grid"), fmt::format("grid is a whole number of points per side in 2..200, got {:g}", g));
     grid_ = static_cast<int>(g);
-    pmin_ = a.number("packing_min");
-    pmax_ = a.number("packing_max");
+    pmin_ = a.number("packing_min", "");
+    pmax_ = a.number("packing_max", "");
     if (!(pmin_ > 0 && pmin_ < pmax_ && pmax_ <= 1))
       throw InputError(a.where("packing_max"), fmt::format("the packing bounds need 0 < packing_min < packing_max <= 1, got {:g} and {:g}", pmin_, pmax_));
   }
@@ -1581,7 +1596,8 @@ std::string Probe::csv() const {
   return s;
 }
 
-std::vector<std::unique_ptr<Probe>> make_probes(const Scene& scene) {
+std::vector<std::unique_ptr<Probe>> make_probes(const RunModel& model) {
+  const Scene& scene = model.scene();
   std::vector<std::unique_ptr<Probe>> probes;
   std::set<std::string> names;
   for (const auto& spec : scene.probes) {
@@ -1589,7 +1605,7 @@ std::vector<std::unique_ptr<Probe>> make_probes(const Scene& scene) {
     if (spec.type == "front") probes.push_back(std::make_unique<FrontProbe>(scene, spec));
     else if (spec.type == "hydrostatic") probes.push_back(std::make_unique<HydrostaticProbe>(scene, spec));
     else if (spec.type == "motion") probes.push_back(std::make_unique<MotionProbe>(scene, spec));
-    else if (spec.type == "field_means") probes.push_back(std::make_unique<FieldMeansProbe>(scene, spec));
+    else if (spec.type == "field_means") probes.push_back(std::make_unique<FieldMeansProbe>(model, spec));
     else if (spec.type == "balance") {
       // Its metrics have fixed names (outflow_mass_kg, ...): one balance per scene.
       for (const auto& p : probes)
@@ -1602,7 +1618,7 @@ std::vector<std::unique_ptr<Probe>> make_probes(const Scene& scene) {
     else if (spec.type == "acceleration") probes.push_back(std::make_unique<AccelerationProbe>(scene, spec));
     else if (spec.type == "conservation") probes.push_back(std::make_unique<ConservationProbe>(scene, spec));
     else if (spec.type == "bed") probes.push_back(std::make_unique<BedProbe>(scene, spec));
-    else probes.push_back(std::make_unique<ProfileProbe>(scene, spec));
+    else probes.push_back(std::make_unique<ProfileProbe>(model, spec));
   }
   return probes;
 }

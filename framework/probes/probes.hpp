@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/particle_store.hpp"
-#include "scene/scene.hpp"
+#include "scene/run_model.hpp"
 
 namespace cf {
 
@@ -45,6 +45,6 @@ class Probe {
 };
 
 // Builds the probes the scene asks for; unknown parameters are input errors.
-std::vector<std::unique_ptr<Probe>> make_probes(const Scene& scene);
+std::vector<std::unique_ptr<Probe>> make_probes(const RunModel& model);
 
 }  // namespace cf

@@ -23,9 +23,6 @@
 
 namespace cf {
 
-class PluginLoader;
-struct RegisteredPlugin;
-
 // One resolved number, for --explain and summary.json.
 struct ResolvedValue {
   std::string path;
@@ -34,7 +31,7 @@ struct ResolvedValue {
   std::string source;  // "file:line:col", "default", "--set", "derived", "preset NAME"
 };
 
-// Parameters of a plugin as the scene gives them, before the plugin's schema is known.
+// A plugin named by the scene with its parameters as written; the run model loads it and checks them.
 struct PluginUse {
   PluginKind kind = PluginKind::constitutive;
   std::string name;
@@ -44,12 +41,6 @@ struct PluginUse {
   std::vector<std::string> reserved;  // keys of that mapping that are not plugin parameters
   std::string preset;
   SourceLocation preset_where;
-  // Filled by resolve_plugins():
-  const RegisteredPlugin* plugin = nullptr;
-  ParamValues values;
-  std::shared_ptr<ConstitutiveLaw> constitutive;
-  std::shared_ptr<BoundaryLaw> boundary;
-  std::shared_ptr<ContactLaw> contact;  // DEM: only for the laws of contact pairs (DemPair)
 };
 
 struct MaterialSpec {
@@ -57,7 +48,7 @@ struct MaterialSpec {
   double density = 0;
   PluginUse law;  // DEM: the material's contact properties; name empty when it gives none
   // sigma_n handed to a law that asks for it: max(p, 0), or rho0 |g| times the depth below the free
-  // surface above the particle (SPEC §2, the hydrostatic alternative).
+  // surface above the particle (the hydrostatic alternative).
   bool hydrostatic_normal_stress = false;
   SourceLocation normal_stress_where;
 };
@@ -120,17 +111,6 @@ struct ContactPairSpec {
   bool add = false;  // acts in parallel with the pair's law (a parallel bond beside the linear contact)
 };
 
-// DEM: the contact law of one pair type, combined from its entities or given per pair.
-struct DemPair {
-  int material = -1;
-  int other = -1;  // a material or a wall
-  bool wall = false;
-  std::string label;  // "grains-grains", "grains-floor"
-  const RegisteredPlugin* plugin = nullptr;
-  ParamValues values;
-  std::shared_ptr<ContactLaw> law;
-};
-
 // DEM: a rigid clump made of the particles with these ids (ids count the particles from 0 in
 // region order, as the regions create them).
 struct ClumpSpec {
@@ -147,7 +127,7 @@ struct StandingTimeSpec {
   double time = 0;              // standing time t after mixing, s
   std::size_t clump_size = 10;
   double clump_gap = 0;         // m: particles this close count as touching when clumps and flocs grow
-  // Which pairs get a parallel bond (bond_placement.hpp): SPEC §4's default, every pair of free
+  // Which pairs get a parallel bond (bond_placement.hpp): the default, every pair of free
   // particles; every pair not inside one clump; or only pairs of flocculated particles (Fig. 4.2 b),
   // N_f of them in flocs of floc_size.
   enum class BondPlacement { free_pairs, across_clumps, flocculated } bond_placement = BondPlacement::free_pairs;
@@ -165,7 +145,6 @@ struct DemSpec {
   std::vector<ClumpSpec> clumps;
   PluginUse clump_law;  // the rigid-link plugin the clumps name (dem.clumps.law)
   StandingTimeSpec standing_time;
-  std::vector<DemPair> pairs;  // filled by resolve_plugins()
 };
 
 struct ProbeSpec {
@@ -177,6 +156,9 @@ struct ProbeSpec {
   std::map<std::string, std::string> words;
   std::map<std::string, std::vector<double>> lists;
   std::map<std::string, std::vector<std::string>> word_lists;  // e.g. fields: [tau_f_star, eta_t]
+  // The probe's mapping as written, for reading its values with their units ("0.5 s").
+  YAML::Node node;
+  std::string key_path;  // probes.N
 };
 
 // Backward-Euler viscous solve (sph.viscosity: implicit): conjugate gradients with a Jacobi
@@ -260,7 +242,7 @@ struct Scene {
   std::string variant;                  // the `variants:` entry applied, empty if none
   std::string text;  // the YAML after the variant and --set overrides, for checkpoints and summaries
 
-  std::vector<PluginUse*> plugin_uses();
+  std::vector<const PluginUse*> plugin_uses() const;
 };
 
 // |g|, m/s².
@@ -275,8 +257,5 @@ using Overrides = std::vector<std::string>;
 Scene parse_scene_file(const std::string& path, const Overrides& overrides = {}, const std::string& variant = "");
 Scene parse_scene_text(const std::string& text, const std::string& file_name, const Overrides& overrides = {},
                        const std::string& variant = "");
-
-// Loads the plugins the scene names (only those) and checks their parameters.
-void resolve_plugins(Scene& scene, PluginLoader& loader);
 
 }  // namespace cf

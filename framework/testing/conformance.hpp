@@ -410,16 +410,15 @@ inline ::testing::AssertionResult check_engine_flow_curve(const LoadedLaw& L, co
   const std::string text = engine_scene(L, c, kind);
   std::string dir = L.library.substr(0, L.library.rfind('/'));
   try {
-    Scene scene = parse_scene_text(text, "<conformance simple shear>");
     PluginLoader loader({dir});
-    resolve_plugins(scene, loader);
-    auto method = make_sph(scene);
+    const RunModel model(parse_scene_text(text, "<conformance simple shear>"), loader);
+    auto method = make_sph(model);
     ParticleStore store;
     method->setup(store);
     if (!store.has("shear_rate") || !store.has("mu_app"))
       return ::testing::AssertionFailure() << "the engine allocated no shear_rate/mu_app fields for '" << L.info.name
                                            << "' (inviscid?)";
-    const std::size_t n = method->fluid_count();
+    const std::size_t n = method->material_particle_count();
     double A[2][2];
     if (kind.simple) {
       A[0][0] = 0, A[0][1] = g0, A[1][0] = 0, A[1][1] = 0;
@@ -437,7 +436,7 @@ inline ::testing::AssertionResult check_engine_flow_curve(const LoadedLaw& L, co
     double* v = store.f64("velocity");
     for (std::size_t i = 0; i < n; ++i)
       for (int a = 0; a < 2; ++a) v[i * 2 + a] = kind.velocity_scale * (A[a][0] * x[i * 2] + A[a][1] * x[i * 2 + 1]);
-    method->prepare(store);
+    method->begin_step(store);
     method->advance(store);
     const double* g = store.f64("shear_rate");
     const double* mu = store.f64("mu_app");

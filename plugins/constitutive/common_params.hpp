@@ -5,23 +5,10 @@
 
 namespace cf::bingham_family {
 
-inline ParamSpec yield_stress() {
-  ParamSpec p;
-  p.name = "yield_stress";
-  p.unit = "Pa";
-  p.description = "Bingham yield stress tau0";
-  p.min = 0;
-  return p;
-}
+inline ParamSpec yield_stress() { return ParamSpec::number("yield_stress", "Pa", "Bingham yield stress tau0").at_least(0); }
 
 inline ParamSpec plastic_viscosity() {
-  ParamSpec p;
-  p.name = "plastic_viscosity";
-  p.unit = "Pa.s";
-  p.description = "plastic (Bingham) viscosity eta_b";
-  p.min = 0;
-  p.min_inclusive = false;
-  return p;
+  return ParamSpec::number("plastic_viscosity", "Pa.s", "plastic (Bingham) viscosity eta_b").above(0);
 }
 
 // The yield test every law of the family shares: the stress has reached tau0.

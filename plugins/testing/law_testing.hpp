@@ -18,7 +18,7 @@
 #define CFSIM_CONFORMANCE_NO_SUITE  // the check functions only: the suite is instantiated in unit_tests
 #endif
 #include "plugin/registry.hpp"
-#include "scene/scene.hpp"
+#include "scene/run_model.hpp"
 #include "testing/conformance.hpp"
 
 namespace cf::plugin_testing {
@@ -65,11 +65,9 @@ inline std::string one_material_scene(const std::string& law, const std::string&
 
 // `text` parsed as the scene file `file`, its plugins resolved from CFSIM_PLUGIN_DIR (as cfsim
 // does: errors are located InputErrors).
-inline Scene resolve_scene(const std::string& text, const std::string& file) {
-  Scene s = parse_scene_text(text, file);
+inline RunModel resolve_scene(const std::string& text, const std::string& file) {
   PluginLoader loader({CFSIM_PLUGIN_DIR});
-  resolve_plugins(s, loader);
-  return s;
+  return RunModel(parse_scene_text(text, file), loader);
 }
 
 }  // namespace cf::plugin_testing

@@ -11,7 +11,7 @@
 #include "core/errors.hpp"
 #include "methods/dem/dem.hpp"
 #include "plugin/registry.hpp"
-#include "scene/scene.hpp"
+#include "scene/run_model.hpp"
 #include "support/support.hpp"
 
 namespace {
@@ -44,6 +44,7 @@ std::string edit(const std::string& find, const std::string& replace) {
 struct Prepared {
   std::unique_ptr<cf::Scene> scene;
   std::unique_ptr<cf::PluginLoader> loader;
+  std::unique_ptr<const cf::RunModel> model;
   std::unique_ptr<cf::Method> method;
   cf::ParticleStore store;
 };
@@ -53,8 +54,8 @@ std::unique_ptr<Prepared> prepare(const std::string& text) {
   auto p = std::make_unique<Prepared>();
   p->scene = std::make_unique<cf::Scene>(cf::parse_scene_text(text, "dem.yaml"));
   p->loader = std::make_unique<cf::PluginLoader>(std::vector<std::string>{CFSIM_PLUGIN_DIR});
-  cf::resolve_plugins(*p->scene, *p->loader);
-  p->method = cf::make_dem(*p->scene);
+  p->model = std::make_unique<const cf::RunModel>(*p->scene, *p->loader);
+  p->method = cf::make_dem(*p->model);
   p->method->setup(p->store);
   return p;
 }
@@ -107,14 +108,14 @@ TEST(DemScene, DifferentValuesOfAnUncombinedParameterNeedThePair) {
 
 TEST(DemScene, SphSectionInADemSceneIsRejected) {
   EXPECT_EQ(error_of(edit("dem:\n", "sph: {spacing: 1}\ndem:\n")),
-            "dem.yaml:6:6: sph: an sph section belongs to method: sph; this scene is method: dem");
+            "dem.yaml:6:6: sph: the sph section belongs to method: sph; this scene is method: dem");
 }
 
 TEST(DemScene, SeriesMinCombinesStiffnessInSeriesAndFrictionByTheMinimum) {
   auto p = prepare(kBase);
-  ASSERT_EQ(p->scene->dem.pairs.size(), 2u);
-  const cf::DemPair& pp = p->scene->dem.pairs[0];
-  const cf::DemPair& pw = p->scene->dem.pairs[1];
+  ASSERT_EQ(p->model->dem_pairs().size(), 2u);
+  const cf::DemPair& pp = p->model->dem_pairs()[0];
+  const cf::DemPair& pw = p->model->dem_pairs()[1];
   EXPECT_EQ(pp.label, "grains-grains");
   EXPECT_DOUBLE_EQ(pp.values["normal_stiffness"], 1000);  // 2000 in series with 2000
   EXPECT_DOUBLE_EQ(pp.values["friction"], 0.2);
@@ -127,7 +128,7 @@ TEST(DemScene, SeriesMinCombinesStiffnessInSeriesAndFrictionByTheMinimum) {
 TEST(DemScene, PerPairValuesWinOverTheCombination) {
   auto p = prepare(edit("  walls:\n", "  contacts:\n    - {between: [grains, floor], law: linear, normal_stiffness: 2000, "
                                       "shear_stiffness: 571.4, friction: 0.4}\n  walls:\n"));
-  const cf::DemPair& pw = p->scene->dem.pairs[1];
+  const cf::DemPair& pw = p->model->dem_pairs()[1];
   EXPECT_DOUBLE_EQ(pw.values["normal_stiffness"], 2000);
   EXPECT_DOUBLE_EQ(pw.values["friction"], 0.4);
 }
@@ -158,8 +159,8 @@ TEST(DemScene, ContactHistorySurvivesNeighbourRebuildsAndReorders) {
   // A forced rebuild (reorder) between two steps must not change the result of the next step.
   auto a = prepare(kBase), b = prepare(kBase);
   for (int s = 0; s < 1500; ++s) {
-    a->method->prepare(a->store), a->method->advance(a->store);
-    b->method->prepare(b->store), b->method->advance(b->store);
+    a->method->begin_step(a->store), a->method->advance(a->store);
+    b->method->begin_step(b->store), b->method->advance(b->store);
   }
   // Reverse b's particle order by hand: every contact now sits with its higher-index particle,
   // and resume() must move it back to its owner with its history.
@@ -168,8 +169,8 @@ TEST(DemScene, ContactHistorySurvivesNeighbourRebuildsAndReorders) {
   b->store.reorder(order);
   b->method->resume(b->store);
   for (int s = 0; s < 50; ++s) {
-    a->method->prepare(a->store), a->method->advance(a->store);
-    b->method->prepare(b->store), b->method->advance(b->store);
+    a->method->begin_step(a->store), a->method->advance(a->store);
+    b->method->begin_step(b->store), b->method->advance(b->store);
   }
   const std::size_t n = a->store.size();
   std::vector<double> va(n * 3), vb(n * 3);

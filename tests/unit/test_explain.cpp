@@ -14,7 +14,7 @@
 #include "core/particle_store.hpp"
 #include "methods/sph/sph.hpp"
 #include "plugin/registry.hpp"
-#include "scene/scene.hpp"
+#include "scene/run_model.hpp"
 #include "support/support.hpp"
 
 namespace {
@@ -93,6 +93,7 @@ Explained explain(const std::string& file) {
 struct Built {
   cf::Scene scene;
   std::unique_ptr<cf::PluginLoader> loader;
+  std::unique_ptr<const cf::RunModel> model;
   std::unique_ptr<cf::Method> method;
   cf::ParticleStore store;
 };
@@ -101,8 +102,8 @@ std::unique_ptr<Built> build(const std::string& file) {
   auto b = std::make_unique<Built>();
   b->scene = cf::parse_scene_file(file);
   b->loader = std::make_unique<cf::PluginLoader>(std::vector<std::string>{CFSIM_PLUGIN_DIR});
-  cf::resolve_plugins(b->scene, *b->loader);
-  b->method = cf::make_sph(b->scene);
+  b->model = std::make_unique<const cf::RunModel>(b->scene, *b->loader);
+  b->method = cf::make_sph(*b->model);
   b->method->setup(b->store);
   return b;
 }

@@ -94,3 +94,33 @@ TEST(FrontStop, BadCriterionValuesAreInputErrors) {
 }
 
 }  // namespace cf::test
+
+namespace cf::test {
+
+// Probe values take units like every other value of a scene; a wrong one is a located error.
+TEST(FrontStop, ProbeValuesTakeUnitsAndAWrongUnitIsALocatedError) {
+  const std::string dir = scratch_dir("front_stop_units");
+  std::string text = with_stop("\"15 mm/s\"");
+  text.replace(text.find("stop_window: 0.02"), 17, "stop_window: \"20 ms\"");
+  write_text(dir + "/units.yaml", text);
+  Result r = run_cfsim("run " + dir + "/units.yaml -o " + dir + "/units --threads 1 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  write_text(dir + "/plain.yaml", with_stop("0.015"));
+  r = run_cfsim("run " + dir + "/plain.yaml -o " + dir + "/plain --threads 1 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto with_units = read_json(dir + "/units/summary.json"), plain = read_json(dir + "/plain/summary.json");
+  EXPECT_EQ(with_units["metrics"]["front_stop_time_s"], plain["metrics"]["front_stop_time_s"]);
+  EXPECT_EQ(with_units["metrics"]["front_distance_mm"], plain["metrics"]["front_distance_mm"]);
+
+  text = with_stop("0.015");
+  text.replace(text.find("stop_window: 0.02"), 17, "stop_window: \"0.5 m\"");
+  write_text(dir + "/wrong.yaml", text);
+  r = run_cfsim("validate " + dir + "/wrong.yaml");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  // The line and column of the value, the key path, what was expected.
+  EXPECT_NE(r.output.find("cfsim: " + dir + "/wrong.yaml:13:87: probes.0.stop_window: '0.5 m' has dimension m, expected s"),
+            std::string::npos)
+      << r.output;
+}
+
+}  // namespace cf::test

@@ -14,7 +14,7 @@
 
 #include "core/errors.hpp"
 #include "plugin/registry.hpp"
-#include "scene/scene.hpp"
+#include "scene/run_model.hpp"
 #include "support/support.hpp"
 
 namespace {
@@ -64,7 +64,7 @@ std::string scene_text(const std::string& material, const std::string& boundary 
 std::string resolve_error(const std::string& text, PluginLoader& loader) {
   try {
     cf::Scene scene = cf::parse_scene_text(text, "scene.yaml");
-    cf::resolve_plugins(scene, loader);
+    const cf::RunModel model(scene, loader);
   } catch (const cf::InputError& e) {
     return e.what();
   }
@@ -252,10 +252,10 @@ TEST(Loader, ScenePluginPathsAreSearched) {
     cf::Scene scene = cf::parse_scene_text(text, "scene.yaml");
     ASSERT_EQ(scene.plugin_paths, std::vector<std::string>{kFixtures});
     PluginLoader loader(PluginLoader::search_path(scene.plugin_paths));
-    cf::resolve_plugins(scene, loader);
+    const cf::RunModel model(scene, loader);
     ASSERT_EQ(loader.loaded().size(), 1u);
     EXPECT_EQ(loader.loaded()[0].library, fixture("test_fluid"));
-    EXPECT_DOUBLE_EQ(scene.materials[0].law.values["viscosity"], 0.001);
+    EXPECT_DOUBLE_EQ(model.material_law(0).values["viscosity"], 0.001);
   }
   // A relative folder is relative to the scene file.
   {
@@ -267,7 +267,7 @@ TEST(Loader, ScenePluginPathsAreSearched) {
     cf::Scene scene = cf::parse_scene_file(file);
     ASSERT_EQ(scene.plugin_paths, std::vector<std::string>{dir + "/my_plugins"});
     PluginLoader loader(PluginLoader::search_path(scene.plugin_paths));
-    cf::resolve_plugins(scene, loader);
+    const cf::RunModel model(scene, loader);
     ASSERT_EQ(loader.loaded().size(), 1u);
     EXPECT_EQ(loader.loaded()[0].library, dir + "/my_plugins/cfplugin_constitutive_test_fluid.so");
   }
@@ -279,7 +279,7 @@ TEST(Loader, EnvironmentPluginPathIsSearched) {
   setenv("CFSIM_PLUGIN_PATH", ("/nonexistent/cfsim-plugins:" + kFixtures).c_str(), 1);
   cf::Scene scene = cf::parse_scene_text(text, "scene.yaml");
   PluginLoader loader(PluginLoader::search_path(scene.plugin_paths));
-  cf::resolve_plugins(scene, loader);
+  const cf::RunModel model(scene, loader);
   EXPECT_EQ(loaded_names(loader), (std::set<std::string>{"constitutive test_fluid"}));
 
   // The same through the cfsim program.
@@ -302,7 +302,7 @@ TEST(Loader, LoadsExactlyTheScenesPlugins) {
                    "{law: repulsive}"),
         "scene.yaml");
     PluginLoader loader({kPlugins, kFixtures});
-    cf::resolve_plugins(scene, loader);
+    const cf::RunModel model(scene, loader);
     EXPECT_EQ(loaded_names(loader), (std::set<std::string>{"constitutive regularized_bingham", "boundary repulsive"}));
     for (const auto& rp : loader.loaded()) EXPECT_EQ(fs::path(rp.library).parent_path(), fs::path(kPlugins));
   }
@@ -312,7 +312,7 @@ TEST(Loader, LoadsExactlyTheScenesPlugins) {
     text.replace(text.find("boundaries:"), 11, "  oil: {law: newtonian, density: 900, viscosity: 0.1}\nboundaries:");
     cf::Scene scene = cf::parse_scene_text(text, "scene.yaml");
     PluginLoader loader({kPlugins, kFixtures});
-    cf::resolve_plugins(scene, loader);
+    const cf::RunModel model(scene, loader);
     EXPECT_EQ(loaded_names(loader), (std::set<std::string>{"constitutive newtonian"}));
     EXPECT_EQ(loader.loaded().size(), 1u);
   }

@@ -10,7 +10,7 @@
 #include "core/particle_store.hpp"
 #include "methods/sph/sph.hpp"
 #include "plugin/registry.hpp"
-#include "scene/scene.hpp"
+#include "scene/run_model.hpp"
 
 namespace {
 
@@ -34,14 +34,12 @@ time: {end: 0.1}
 )";
 
 struct GateRun {
-  cf::Scene scene;
   cf::PluginLoader loader{{CFSIM_PLUGIN_DIR}};
+  cf::RunModel model{cf::parse_scene_text(kScene, "gate.yaml"), loader};
   std::unique_ptr<cf::Method> method;
   cf::ParticleStore store;
   GateRun() {
-    scene = cf::parse_scene_text(kScene, "gate.yaml");
-    cf::resolve_plugins(scene, loader);
-    method = cf::make_sph(scene);
+    method = cf::make_sph(model);
     method->setup(store);
   }
   std::map<std::int64_t, std::array<double, 2>> positions(std::int32_t group) const {
@@ -59,8 +57,8 @@ TEST(MovingWall, GateFollowsItsVelocityProgram) {
   const std::int32_t gate = 2;  // groups: material 0, then boundaries tank (1) and gate (2)
   auto start = r.positions(gate);
   ASSERT_FALSE(start.empty());
-  while (r.method->clock().time < r.scene.time.end) {
-    r.method->prepare(r.store);
+  while (r.method->clock().time < r.model.scene().time.end) {
+    r.method->begin_step(r.store);
     r.method->advance(r.store);
   }
   const double t = r.method->clock().time;
@@ -82,12 +80,12 @@ TEST(MovingWall, GateFollowsItsVelocityProgram) {
 
 TEST(MovingWall, RepulsiveWallKeepsTheFluidInside) {
   GateRun r;
-  while (r.method->clock().time < r.scene.time.end) {
-    r.method->prepare(r.store);
+  while (r.method->clock().time < r.model.scene().time.end) {
+    r.method->begin_step(r.store);
     r.method->advance(r.store);
   }
   const double* x = r.store.f64("position");
-  for (std::size_t i = 0; i < r.method->fluid_count(); ++i) {
+  for (std::size_t i = 0; i < r.method->material_particle_count(); ++i) {
     EXPECT_GT(x[2 * i], 0.0) << "fluid particle behind the left wall";
     EXPECT_GT(x[2 * i + 1], 0.0) << "fluid particle below the floor";
   }
@@ -120,19 +118,19 @@ time: {end: 0.04}
   text.replace(text.find("ADHESION"), 8, adhesion ? "true" : "false");
   cf::Scene scene = cf::parse_scene_text(text, "lid.yaml");
   cf::PluginLoader loader{{CFSIM_PLUGIN_DIR}};
-  cf::resolve_plugins(scene, loader);
-  auto method = cf::make_sph(scene);
+  const cf::RunModel model(scene, loader);
+  auto method = cf::make_sph(model);
   cf::ParticleStore store;
   method->setup(store);
   auto top = [&] {
     const double* x = store.f64("position");
     double y = -1;
-    for (std::size_t i = 0; i < method->fluid_count(); ++i) y = std::max(y, x[2 * i + 1]);
+    for (std::size_t i = 0; i < method->material_particle_count(); ++i) y = std::max(y, x[2 * i + 1]);
     return y;
   };
   const double start = top();
   while (method->clock().time < scene.time.end - 1e-12) {
-    method->prepare(store);
+    method->begin_step(store);
     method->advance(store);
   }
   return top() - start;

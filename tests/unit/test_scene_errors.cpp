@@ -11,7 +11,7 @@
 #include "core/errors.hpp"
 #include "plugin/registry.hpp"
 #include "probes/probes.hpp"
-#include "scene/scene.hpp"
+#include "scene/run_model.hpp"
 #include "support/support.hpp"
 
 namespace {
@@ -72,8 +72,8 @@ std::string error_of(const std::string& file, const cf::Overrides& overrides) {
   try {
     cf::Scene scene = cf::parse_scene_file(file, overrides);
     cf::PluginLoader loader({CFSIM_PLUGIN_DIR});
-    cf::resolve_plugins(scene, loader);
-    cf::make_probes(scene);
+    const cf::RunModel model(scene, loader);
+    cf::make_probes(model);
   } catch (const cf::InputError& e) {
     return e.what();
   }
@@ -181,8 +181,12 @@ const std::vector<BadScene>& bad_scenes() {
       {"implicit_tolerance_out_of_range", "  sound_speed: 20\n",
        "  sound_speed: 20\n  viscosity: implicit\n  implicit: {tolerance: 2}\n", {},
        "{file}:10:25: sph.implicit.tolerance: expected a value in (0, 1), got 2"},
-      {"set_plugin_parameter", "", "", {"material.water.viscosity=-3"},
+      {"set_plugin_parameter", "", "", {"materials.water.viscosity=-3"},
        "--set: materials.water.viscosity: viscosity must be >= 0 Pa.s, got -3 (dynamic viscosity mu)"},
+      {"set_singular_materials", "", "", {"material.water.viscosity=3"},
+       "--set: material.water.viscosity: unknown key 'material' (did you mean 'materials'?); valid keys: name, description, "
+       "method, dimension, domain, gravity, plugin_paths, sph, dem, materials, boundaries, regions, time, output, probes, run, "
+       "variants, settle"},
       {"set_below_a_value", "", "", {"sph.spacing.x=1"}, "--set: sph.spacing.x: 'sph.spacing' is a single value, it has no key 'x'"},
       {"set_bad_index", "", "", {"regions.5.name=x"}, "--set: regions.5.name: '5' is not an index of the list"},
       {"set_no_value", "", "", {"sph.spacing"}, "--set: sph.spacing: expected KEY.PATH=VALUE"},

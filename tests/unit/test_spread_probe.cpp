@@ -15,7 +15,8 @@
 #include "core/errors.hpp"
 #include "core/particle_store.hpp"
 #include "probes/probes.hpp"
-#include "scene/scene.hpp"
+#include "plugin/registry.hpp"
+#include "scene/run_model.hpp"
 
 namespace cf::test {
 namespace {
@@ -27,7 +28,7 @@ dimension: 3
 domain: {min: [-0.3, -0.3, -0.01], max: [0.3, 0.3, 0.1]}
 dem: {}
 materials:
-  grains: {density: 2000}
+  grains: {density: 2000, law: linear, normal_stiffness: 1.0e4, shear_stiffness: 1.0e4, friction: 0.5}
 regions:
   - {name: one, material: grains, radius: 1 mm, points: [[0, 0, 0.001]]}
 time: {end: 1}
@@ -36,8 +37,9 @@ probes:
 }
 
 std::unique_ptr<Probe> make_probe(const std::string& probe) {
-  Scene s = parse_scene_text(scene_text(probe), "spread_probe.yaml");
-  auto probes = make_probes(s);
+  PluginLoader loader({CFSIM_PLUGIN_DIR});
+  const RunModel model(parse_scene_text(scene_text(probe), "spread_probe.yaml"), loader);
+  auto probes = make_probes(model);
   return std::move(probes.at(0));
 }
 

@@ -180,7 +180,7 @@ TEST(Unstable, ExitsThreeNamingStepAndParticleAndKeepsLastGoodState) {
   EXPECT_GT(std::abs(std::stod(m[5].str())), 0.2);
   const long step = std::stol(m[1].str());
   const long particle = std::stol(m[2].str());
-  EXPECT_NE(r.output.find("cfsim: the simulation went unstable: " + m[0].str()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("cfsim: error: the simulation went unstable: " + m[0].str()), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("last good state: " + out + "/last_good.vtp"), std::string::npos) << r.output;
 
   auto summary = read_json(out + "/summary.json");

@@ -20,7 +20,7 @@
 #include "core/particle_store.hpp"
 #include "methods/dem/dem.hpp"
 #include "plugin/registry.hpp"
-#include "scene/scene.hpp"
+#include "scene/run_model.hpp"
 #include "support/support.hpp"
 
 namespace {
@@ -50,6 +50,7 @@ double kn_closed_form(double t_min, double growth_scale = 1) {
 // The bed set up in-process (one thread), with the store's fields at hand.
 struct Bed {
   std::unique_ptr<cf::Scene> scene;
+  std::unique_ptr<const cf::RunModel> model;
   std::unique_ptr<cf::PluginLoader> loader;
   std::unique_ptr<cf::Method> method;
   cf::ParticleStore store;
@@ -61,8 +62,8 @@ struct Bed {
     more.push_back("run.seed=" + std::to_string(seed));
     scene = std::make_unique<cf::Scene>(cf::parse_scene_file(source_path(kScene), more));
     loader = std::make_unique<cf::PluginLoader>(std::vector<std::string>{CFSIM_PLUGIN_DIR});
-    cf::resolve_plugins(*scene, *loader);
-    method = cf::make_dem(*scene);
+    model = std::make_unique<const cf::RunModel>(*scene, *loader);
+    method = cf::make_dem(*model);
     method->setup(store);
     n = store.size();
   }
@@ -326,7 +327,7 @@ TEST(DemStandingTime, BadInputsAreRefusedWhereTheyAreWritten) {
   EXPECT_EQ(refused("law: parallel_bond, preset: cao2018, stiffness_radius: 1 mm, bond_gap: 0.05 mm",
                     "law: linear, normal_stiffness: 1, shear_stiffness: 1, friction: 0.5"),
             "cfsim: " + f + ":13:5: dem.standing_time: the standing-time model sets the stiffnesses of parallel bonds, but no "
-            "contact pair uses the parallel_bond law: give one (its stiffnesses are k_n0, k_s0)");
+            "contact pair uses a bonding law (such as parallel_bond): give one (its stiffnesses are k_n0, k_s0)");
 }
 
 }  // namespace

@@ -124,9 +124,9 @@ class Dem final : public Method {
   static constexpr int W = D + S;           // slab width: force, torque
 
  public:
-  explicit Dem(Scene& scene);
+  explicit Dem(const RunModel& model);
   void setup(ParticleStore& store) override;
-  bool prepare(ParticleStore& store) override;
+  bool begin_step(ParticleStore& store) override;
   StepStats advance(ParticleStore& store) override;
   void resume(ParticleStore& store) override;
   void skip_set_up_stages() override { skip_stages_ = true; }
@@ -141,7 +141,8 @@ class Dem final : public Method {
       for (const auto& buf : tb) b += buf.bytes();
     return b;
   }
-  std::size_t fluid_count() const override { return n_; }
+  std::size_t material_particle_count() const override { return n_; }
+  std::map<std::string, std::size_t> particle_counts() const override { return {{"grains", n_}}; }
   std::map<std::string, double> metrics() const override;
   std::vector<std::string> warnings() const override { return warnings_; }
 
@@ -160,7 +161,7 @@ class Dem final : public Method {
   [[noreturn]] void fail(const std::string& what, std::size_t i, double dt);
   void seed_standing_time_clumps();
   void setup_clumps();
-  bool has_clumps() const { return !scene_.dem.clumps.empty() || scene_.dem.standing_time.given; }
+  bool has_clumps() const { return !clumps_.empty() || scene_.dem.standing_time.given; }
   void body_forces();
   void start_forces();
   void sort_and_build(ParticleStore& store);
@@ -172,7 +173,11 @@ class Dem final : public Method {
   double body_mass(std::size_t i) const { return clump_ && clump_[i] >= 0 ? bodies_[clump_[i]].mass : m_[i]; }
   bool free_particle(std::size_t i) const { return !clump_ || clump_[i] < 0; }
 
-  Scene& scene_;
+  const RunModel& model_;
+  const Scene& scene_;
+  // The rigid clumps: dem.clumps of the scene, then those the standing-time set-up seeds (or, in a
+  // resumed run, those its checkpoint's clump field holds).
+  std::vector<ClumpSpec> clumps_;
   NeighborSearch search_;
   PairSlabs slabs_;
   MethodClock clock_;
@@ -245,19 +250,22 @@ double max_radius(const Scene& s) {
 }
 
 template <int D>
-Dem<D>::Dem(Scene& scene)
-    : scene_(scene),
-      search_(scene.domain, 2 * max_radius<D>(scene),
-              scene.dem.skin > 0 ? scene.dem.skin : 0.2 * max_radius<D>(scene), NeighborSearch::Pairs::half),
-      nm_(static_cast<int>(scene.materials.size())),
-      nw_(static_cast<int>(scene.dem.walls.size())),
-      K_(scene.dem.max_contacts > 0 ? scene.dem.max_contacts : (D == 3 ? 12 : 6)),
-      r_max_(max_radius<D>(scene)),
+Dem<D>::Dem(const RunModel& model)
+    : model_(model),
+      scene_(model.scene()),
+      clumps_(scene_.dem.clumps),
+      search_(scene_.domain, 2 * max_radius<D>(scene_),
+              scene_.dem.skin > 0 ? scene_.dem.skin : 0.2 * max_radius<D>(scene_), NeighborSearch::Pairs::half),
+      nm_(static_cast<int>(scene_.materials.size())),
+      nw_(static_cast<int>(scene_.dem.walls.size())),
+      K_(scene_.dem.max_contacts > 0 ? scene_.dem.max_contacts : (D == 3 ? 12 : 6)),
+      r_max_(max_radius<D>(scene_)),
       skin_(search_.radius() - 2 * r_max_),
       wall_words_((nw_ + 63) / 64) {
   pair_of_.assign(nm_ * (nm_ + nw_), -1);
   double gap = 0;
-  for (const DemPair& dp : scene.dem.pairs) {
+  const Scene& scene = scene_;
+  for (const DemPair& dp : model.dem_pairs()) {
     const int a = dp.material, b = dp.wall ? nm_ + dp.other : dp.other;
     // Several laws of one pair (the scene lists them one after another) act in parallel.
     const bool more = pair_of_[a * (nm_ + nw_) + b] >= 0;
@@ -309,7 +317,7 @@ void Dem<D>::declare(ParticleStore& s) {
   f("angular_velocity", S, true, true);
   f("radius", 1, true, true);
   f("mass", 1, false, true);
-  f("material", 1, true, true, FieldType::i32);
+  f("group", 1, true, true, FieldType::i32);  // the index of its material (the word SPH uses too)
   // The forces of the step's end start the next step (velocity Verlet): a resumed run needs them.
   f("force", D, false, true);
   f("torque", S, false, true);
@@ -331,7 +339,7 @@ template <int D>
 void Dem<D>::bind(ParticleStore& s) {
   x_ = s.f64("position"), v_ = s.f64("velocity"), w_ = s.f64("angular_velocity"), r_ = s.f64("radius");
   m_ = s.f64("mass"), f_ = s.f64("force"), t_ = s.f64("torque"), x_build_ = s.f64("position_at_build");
-  mat_ = s.i32("material"), partner_ = s.i32("contact.partner"), id_ = s.ids();
+  mat_ = s.i32("group"), partner_ = s.i32("contact.partner"), id_ = s.ids();
   if (bonds_) bonded_ = s.u8("contact.bonded");
   for (auto& sf : fields_) sf.data = s.f64(sf.name);
   if (has_clumps()) {
@@ -423,7 +431,7 @@ void Dem<D>::seed_standing_time_clumps() {
     ClumpSpec spec;
     spec.where = st.where;
     spec.members.assign(seeding.members.begin() + k * st.clump_size, seeding.members.begin() + (k + 1) * st.clump_size);
-    scene_.dem.clumps.push_back(std::move(spec));
+    clumps_.push_back(std::move(spec));
   }
   if (clumps_made_ < clumps_requested_)
     warnings_.push_back(fmt::format("dem.standing_time: made {} of the {} clumps of {} particles asked for (N_h = {:.1f} of {} "
@@ -452,7 +460,7 @@ void Dem<D>::seed_standing_time_clumps() {
 
 template <int D>
 void Dem<D>::setup_clumps() {
-  const auto& specs = scene_.dem.clumps;
+  const auto& specs = clumps_;
   if (clump_) std::fill_n(clump_, n_, -1);
   if (specs.empty()) return;
   for (std::size_t c = 0; c < specs.size(); ++c) {
@@ -713,7 +721,7 @@ void Dem<D>::settle_stage(ParticleStore& store) {
   double peak = 0;
   // Every 20 steps: the energy changes little over 20 steps and the sum costs a pass over the store.
   while (clock_.time < se.max_time - 1e-12) {
-    prepare(store);
+    begin_step(store);
     advance(store);
     if (clock_.step % 20 != 0) continue;
     const double ke = kinetic();
@@ -843,7 +851,7 @@ void Dem<D>::index_entries() {
 }
 
 template <int D>
-bool Dem<D>::prepare(ParticleStore& store) {
+bool Dem<D>::begin_step(ParticleStore& store) {
   if (!search_.needs_rebuild(x_, n_)) return false;
   // The sort and the reorder of every field (serial, into fresh zeroed buffers) cost about as much
   // as the list build; a particle moves at most skin/2 between rebuilds, so the cell order holds
@@ -876,16 +884,16 @@ void Dem<D>::resume(ParticleStore& store) {
   // After a settle stage the clumps were made from the settled bed, which this set-up skipped: their
   // members are the checkpoint's clump field.
   if (scene_.settle.given && clump_) {
-    scene_.dem.clumps.clear();
+    clumps_.clear();
     for (std::size_t i = 0; i < n_; ++i) {
       if (clump_[i] < 0) continue;
-      if (scene_.dem.clumps.size() <= static_cast<std::size_t>(clump_[i])) scene_.dem.clumps.resize(clump_[i] + 1);
-      scene_.dem.clumps[clump_[i]].members.push_back(id_[i]);
+      if (clumps_.size() <= static_cast<std::size_t>(clump_[i])) clumps_.resize(clump_[i] + 1);
+      clumps_[clump_[i]].members.push_back(id_[i]);
     }
-    for (auto& c : scene_.dem.clumps) std::sort(c.members.begin(), c.members.end());
+    for (auto& c : clumps_) std::sort(c.members.begin(), c.members.end());
   }
   // The clumps' state from their members: centre and momentum, the spin and orientation they carry.
-  const auto& specs = scene_.dem.clumps;
+  const auto& specs = clumps_;
   bodies_.clear();
   for (std::size_t c = 0; c < specs.size(); ++c) {
     Body b;
@@ -1017,7 +1025,7 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
           const int pi = pair_index(mat_[i], mat_[j], false);
           const PairType& pt = pairs_[pi];
           if (bond_pass && !pt.bonds) continue;
-          // A clumped particle meets the others through the linear contact only (SPEC §4, Fig. 4.2 a),
+          // A clumped particle meets the others through the linear contact only (dissertation Fig. 4.2 a),
           // unless the standing time's bonds are placed across clumps.
           if (bond_pass && clump_ && !bonds_across_clumps_ && (clump_[i] >= 0 || clump_[j] >= 0)) continue;
           // bond_placement: flocculated — only two flocculated particles bond (Fig. 4.2 b).
@@ -1129,7 +1137,7 @@ void Dem<D>::flush(Buffer& b, const PairType& pt, double* slab, double dt) const
 template <int D>
 StepStats Dem<D>::advance(ParticleStore&) {
   const double t = clock_.time;
-  StepStats st{dt_, limiter_};
+  StepStats st{dt_, limiter_, {}};
   const double end = settling_ ? scene_.settle.max_time : scene_.time.end;
   if (t + st.dt > end) st.dt = end - t, st.limiter = "end";
   const double dt = st.dt, half = 0.5 * dt;
@@ -1293,8 +1301,8 @@ std::map<std::string, double> Dem<D>::metrics() const {
     m["standing_time.flocs_requested"] = static_cast<double>(flocs_requested_);
     m["standing_time.flocs_made"] = static_cast<double>(flocs_made_);
   }
-  for (const DemPair& dp : scene_.dem.pairs)
-    if (dp.plugin->info.name == "parallel_bond") {
+  for (const DemPair& dp : model_.dem_pairs())
+    if (dp.standing_time) {
       m["standing_time.kn_N_per_m3." + dp.label] = dp.values["normal_stiffness"];
       m["standing_time.ks_N_per_m3." + dp.label] = dp.values["shear_stiffness"];
     }
@@ -1324,7 +1332,7 @@ void Dem<D>::explain(std::ostream& out) const {
   for (const auto& pt : pairs_) {
     out << fmt::format("  contact {} ({}): ", pt.label, pt.kind == ContactPair::particle_wall ? "particle-wall" : "particle-particle");
     std::string laws;
-    for (const DemPair& dp : scene_.dem.pairs)
+    for (const DemPair& dp : model_.dem_pairs())
       if (dp.label == pt.label) laws += (laws.empty() ? "" : " + ") + dp.plugin->info.name;
     out << laws;
     out << fmt::format(", k_n = {:g} N/m, k_s = {:g} N/m{}\n", pt.k.normal, pt.k.shear, pt.bonds ? ", bonds" : "");
@@ -1377,6 +1385,6 @@ RigidBody rigid_body(const std::vector<Vec3>& x, const std::vector<double>& mass
   return b;
 }
 
-std::unique_ptr<Method> make_dem(Scene& scene) { return make_for_dimension<Dem>(scene); }
+std::unique_ptr<Method> make_dem(const RunModel& model) { return make_for_dimension<Dem>(model); }
 
 }  // namespace cf

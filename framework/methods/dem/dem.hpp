@@ -1,4 +1,4 @@
-// Discrete element method (SPEC §4): spheres in 3D, discs in 2D (unit thickness), translation and
+// Discrete element method (dissertation ch. 4; Cundall and Strack 1979): spheres in 3D, discs in 2D (unit thickness), translation and
 // rotation by velocity Verlet, contacts from the shared neighbour search, walls from the shared
 // geometry, contact forces from the scene's contact plugins called on batches of one pair type.
 //
@@ -13,11 +13,11 @@
 #include <vector>
 
 #include "methods/method.hpp"
-#include "scene/scene.hpp"
+#include "scene/run_model.hpp"
 
 namespace cf {
 
-std::unique_ptr<Method> make_dem(Scene& scene);
+std::unique_ptr<Method> make_dem(const RunModel& model);
 
 // A rigid clump of spheres: mass, centre, and the inertia tensor about the centre,
 // I = Σ [⅖ m_i r_i² 1 + m_i (|d_i|² 1 − d_i d_iᵀ)], d_i = x_i − X, diagonalised: principal moments

@@ -116,7 +116,7 @@ void ImplicitViscosity<D>::assemble(const SphParticles<D>& p, double dt, const d
 // viscous acceleration, which is close to the answer in a steady or slowly varying flow.
 template <int D>
 void ImplicitViscosity<D>::correct(const SphParticles<D>& p, const NeighborSearch& search, double dt, const double* drag,
-                                   const double* drag_velocity, bool weights_filled, StepStats& st,
+                                   const double* drag_velocity, bool weights_filled, ViscousSolveStats& st,
                                    const std::function<void()>& update_viscosity) {
   const ImplicitViscositySpec& iv = scene_.sph.implicit;
   const std::size_t n = p.fluid * D;
@@ -140,9 +140,9 @@ void ImplicitViscosity<D>::correct(const SphParticles<D>& p, const NeighborSearc
       if (k == 0) p.v[q] = vstar_[q] + dt * p.visc_acc[q];
     }
     const LinearSolveResult res = solver_.solve(matrix_, rhs_.data(), p.v, settings);
-    st.viscous_solves = k + 1;
-    st.linear_iterations += res.iterations;
-    st.linear_iterations_max = std::max(st.linear_iterations_max, res.iterations);
+    st.solves = k + 1;
+    st.iterations += res.iterations;
+    st.iterations_max = std::max(st.iterations_max, res.iterations);
     st.converged &= res.converged;
     if (k > 0) {
       double change = 0, norm = 0;

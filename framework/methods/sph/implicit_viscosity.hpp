@@ -39,7 +39,7 @@ inline void add_viscous_weight(const SphParticles<D>& p, const std::vector<Bound
   const bool j_fluid = j < p.fluid;
   double muj = mui, wall = 1;
   if (j_fluid) muj = p.mu[j];
-  else if (groups[p.group[j] - p.materials].spec->no_slip) wall = no_slip_factor(p, j, d);
+  else if (groups[p.group[j] - p.materials].no_slip) wall = no_slip_factor(p, j, d);
   else return;  // free slip: no tangential coupling
   if (!(muj > 0)) return;
   const double w = -vw.dt * p.m[i] * p.m[j] * wall * 4 * mui * muj * (r2 * fr) / ((mui + muj) * p.rho[i] * p.rho[j] * (r2 + vw.eta2));
@@ -49,6 +49,13 @@ inline void add_viscous_weight(const SphParticles<D>& p, const std::vector<Bound
     for (int a = 0; a < D; ++a) vw.wall_diag[i * D + a] += w, vw.wall_rhs[i * D + a] += w * p.v[j * D + a];
   }
 }
+
+// One step's backward-Euler solves: how many (its Picard iterations), their linear iterations summed
+// and the largest, and whether every one reached its tolerance.
+struct ViscousSolveStats {
+  int solves = 0, iterations = 0, iterations_max = 0;
+  bool converged = true;
+};
 
 template <int D>
 class ImplicitViscosity {
@@ -64,7 +71,7 @@ class ImplicitViscosity {
   ViscousWeights weights(const SphParticles<D>& p, const NeighborSearch& search, double dt);
   // weights_filled: the pair pass filled weights() for this step's μ.
   void correct(const SphParticles<D>& p, const NeighborSearch& search, double dt, const double* drag,
-               const double* drag_velocity, bool weights_filled, StepStats& st, const std::function<void()>& update_viscosity);
+               const double* drag_velocity, bool weights_filled, ViscousSolveStats& st, const std::function<void()>& update_viscosity);
   // The viscous acceleration this step started from (the last solve's).
   const std::vector<double>& start_viscous_acceleration() const { return visc_acc_start_; }
   std::size_t bytes() const;

@@ -14,7 +14,7 @@ template <int D>
 void ConstitutiveBatches<D>::declare(ParticleStore& s) {
   fields_.assign(scene_.materials.size(), {});
   for (size_t m = 0; m < scene_.materials.size(); ++m) {
-    const auto& info = scene_.materials[m].law.plugin->info;
+    const auto& info = model_.law(scene_.materials[m].law).info();
     for (const auto& fs : info.fields) {
       std::string name = info.name + "." + fs.name;
       s.declare({name, FieldType::f64, fs.components, fs.output, fs.restart, info.name});
@@ -49,10 +49,10 @@ void ConstitutiveBatches<D>::init_state() {
   for (size_t m = 0; m < spans_.size(); ++m) {
     std::vector<double*> st;
     for (size_t k = 0; k < state_[m].size(); ++k) {
-      int comps = scene_.materials[m].law.plugin->info.fields[k].components;
+      int comps = model_.law(scene_.materials[m].law).info().fields[k].components;
       st.push_back(state_[m][k] + spans_[m].begin * comps);
     }
-    scene_.materials[m].law.constitutive->init_state(spans_[m].end - spans_[m].begin, st.data());
+    model_.law(scene_.materials[m].law).constitutive->init_state(spans_[m].end - spans_[m].begin, st.data());
   }
 }
 
@@ -62,8 +62,8 @@ void ConstitutiveBatches<D>::evaluate(const SphParticles<D>& p, bool commit, dou
   scratch_.resize(static_cast<std::size_t>(omp_get_max_threads()) * width);
   for (size_t m = 0; m < spans_.size(); ++m) {
     const Span span = spans_[m];
-    const ConstitutiveLaw& law = *scene_.materials[m].law.constitutive;
-    const auto& fields = scene_.materials[m].law.plugin->info.fields;
+    const ConstitutiveLaw& law = *model_.law(scene_.materials[m].law).constitutive;
+    const auto& fields = model_.law(scene_.materials[m].law).info().fields;
     const std::size_t n = span.end - span.begin;
     const std::size_t blocks = (n + kBlock - 1) / kBlock;
 #pragma omp parallel for schedule(static)
@@ -90,7 +90,7 @@ void ConstitutiveBatches<D>::back_up() {
   std::size_t backed_up = 0;
   for (size_t m = 0; m < spans_.size(); ++m)
     for (size_t k = 0; k < state_[m].size(); ++k) {
-      const int comps = scene_.materials[m].law.plugin->info.fields[k].components;
+      const int comps = model_.law(scene_.materials[m].law).info().fields[k].components;
       const double* from = state_[m][k] + spans_[m].begin * comps;
       const std::size_t len = (spans_[m].end - spans_[m].begin) * comps;
       backup_.resize(backed_up + len);
@@ -104,7 +104,7 @@ void ConstitutiveBatches<D>::restore() {
   std::size_t restored = 0;
   for (size_t m = 0; m < spans_.size(); ++m)
     for (size_t k = 0; k < state_[m].size(); ++k) {
-      const int comps = scene_.materials[m].law.plugin->info.fields[k].components;
+      const int comps = model_.law(scene_.materials[m].law).info().fields[k].components;
       const std::size_t len = (spans_[m].end - spans_[m].begin) * comps;
       std::copy_n(backup_.begin() + restored, len, state_[m][k] + spans_[m].begin * comps);
       restored += len;
@@ -117,7 +117,7 @@ std::vector<std::vector<double>> ConstitutiveBatches<D>::start_state() const {
   std::size_t offset = 0;
   for (size_t m = 0; m < spans_.size(); ++m)
     for (size_t k = 0; k < state_[m].size(); ++k) {
-      const std::size_t comps = scene_.materials[m].law.plugin->info.fields[k].components;
+      const std::size_t comps = model_.law(scene_.materials[m].law).info().fields[k].components;
       const std::size_t len = (spans_[m].end - spans_[m].begin) * comps;
       std::vector<double> field(spans_[m].end * comps, 0.0);
       std::copy_n(backup_.begin() + offset, len, field.begin() + spans_[m].begin * comps);
@@ -132,7 +132,7 @@ void ConstitutiveBatches<D>::restore_from(const std::vector<std::vector<double>>
   std::size_t f = 0;
   for (size_t m = 0; m < spans_.size(); ++m)
     for (size_t k = 0; k < state_[m].size(); ++k, ++f) {
-      const std::size_t comps = scene_.materials[m].law.plugin->info.fields[k].components;
+      const std::size_t comps = model_.law(scene_.materials[m].law).info().fields[k].components;
       const std::vector<double>& field = saved[f];
       for (std::size_t s = 0; s < field.size() / comps; ++s)
         for (std::size_t c = 0; c < comps; ++c) state_[m][k][now[s] * comps + c] = field[s * comps + c];

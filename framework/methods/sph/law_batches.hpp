@@ -20,7 +20,7 @@ constexpr std::size_t kBlock = 512;  // particles per plugin batch
 template <int D>
 class ConstitutiveBatches {
  public:
-  explicit ConstitutiveBatches(const Scene& scene) : scene_(scene) {}
+  explicit ConstitutiveBatches(const RunModel& model) : model_(model), scene_(model.scene()) {}
   void declare(ParticleStore& store);
   void bind(ParticleStore& store);
   // After a reorder of the particles (which keeps materials contiguous): each material's span.
@@ -42,6 +42,7 @@ class ConstitutiveBatches {
   struct Span {
     std::size_t begin = 0, end = 0;
   };
+  const RunModel& model_;
   const Scene& scene_;
   std::vector<std::vector<std::string>> fields_;  // per material: store names of its state
   std::vector<std::vector<double*>> state_;       // per material: its state arrays
@@ -57,7 +58,8 @@ class ConstitutiveBatches {
 template <int D>
 class WallLawBatches {
  public:
-  WallLawBatches(const Scene& scene, std::vector<BoundaryGroup>& groups) : scene_(scene), groups_(groups) {
+  WallLawBatches(const RunModel& model, std::vector<BoundaryGroup>& groups)
+      : model_(model), scene_(model.scene()), groups_(groups) {
     for (const auto& g : groups_) any_ |= g.law != nullptr;
   }
   // Tells each law the scene (BoundaryContext) and whether its traction goes into an implicit
@@ -82,6 +84,7 @@ class WallLawBatches {
     std::vector<std::uint32_t> nearest;
     std::vector<double> nearest_r2;
   };
+  const RunModel& model_;
   const Scene& scene_;
   std::vector<BoundaryGroup>& groups_;
   bool any_ = false, implicit_drag_ = false;

@@ -12,15 +12,16 @@
 namespace cf {
 
 template <int D>
-NormalStress<D>::NormalStress(const Scene& scene)
-    : scene_(scene), h_(scene.sph.smoothing_ratio * scene.sph.spacing), dx_(scene.sph.spacing) {
+NormalStress<D>::NormalStress(const RunModel& model)
+    : scene_(model.scene()), h_(scene_.sph.smoothing_ratio * scene_.sph.spacing), dx_(scene_.sph.spacing) {
+  const Scene& scene = model.scene();
   g_ = gravity_magnitude(scene);
   for (const auto& m : scene.materials) {
     rho0_.push_back(m.density);
     hydrostatic_.push_back(m.hydrostatic_normal_stress);
     if (!m.hydrostatic_normal_stress) continue;
     any_hydrostatic_ = true;
-    if (!m.law.plugin->info.needs_normal_stress)
+    if (!model.law(m.law).info().needs_normal_stress)
       throw InputError(m.normal_stress_where, fmt::format("law '{}' of material '{}' uses no normal stress", m.law.name, m.name));
     int axis = -1, nonzero = 0;
     for (int a = 0; a < D; ++a)

@@ -13,7 +13,7 @@ template <int D>
 class NormalStress {
  public:
   // Throws InputError for a hydrostatic material whose law uses no σ_n, or gravity off the axes.
-  explicit NormalStress(const Scene& scene);
+  explicit NormalStress(const RunModel& model);
   bool any_hydrostatic() const { return any_hydrostatic_; }
   void compute(const SphParticles<D>& p);
   std::size_t bytes() const { return column_top_.capacity() * sizeof(double); }

@@ -76,7 +76,7 @@ double PairPass<D>::pass(const SphParticles<D>& p, const NeighborSearch& search,
             bool coupled = true;
             double wall = 1;
             if (j_fluid) muj = p.mu[j];
-            else if ((coupled = groups_[p.group[j] - nm].spec->no_slip)) wall = no_slip_factor(p, j, d);
+            else if ((coupled = groups_[p.group[j] - nm].no_slip)) wall = no_slip_factor(p, j, d);
             // (free slip: no tangential coupling)
             if (coupled && muj > 0) visc = wall * 4 * mui * muj / (mui + muj) / (rhoi * p.rho[j]) * (r2 * fr) / (r2 + eta2);
           }

@@ -7,7 +7,7 @@
 #include <cstdint>
 
 #include "plugin/plugin_api.hpp"
-#include "scene/scene.hpp"
+#include "scene/run_model.hpp"
 
 namespace cf {
 
@@ -31,6 +31,7 @@ struct SphParticles {
 struct BoundaryGroup {
   const BoundarySpec* spec = nullptr;
   BoundaryLaw* law = nullptr;
+  bool no_slip = true;  // the wall's velocity is coupled into the viscous sums (RunModel::no_slip)
   bool per_particle = false;  // the law takes BoundaryParticleBatch (wall-adjacent fluid particles)
   double range = 0;
 };

@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <optional>
+#include <string>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "core/errors.hpp"
 #include "methods/make_method.hpp"
@@ -24,12 +28,14 @@ namespace cf {
 
 namespace {
 
-std::vector<BoundaryGroup> boundary_groups(const Scene& scene) {
+std::vector<BoundaryGroup> boundary_groups(const RunModel& model) {
   std::vector<BoundaryGroup> groups;
-  for (const auto& b : scene.boundaries) {
+  for (std::size_t k = 0; k < model.scene().boundaries.size(); ++k) {
+    const BoundarySpec& b = model.scene().boundaries[k];
     BoundaryGroup g;
     g.spec = &b;
-    if (b.law) g.law = b.law->boundary.get();
+    if (b.law) g.law = model.law(*b.law).boundary.get();
+    g.no_slip = model.no_slip(k);
     groups.push_back(g);
   }
   return groups;
@@ -43,24 +49,73 @@ std::vector<TaitEquationOfState> equations_of_state(const Scene& scene) {
   return eos;
 }
 
+// Morris et al. 1997: the density of a weakly compressible fluid stays within delta of
+// rho0 if c0^2 >= max(g L, V^2) / delta; delta = 1 %. L is the depth of the deepest fluid particle
+// below the top of the fluid, along gravity (its hydrostatic density error is g L / c0^2), V the
+// fastest speed the scene prescribes (initial velocities, wall motions). A softer c0 is warned
+// about, not refused: it is a legitimate trade of accuracy for a larger step in a quick run, and a
+// density error that actually grows too large still stops the run (sph.max_density_error).
+std::optional<std::string> compressibility_warning(const RunModel& model, const double* x, std::size_t n_fluid) {
+  const Scene& s = model.scene();
+  constexpr double kDelta = 0.01;
+  const int dim = s.domain.dim;
+  double g = 0;
+  for (int a = 0; a < dim; ++a) g += s.gravity[a] * s.gravity[a];
+  g = std::sqrt(g);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < n_fluid && g > 0; ++i) {
+    double up = 0;
+    for (int a = 0; a < dim; ++a) up -= x[i * dim + a] * s.gravity[a] / g;
+    lo = std::min(lo, up), hi = std::max(hi, up);
+  }
+  const double depth = g > 0 && n_fluid > 0 ? hi - lo + 0.5 * s.sph.spacing : 0;
+  double v2 = 0;
+  auto speed2 = [&](const Vec3& v) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; };
+  for (const auto& r : s.regions) v2 = std::max(v2, speed2(r.velocity));
+  for (const auto& b : s.boundaries)
+    for (const auto& v : b.motion.velocity) v2 = std::max(v2, speed2(v));
+  const double c0 = s.sph.sound_speed, expected = std::max(g * depth, v2) / (c0 * c0);
+  if (expected <= kDelta) return std::nullopt;
+  std::string where = "sph.sound_speed";
+  for (const auto& v : model.values())
+    if (v.path == "sph.sound_speed") where = fmt::format("{} ({})", v.path, v.source);
+  return fmt::format("{}: c0 = {:g} m/s is below the Morris et al. criterion c0^2 >= max(g L, V^2) / delta for delta = 1 % "
+                     "(g L = {:.3g} m^2/s^2 with L = {:.3g} m, V = {:.3g} m/s: needs c0 >= {:.3g} m/s); expect a density "
+                     "error |rho/rho0 - 1| of about {:.2g} % (max(g L, V^2) / c0^2)",
+                     where, c0, g * depth, depth, std::sqrt(v2), std::sqrt(std::max(g * depth, v2) / kDelta), 100 * expected);
+}
+
 double min_reference_density(const std::vector<TaitEquationOfState>& eos) {
   double r = std::numeric_limits<double>::infinity();
   for (const auto& e : eos) r = std::min(r, e.rho0);
   return r;
 }
 
+// Runs of unconverged implicit solves warned about one by one; later ones are only counted.
+constexpr std::size_t kMaxUnconvergedWarnings = 20;
+
 template <int D>
 class Sph final : public Method {
  public:
-  explicit Sph(Scene& scene);
+  explicit Sph(const RunModel& model);
   void setup(ParticleStore& store) override;
-  bool prepare(ParticleStore& store) override;
+  bool begin_step(ParticleStore& store) override;
   StepStats advance(ParticleStore& store) override;
   void resume(ParticleStore& store) override;
   MethodClock& clock() override { return clock_; }
   void explain(std::ostream& out) const override;
   std::size_t auxiliary_bytes() const override;
-  std::size_t fluid_count() const override { return p_.fluid; }
+  std::size_t material_particle_count() const override { return p_.fluid; }
+  std::map<std::string, std::size_t> particle_counts() const override {
+    return {{"fluid", p_.fluid}, {"boundary", p_.n - p_.fluid}};
+  }
+  std::map<std::string, std::int64_t> counters() const override { return solver_counters_; }
+  void restore_counters(const std::map<std::string, std::int64_t>& saved) override { solver_counters_ = saved; }
+  void report(nlohmann::json& summary) const override;
+  std::vector<std::string> warnings() const override {
+    if (auto w = compressibility_warning(model_, p_.x, p_.fluid)) return {*w};
+    return {};
+  }
 
  private:
   void declare(ParticleStore& store);
@@ -76,8 +131,10 @@ class Sph final : public Method {
   void prepare_wall_laws();
   void keep_last_converged(std::size_t fluid_values);
   void restore_last_converged();
+  void count_solves(const ViscousSolveStats& solve, double t_end, StepStats& st);
 
-  Scene& scene_;
+  const RunModel& model_;
+  const Scene& scene_;
   CubicSpline kernel_;
   NeighborSearch search_;
   MethodClock clock_;
@@ -98,6 +155,11 @@ class Sph final : public Method {
   // The implicit solve's unconverged steps in a row, and the state at the start of the first of
   // them: where a run that cannot get its solve to converge stops.
   int unconverged_steps_ = 0;
+  // Over the run (a checkpoint carries them): steps with a solve, solves, linear iterations (sum and
+  // largest), unconverged steps; and how many runs of unconverged steps were warned about.
+  std::map<std::string, std::int64_t> solver_counters_;
+  bool unconverged_before_ = false;
+  std::size_t unconverged_runs_ = 0;
   struct Converged {
     MethodClock clock;
     std::vector<std::int64_t> id;
@@ -107,25 +169,28 @@ class Sph final : public Method {
 };
 
 template <int D>
-Sph<D>::Sph(Scene& scene)
-    : scene_(scene),
-      kernel_(D, scene.sph.smoothing_ratio * scene.sph.spacing),
-      search_(scene.domain, 2 * scene.sph.smoothing_ratio * scene.sph.spacing,
-              scene.sph.skin * 2 * scene.sph.smoothing_ratio * scene.sph.spacing, NeighborSearch::Pairs::half),
-      dx_(scene.sph.spacing),
-      h_(scene.sph.smoothing_ratio * scene.sph.spacing),
-      eos_(equations_of_state(scene)),
-      groups_(boundary_groups(scene)),
-      velocity_gradient_(scene.domain, kernel_, groups_),
-      normal_stress_(scene),
-      laws_(scene),
-      wall_laws_(scene, groups_),
-      pair_pass_(scene, kernel_, groups_),
-      implicit_viscosity_(scene, kernel_, groups_),
-      integrator_(scene, groups_, min_reference_density(eos_)) {
+Sph<D>::Sph(const RunModel& model)
+    : model_(model),
+      scene_(model.scene()),
+      kernel_(D, scene_.sph.smoothing_ratio * scene_.sph.spacing),
+      search_(scene_.domain, 2 * scene_.sph.smoothing_ratio * scene_.sph.spacing,
+              scene_.sph.skin * 2 * scene_.sph.smoothing_ratio * scene_.sph.spacing, NeighborSearch::Pairs::half),
+      dx_(scene_.sph.spacing),
+      h_(scene_.sph.smoothing_ratio * scene_.sph.spacing),
+      eos_(equations_of_state(scene_)),
+      groups_(boundary_groups(model)),
+      velocity_gradient_(scene_.domain, kernel_, groups_),
+      normal_stress_(model),
+      laws_(model),
+      wall_laws_(model, groups_),
+      pair_pass_(scene_, kernel_, groups_),
+      implicit_viscosity_(scene_, kernel_, groups_),
+      integrator_(scene_, groups_, min_reference_density(eos_)) {
+  const Scene& scene = scene_;
   for (const auto& m : scene.materials) {
-    if (m.law.plugin->info.needs_shear_rate || m.law.constitutive->max_viscosity() > 0) viscous_ = true;
-    needs_normal_stress_ |= m.law.plugin->info.needs_normal_stress;
+    const LoadedLaw& law = model.law(m.law);
+    if (law.info().needs_shear_rate || law.constitutive->max_viscosity() > 0) viscous_ = true;
+    needs_normal_stress_ |= law.info().needs_normal_stress;
   }
   p_.materials = static_cast<int>(scene.materials.size());
   wall_geometry_ = !scene.boundaries.empty() && (viscous_ || wall_laws_.any());
@@ -315,7 +380,7 @@ void Sph<D>::prepare_wall_laws() {
 }
 
 template <int D>
-bool Sph<D>::prepare(ParticleStore& store) {
+bool Sph<D>::begin_step(ParticleStore& store) {
   if (!search_.needs_rebuild(p_.x, p_.n)) return false;
   auto order = search_.sorted_order(p_.x, p_.n, p_.group);
   store.reorder(order);
@@ -396,12 +461,13 @@ StepStats Sph<D>::advance(ParticleStore&) {
 
   // Corrector: rates at the half step (the laws commit their state here, once per step).
   evaluate(true, dt);
+  ViscousSolveStats solve;
   if (implicit_) {
     // v* from the other forces, then backward Euler for the viscous part at the half-step
     // geometry and μ; positions by the trapezoid rule, as the explicit corrector does.
     const bool drag = wall_laws_.implicit_drag();
     implicit_viscosity_.correct(p_, search_, dt, drag ? wall_laws_.drag() : nullptr, drag ? wall_laws_.drag_velocity() : nullptr,
-                                true, st, [&] {
+                                true, solve, [&] {
                                   velocity_gradient_.shear_rates(p_, search_);
                                   laws_.evaluate(p_, false, dt);
                                 });
@@ -415,7 +481,8 @@ StepStats Sph<D>::advance(ParticleStore&) {
   check(dt);
   pressures();
   if (implicit_) {
-    if (st.converged) {
+    count_solves(solve, t + dt, st);
+    if (solve.converged) {
       unconverged_steps_ = 0;
     } else {
       if (unconverged_steps_ == 0) keep_last_converged(p_.fluid * D);
@@ -435,6 +502,49 @@ StepStats Sph<D>::advance(ParticleStore&) {
   clock_.dt = dt;
   ++clock_.step;
   return st;
+}
+
+template <int D>
+void Sph<D>::count_solves(const ViscousSolveStats& solve, double t_end, StepStats& st) {
+  auto& c = solver_counters_;
+  c["steps"] += 1;
+  c["linear_solves"] += solve.solves;
+  c["linear_iterations"] += solve.iterations;
+  c["linear_iterations_max"] = std::max<std::int64_t>(c["linear_iterations_max"], solve.iterations_max);
+  c["unconverged_steps"] += !solve.converged;
+  // The first step of each run of unconverged solves is a warning; the run stops when the run of
+  // them grows too long.
+  if (!solve.converged && !unconverged_before_ && ++unconverged_runs_ <= kMaxUnconvergedWarnings) {
+    const ImplicitViscositySpec& iv = scene_.sph.implicit;
+    std::string w = fmt::format("step {} (t = {:.6g} s): the implicit viscous solve did not reach its tolerance {:g} within {} "
+                                "iterations (it went on with the last iterate; {} such steps in a row stop the run)",
+                                clock_.step + 1, t_end, iv.tolerance, iv.max_iterations, iv.max_unconverged_steps);
+    if (unconverged_runs_ == kMaxUnconvergedWarnings) w += "; later ones are counted in implicit_viscosity.unconverged_steps only";
+    st.warnings.push_back(std::move(w));
+  }
+  unconverged_before_ = !solve.converged;
+}
+
+template <int D>
+void Sph<D>::report(nlohmann::json& summary) const {
+  const auto& c = solver_counters_;
+  if (c.empty()) return;
+  const ImplicitViscositySpec& iv = scene_.sph.implicit;
+  const double solves = double(c.at("linear_solves"));
+  summary["implicit_viscosity"] = {{"method", fmt::format("backward Euler, conjugate gradients, {} preconditioner",
+                                                          to_string(iv.preconditioner))},
+                                   {"preconditioner", to_string(iv.preconditioner)},
+                                   {"max_unconverged_steps", iv.max_unconverged_steps},
+                                   {"tolerance", iv.tolerance},
+                                   {"max_iterations", iv.max_iterations},
+                                   {"picard_iterations", iv.picard_iterations},
+                                   {"picard_tolerance", iv.picard_tolerance},
+                                   {"steps", c.at("steps")},
+                                   {"linear_solves", c.at("linear_solves")},
+                                   {"linear_iterations_mean", double(c.at("linear_iterations")) / solves},
+                                   {"linear_iterations_max", c.at("linear_iterations_max")},
+                                   {"picard_iterations_mean", solves / double(c.at("steps"))},
+                                   {"unconverged_steps", c.at("unconverged_steps")}};
 }
 
 // The state at the start of this step (x_n, v_n, ρ_n, the laws' back-up, the last solve's viscous
@@ -533,6 +643,6 @@ void Sph<D>::explain(std::ostream& out) const {
 
 }  // namespace
 
-std::unique_ptr<Method> make_sph(Scene& scene) { return make_for_dimension<Sph>(scene); }
+std::unique_ptr<Method> make_sph(const RunModel& model) { return make_for_dimension<Sph>(model); }
 
 }  // namespace cf

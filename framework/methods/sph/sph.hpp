@@ -8,10 +8,10 @@
 
 #include "methods/method.hpp"
 #include "methods/sph/kernel.hpp"
-#include "scene/scene.hpp"
+#include "scene/run_model.hpp"
 
 namespace cf {
 
-std::unique_ptr<Method> make_sph(Scene& scene);
+std::unique_ptr<Method> make_sph(const RunModel& model);
 
 }  // namespace cf

@@ -35,7 +35,7 @@ void VelocityGradient<D>::shear_rates(const SphParticles<D>& p, const NeighborSe
         const bool j_fluid = j < p.fluid;
         double wall = 1;  // a no-slip wall particle carries the mirrored velocity
         if (!j_fluid) {
-          if (groups_[p.group[j] - p.materials].spec->no_slip) wall = no_slip_factor(p, j, d);
+          if (groups_[p.group[j] - p.materials].no_slip) wall = no_slip_factor(p, j, d);
           else continue;  // free slip: the wall does not shear the fluid
         }
         const double r = std::sqrt(r2);

@@ -1,4 +1,4 @@
-// murata_slip — Murata's visco-plastic slip resistance at a wall (SPEC §1, dissertation 5-13):
+// murata_slip — Murata's visco-plastic slip resistance at a wall (dissertation §5.2.5, 5-13):
 //     τ_s = η_s |u_s| + τ_sy      (slip, wall shear stress above τ_sy)
 //     u_s = 0                     (stick, below τ_sy)
 // u_s: the fluid's slip velocity relative to the wall, tangential; η_s in Pa·s/m (Table 5.1 prints
@@ -113,15 +113,10 @@ CF_PLUGIN_ENTRY(registrar) {
       "tau_s = eta_s |u_s| + tau_sy on slip (stick below tau_sy), regularised tau_s = eta_s u + tau_sy u / sqrt(u^2 + eps^2); "
       "traction times dx^(d-1) on the fluid particles within dx of the wall surface (weight 1 to 0.75 dx, 0 from 1.25 dx), "
       "against their tangential velocity; u_s = v_t - max(s, dx/4) tau / mu_app, the velocity at the wall";
-  auto param = [](const char* name, const char* unit, const char* what, double def, bool positive) {
-    return cf::ParamSpec{.name = name, .unit = unit, .description = what, .default_value = def, .min = 0,
-                         .min_inclusive = !positive, .choices = {}};
-  };
-  const double required = std::numeric_limits<double>::quiet_NaN();
-  info.params = {param("yield_stress", "Pa", "tau_sy, slip yield stress", required, false),
-                 param("slip_viscosity", "Pa.s/m", "eta_s, slip viscosity (stress per slip velocity)", required, false),
-                 param("stick_velocity", "m/s", "eps, creep velocity scale of the regularised stick branch", 1e-6, true)};
-  // Table 5.1 (η_s printed as Pa·s, read as Pa·s/m, SPEC §5.4).
+  info.params = {cf::ParamSpec::number("yield_stress", "Pa", "tau_sy, slip yield stress").at_least(0),
+                 cf::ParamSpec::number("slip_viscosity", "Pa.s/m", "eta_s, slip viscosity (stress per slip velocity)").at_least(0),
+                 cf::ParamSpec::number("stick_velocity", "m/s", "eps, creep velocity scale of the regularised stick branch").defaults_to(1e-6).above(0)};
+  // Table 5.1 (η_s printed as Pa·s, read as Pa·s/m).
   info.presets = {
       {"mortar_no5", "Table 5.1, mortar No.5 (W/C 0.40)", {{"yield_stress", 2.0}, {"slip_viscosity", 100}}},
       {"mortar_no6", "Table 5.1, mortar No.6 (W/C 0.45)", {{"yield_stress", 1.0}, {"slip_viscosity", 40}}},

@@ -278,11 +278,11 @@ TEST(MurataSlipPlugin, SceneDefaultsToFreeSlipAndRejectsNoSlip) {
     return resolve_scene(text, "murata_test.yaml");
   };
   auto s = resolve("{law: murata_slip, preset: mortar_no6}");
-  EXPECT_FALSE(s.boundaries[0].no_slip) << "a murata_slip wall is free slip in the viscous sums";
-  EXPECT_DOUBLE_EQ(s.boundaries[0].law->values["yield_stress"], 1.0);
-  EXPECT_DOUBLE_EQ(s.boundaries[0].law->values["slip_viscosity"], 40);
-  EXPECT_FALSE(resolve("{law: murata_slip, viscous: free_slip, yield_stress: 2, slip_viscosity: 100}").boundaries[0].no_slip);
-  EXPECT_DOUBLE_EQ(resolve("{law: murata_slip, preset: mortar_no5, yield_stress: 3}").boundaries[0].law->values["yield_stress"], 3);
+  EXPECT_FALSE(s.no_slip(0)) << "a murata_slip wall is free slip in the viscous sums";
+  EXPECT_DOUBLE_EQ(s.boundary_law(0)->values["yield_stress"], 1.0);
+  EXPECT_DOUBLE_EQ(s.boundary_law(0)->values["slip_viscosity"], 40);
+  EXPECT_FALSE(resolve("{law: murata_slip, viscous: free_slip, yield_stress: 2, slip_viscosity: 100}").no_slip(0));
+  EXPECT_DOUBLE_EQ(resolve("{law: murata_slip, preset: mortar_no5, yield_stress: 3}").boundary_law(0)->values["yield_stress"], 3);
   try {
     resolve("{law: murata_slip, viscous: no_slip, preset: mortar_no7}");
     ADD_FAILURE() << "viscous: no_slip accepted on a murata_slip wall";

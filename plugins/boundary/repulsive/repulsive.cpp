@@ -1,4 +1,4 @@
-// repulsive — Monaghan (1994) boundary force (SPEC §1): on a fluid particle at distance r from a
+// repulsive — Monaghan (1994) boundary force (dissertation §5.2.5): on a fluid particle at distance r from a
 // boundary particle, per unit mass along the line between them,
 //     f = D [(r0/r)^p1 - (r0/r)^p2] / r   for r < r0, else 0.
 // Added to the wall's dynamic boundary particles to stop penetration.
@@ -46,12 +46,9 @@ CF_PLUGIN_ENTRY(registrar) {
   info.version = "1.0";
   info.summary = "Monaghan (1994) repulsive force from boundary particles";
   info.formula = "f = D [(r0/r)^p1 - (r0/r)^p2] / r along the pair, for r < r0";
-  auto param = [](const char* name, const char* unit, const char* what, double def, double min, bool incl) {
-    return cf::ParamSpec{.name = name, .unit = unit, .description = what, .default_value = def, .min = min, .min_inclusive = incl, .choices = {}};
-  };
-  info.params = {param("strength", "m^2/s^2", "D; 0: g times the fluid height", 0, 0, true),
-                 param("cutoff", "m", "r0; 0: the initial particle spacing", 0, 0, true),
-                 param("p1", "", "short-range exponent", 12, 0, false), param("p2", "", "long-range exponent", 4, 0, false)};
+  info.params = {cf::ParamSpec::number("strength", "m^2/s^2", "D; 0: g times the fluid height").defaults_to(0).at_least(0),
+                 cf::ParamSpec::number("cutoff", "m", "r0; 0: the initial particle spacing").defaults_to(0).at_least(0),
+                 cf::ParamSpec::number("p1", "", "short-range exponent").defaults_to(12).above(0), cf::ParamSpec::number("p2", "", "long-range exponent").defaults_to(4).above(0)};
   info.make_boundary = [](const cf::ParamValues& p) {
     return std::make_unique<Repulsive>(p["strength"], p["cutoff"], p["p1"], p["p2"]);
   };

@@ -180,7 +180,7 @@ TEST(RepulsivePlugin, RejectsExponentsThatWouldAttract) {
     return resolve_scene(text, "repulsive_test.yaml");
   };
   EXPECT_NO_THROW(resolve(", strength: 20"));
-  EXPECT_DOUBLE_EQ(resolve(", cutoff: \"4 mm\"").boundaries[0].law->values["cutoff"], 0.004);
+  EXPECT_DOUBLE_EQ(resolve(", cutoff: \"4 mm\"").boundary_law(0)->values["cutoff"], 0.004);
   EXPECT_THROW(resolve(", p1: 2, p2: 4"), cf::InputError);
   EXPECT_THROW(resolve(", strength: -1"), cf::InputError);
   EXPECT_THROW(resolve(", p1: 0"), cf::InputError);

@@ -137,8 +137,8 @@ TEST(BiViscosityPlugin, SceneRejectsARatioOfOneOrLess) {
     return resolve_scene(one_material_scene("bi_viscosity", ", " + params), "biviscosity_test.yaml");
   };
   const std::string base = "yield_stress: 379, plastic_viscosity: 5.6";
-  EXPECT_EQ(resolve(base).materials[0].law.values["viscosity_ratio"], 1000);
-  EXPECT_EQ(resolve(base + ", viscosity_ratio: 50").materials[0].law.values["viscosity_ratio"], 50);
+  EXPECT_EQ(resolve(base).material_law(0).values["viscosity_ratio"], 1000);
+  EXPECT_EQ(resolve(base + ", viscosity_ratio: 50").material_law(0).values["viscosity_ratio"], 50);
   for (const char* bad : {", viscosity_ratio: 1", ", viscosity_ratio: 0.5", ", viscosity_ratio: -3"}) {
     try {
       resolve(base + bad);

@@ -140,9 +140,9 @@ TEST(BinghamPlugin, SceneRejectsValuesOutsideTheDeclaredRanges) {
   auto resolve = [](const std::string& extra, const std::string& base = "yield_stress: 10, plastic_viscosity: 1") {
     return resolve_scene(one_material_scene("bingham", ", " + base + extra), "bingham_test.yaml");
   };
-  cf::Scene ok = resolve(", epsilon: \"0.5 1/s\"");
-  EXPECT_EQ(ok.materials[0].law.values["epsilon"], 0.5);
-  EXPECT_EQ(resolve("").materials[0].law.values["epsilon"], 0.01);  // the default
+  cf::RunModel ok = resolve(", epsilon: \"0.5 1/s\"");
+  EXPECT_EQ(ok.material_law(0).values["epsilon"], 0.5);
+  EXPECT_EQ(resolve("").material_law(0).values["epsilon"], 0.01);  // the default
   for (const char* bad : {", epsilon: 0", ", epsilon: -1"}) {
     try {
       resolve(bad);

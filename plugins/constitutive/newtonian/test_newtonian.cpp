@@ -56,8 +56,8 @@ TEST(NewtonianPlugin, ParameterSchemaHasUnitsAndRange) {
 
 TEST(NewtonianPlugin, SceneConvertsUnitsAndRejectsNegativeViscosity) {
   auto resolve = [](const std::string& params) { return resolve_scene(one_material_scene("newtonian", params), "newtonian_test.yaml"); };
-  EXPECT_DOUBLE_EQ(resolve(", viscosity: \"800 mPa.s\"").materials[0].law.values["viscosity"], 0.8);
-  EXPECT_EQ(resolve(", viscosity: 0").materials[0].law.values["viscosity"], 0.0);
+  EXPECT_DOUBLE_EQ(resolve(", viscosity: \"800 mPa.s\"").material_law(0).values["viscosity"], 0.8);
+  EXPECT_EQ(resolve(", viscosity: 0").material_law(0).values["viscosity"], 0.0);
   EXPECT_THROW(resolve(", viscosity: -1"), cf::InputError);
   EXPECT_THROW(resolve(""), cf::InputError);  // required
   EXPECT_THROW(resolve(", viscosity: \"1 Pa\""), cf::InputError);  // wrong dimension

@@ -188,8 +188,8 @@ TEST(RegularizedBinghamPlugin, SceneRejectsBetaOutsideItsRange) {
     return resolve_scene(one_material_scene("regularized_bingham", ", " + params), "papanastasiou_test.yaml");
   };
   const std::string base = "yield_stress: 379, plastic_viscosity: 5.6";
-  EXPECT_EQ(resolve(base + ", beta: \"2 min\"").materials[0].law.values["beta"], 120);  // units convert
-  EXPECT_EQ(resolve(base).materials[0].law.values["beta"], 1000);
+  EXPECT_EQ(resolve(base + ", beta: \"2 min\"").material_law(0).values["beta"], 120);  // units convert
+  EXPECT_EQ(resolve(base).material_law(0).values["beta"], 1000);
   for (const char* bad : {", beta: 0", ", beta: -1"}) {
     try {
       resolve(base + bad);

@@ -307,11 +307,11 @@ TEST(VgmPlugin, PredictorLeavesTheStateUntouched) {
 TEST(VgmPlugin, PresetsReproduceTheFailureStressOfTable5_1) {
   // tau_f = mu_pre gdf at the sigma_n of the test; the table rounds tau_f to 1 Pa: within 0.5 Pa.
   for (const Mortar* m : {&kNo5, &kNo6, &kNo7}) {
-    const cf::Scene s = resolve_scene(one_material_scene("vgm", std::string(", preset: ") + m->preset), "vgm_preset.yaml");
-    const auto& v = s.materials[0].law.values;
+    const cf::RunModel s = resolve_scene(one_material_scene("vgm", std::string(", preset: ") + m->preset), "vgm_preset.yaml");
+    const auto& v = s.material_law(0).values;
     const cf::ParamValues expected = params(*m);
     for (const auto& [k, x] : expected.all()) EXPECT_EQ(v[k], x) << m->preset << " " << k;
-    const auto& law = *s.materials[0].law.constitutive;
+    const auto& law = *s.material_law(0).constitutive;
     double g = 0.5 * m->gdf, sn = m->sigma_n_table, mu = 0;
     std::uint8_t y = 0;
     std::vector<double> st(plugin().info.fields.size());
@@ -331,10 +331,9 @@ TEST(VgmPlugin, PresetsReproduceTheFailureStressOfTable5_1) {
 }
 
 TEST(VgmPlugin, SceneOverridesAPresetKeyByKey) {
-  const cf::Scene s =
-      resolve_scene(one_material_scene("vgm", ", preset: mortar_no5, kappa: 1.8, branch_rule: rate, theta_update: literal"),
+  const cf::RunModel s = resolve_scene(one_material_scene("vgm", ", preset: mortar_no5, kappa: 1.8, branch_rule: rate, theta_update: literal"),
                     "vgm_override.yaml");
-  const auto& v = s.materials[0].law.values;
+  const auto& v = s.material_law(0).values;
   EXPECT_EQ(v["kappa"], 1.8);
   EXPECT_EQ(v["eta"], 772);
   EXPECT_EQ(v["branch_rule"], 1);

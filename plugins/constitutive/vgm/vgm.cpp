@@ -1,4 +1,4 @@
-// vgm — viscous granular material (Li), simplified as the dissertation uses it in the SPH (SPEC §2,
+// vgm — viscous granular material (Li), simplified as the dissertation uses it in the SPH (dissertation §5.3.2,
 // 5-23..5-26, 2-14):
 //     tau_f   = sigma_n tan(theta_f + phi) + C_w1                        failure stress (5-24)
 //     pre-failure (5-25):   mu_app = tau_f / gamma_dot_f
@@ -102,29 +102,7 @@ class Vgm final : public cf::ConstitutiveLaw {
   double tan_f_ = 0;
 };
 
-cf::ParamSpec param(const char* name, const char* unit, const char* description, double min, bool min_inclusive,
-                    double max = std::numeric_limits<double>::infinity(), bool max_inclusive = true) {
-  cf::ParamSpec p;
-  p.name = name;
-  p.unit = unit;
-  p.description = description;
-  p.min = min;
-  p.min_inclusive = min_inclusive;
-  p.max = max;
-  p.max_inclusive = max_inclusive;
-  return p;
-}
-
-cf::ParamSpec choice(const char* name, const char* description, std::vector<std::string> choices) {
-  cf::ParamSpec p;
-  p.name = name;
-  p.description = description;
-  p.default_value = 0;
-  p.choices = std::move(choices);
-  return p;
-}
-
-// Table 5.1 (SPEC §5.4); tau_f is the value of (5-24) at the sigma_n of the test.
+// Table 5.1 of the dissertation; tau_f is the value of (5-24) at the sigma_n of the test.
 cf::Preset mortar(const char* name, const char* what, double tau_f, double sigma_n, double rate_f, double eta, double c_w1,
                   double phi, double theta_f, double kappa) {
   return {name,
@@ -148,19 +126,17 @@ CF_PLUGIN_ENTRY(registrar) {
       "with the material's normal_stress: hydrostatic, rho0 g (z_free - z)";
   const double half_pi = 0.5 * std::numbers::pi;
   info.params = {
-      param("c_w1", "Pa", "shear resistance of surface tension and suction C_w1", 0, false),
-      param("phi", "rad", "mean inter-particle friction angle", 0, true, half_pi, false),
-      param("theta_f", "rad", "mean particle contact angle at failure", 0, true, half_pi, false),
-      param("kappa", "", "decay of the contact angle per unit shear strain", 0, true),
-      param("eta", "Pa.s", "essential viscosity eta (eta_t = eta / cos theta)", 0, false),
-      param("gamma_dot_f", "1/s", "shear rate at the failure point (pre-failure viscosity tau_f / gamma_dot_f)", 0, false),
-      choice("branch_rule", "failed or not: stress = compare tau with tau_f, with hysteresis (source); rate = failed while "
-                            "gamma_dot >= gamma_dot_f",
-             {"stress", "rate"}),
-      choice("theta_update", "theta = theta_f exp(-kappa Gamma) (accumulated) or theta_f exp(-kappa gamma_dot (t - t_f)) "
-                             "with the current rate (literal, 2-14)",
-             {"accumulated", "literal"}),
-      param("rebuild_rate", "1/s", "relaxation rate of Gamma (and t - t_f) towards 0 off the failed branch", 0, true),
+      cf::ParamSpec::number("c_w1", "Pa", "shear resistance of surface tension and suction C_w1").above(0),
+      cf::ParamSpec::number("phi", "rad", "mean inter-particle friction angle").at_least(0).below(half_pi),
+      cf::ParamSpec::number("theta_f", "rad", "mean particle contact angle at failure").at_least(0).below(half_pi),
+      cf::ParamSpec::number("kappa", "", "decay of the contact angle per unit shear strain").at_least(0),
+      cf::ParamSpec::number("eta", "Pa.s", "essential viscosity eta (eta_t = eta / cos theta)").above(0),
+      cf::ParamSpec::number("gamma_dot_f", "1/s", "shear rate at the failure point (pre-failure viscosity tau_f / gamma_dot_f)").above(0),
+      cf::ParamSpec::choice("branch_rule", {"stress", "rate"}, "failed or not: stress = compare tau with tau_f, with hysteresis (source); rate = failed while "
+                            "gamma_dot >= gamma_dot_f"),
+      cf::ParamSpec::choice("theta_update", {"accumulated", "literal"}, "theta = theta_f exp(-kappa Gamma) (accumulated) or theta_f exp(-kappa gamma_dot (t - t_f)) "
+                             "with the current rate (literal, 2-14)"),
+      cf::ParamSpec::number("rebuild_rate", "1/s", "relaxation rate of Gamma (and t - t_f) towards 0 off the failed branch").at_least(0),
   };
   info.params.back().default_value = 0;
   info.fields = {

@@ -28,7 +28,7 @@ std::string resolve_error(const std::string& text) {
   cf::Scene s = cf::parse_scene_text(text, "c.yaml");
   cf::PluginLoader loader({CFSIM_PLUGIN_DIR});
   try {
-    cf::resolve_plugins(s, loader);
+    cf::RunModel model(std::move(s), loader);
   } catch (const cf::InputError& e) {
     return e.what();
   }

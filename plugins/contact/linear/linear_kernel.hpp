@@ -147,31 +147,19 @@ class Law final : public ContactLaw {
 enum Damping { kRatio = 0, kRestitution = 1 };
 enum Tension { kAllow = 0, kClamp = 1 };
 
-inline ParamSpec param(const char* name, const char* unit, const char* what, double def, double min, bool min_incl, double max,
-                       ParamSpec::Combine combine) {
-  ParamSpec p;
-  p.name = name, p.unit = unit, p.description = what, p.default_value = def;
-  p.min = min, p.min_inclusive = min_incl, p.max = max, p.combine = combine;
-  return p;
-}
-
 inline std::vector<ParamSpec> schema() {
   using C = ParamSpec::Combine;
-  const double inf = INFINITY, required = NAN;
   std::vector<ParamSpec> params = {
-      param("normal_stiffness", "N/m", "k_n, normal spring", required, 0, false, inf, C::series),
-      param("shear_stiffness", "N/m", "k_s, shear spring", required, 0, true, inf, C::series),
-      param("friction", "", "f, Coulomb friction coefficient", required, 0, true, inf, C::min),
-      param("normal_damping", "", "C_n, critical-damping ratio of the normal dashpot (damping: ratio)", 0, 0, true, 1, C::equal),
-      param("shear_damping", "", "C_s, critical-damping ratio of the shear dashpot", 0, 0, true, 1, C::equal),
-      param("restitution", "", "e, normal restitution coefficient (damping: restitution)", 1, 0, false, 1, C::equal),
+      ParamSpec::number("normal_stiffness", "N/m", "k_n, normal spring").above(0).combined_by(C::series),
+      ParamSpec::number("shear_stiffness", "N/m", "k_s, shear spring").at_least(0).combined_by(C::series),
+      ParamSpec::number("friction", "", "f, Coulomb friction coefficient").at_least(0).combined_by(C::min),
+      ParamSpec::number("normal_damping", "", "C_n, critical-damping ratio of the normal dashpot (damping: ratio)").defaults_to(0).at_least(0).at_most(1).combined_by(C::equal),
+      ParamSpec::number("shear_damping", "", "C_s, critical-damping ratio of the shear dashpot").defaults_to(0).at_least(0).at_most(1).combined_by(C::equal),
+      ParamSpec::number("restitution", "", "e, normal restitution coefficient (damping: restitution)").defaults_to(1).above(0).at_most(1).combined_by(C::equal),
   };
-  ParamSpec damping = param("damping", "", "how the normal dashpot is given: a ratio C_n or a restitution e", kRatio, 0, true, 1, C::equal);
-  damping.choices = {"ratio", "restitution"};
-  ParamSpec tension = param("tension", "", "allow: the dashpot may pull at the end of a contact; clamp: F_n >= 0", kAllow, 0, true, 1, C::equal);
-  tension.choices = {"allow", "clamp"};
-  params.push_back(damping);
-  params.push_back(tension);
+  // Their words in the order of Damping and Tension: the first (kRatio, kAllow) is the default.
+  params.push_back(ParamSpec::choice("damping", {"ratio", "restitution"}, "how the normal dashpot is given: a ratio C_n or a restitution e"));
+  params.push_back(ParamSpec::choice("tension", {"allow", "clamp"}, "allow: the dashpot may pull at the end of a contact; clamp: F_n >= 0"));
   return params;
 }
 

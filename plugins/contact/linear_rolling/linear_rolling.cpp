@@ -24,8 +24,9 @@ CF_PLUGIN_ENTRY(registrar) {
       "M_r -= k_r omega_r dt, k_r = k_s R^2, |M_r| <= mu_r R |F_n|, omega_r = omega_i - omega_j less its twist "
       "part, R the effective radius (EPSD2)";
   info.params = cf::linear::schema();
-  info.params.push_back(cf::linear::param("rolling_friction", "", "mu_r, rolling resistance coefficient: |M_r| <= mu_r R |F_n|",
-                                          NAN, 0, true, INFINITY, cf::ParamSpec::Combine::min));
+  info.params.push_back(cf::ParamSpec::number("rolling_friction", "", "mu_r, rolling resistance coefficient: |M_r| <= mu_r R |F_n|")
+                            .at_least(0)
+                            .combined_by(cf::ParamSpec::Combine::min));
   info.fields = {cf::linear::shear_spring_field(),
                  cf::FieldSpec{.name = "rolling_moment",
                                .components = cf::FieldSpec::kSpin,

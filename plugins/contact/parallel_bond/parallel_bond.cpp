@@ -1,5 +1,5 @@
 // parallel_bond — Potyondy & Cundall (2004) parallel bond between flocculated particles
-// (dissertation 4-3..4-11, SPEC §4), in parallel with the pair's linear contact. The algebra is
+// (dissertation 4-3..4-11), in parallel with the pair's linear contact. The algebra is
 // parallel_bond_kernel.hpp; this file maps the engine's contact batches onto it.
 //
 // Bonds are made by the engine at the start of the run, for every pair of particles within
@@ -131,33 +131,22 @@ CF_PLUGIN_ENTRY(registrar) {
       "dF_n = -k_n A dU_n, dF_s = -k_s A dU_s, dM_n = -k_s J dtheta_n, dM_s = -k_n I dtheta_s; "
       "sigma = -F_n/A + |M_s| r/I (F_n > 0 in compression), tau = |F_s|/A + |M_n| r/J; "
       "breaks for good when sigma >= sigma_c or tau >= tau_c";
-  const double required = NAN;
-  auto param = [](const char* name, const char* unit, const char* what, double def, double min, bool min_incl) {
-    cf::ParamSpec p;
-    p.name = name, p.unit = unit, p.description = what, p.default_value = def;
-    p.min = min, p.min_inclusive = min_incl;  // no upper bound: ParamSpec::max is +inf
-    return p;
-  };
   info.params = {
-      param("radius_multiplier", "", "lambda: bond radius r = lambda min(r_i, r_j)", required, 0, false),
-      param("normal_stiffness", "N/m^3", "k_n, normal stiffness per unit bond area", required, 0, false),
-      param("shear_stiffness", "N/m^3", "k_s, shear stiffness per unit bond area", required, 0, true),
-      param("tensile_strength", "Pa", "sigma_c: the bond breaks when sigma >= sigma_c", required, 0, false),
-      param("shear_strength", "Pa", "tau_c: the bond breaks when tau >= tau_c", required, 0, false),
-      param("bond_gap", "m", "pairs of particles this close or touching are bonded at the start", 0, 0, true),
-      param("thickness", "m", "t of the rectangular section (PFC2D: 1 m)", 1, 0, false),
-      param("stiffness_radius", "m",
-            "largest particle radius of the bonded materials: sets the bond's k A in the critical time step "
-            "(the contact API gives a law no radii before the run)",
-            required, 0, false),
+      cf::ParamSpec::number("radius_multiplier", "", "lambda: bond radius r = lambda min(r_i, r_j)").above(0),
+      cf::ParamSpec::number("normal_stiffness", "N/m^3", "k_n, normal stiffness per unit bond area").above(0),
+      cf::ParamSpec::number("shear_stiffness", "N/m^3", "k_s, shear stiffness per unit bond area").at_least(0),
+      cf::ParamSpec::number("tensile_strength", "Pa", "sigma_c: the bond breaks when sigma >= sigma_c").above(0),
+      cf::ParamSpec::number("shear_strength", "Pa", "tau_c: the bond breaks when tau >= tau_c").above(0),
+      cf::ParamSpec::number("bond_gap", "m", "pairs of particles this close or touching are bonded at the start").defaults_to(0).at_least(0),
+      cf::ParamSpec::number("thickness", "m", "t of the rectangular section (PFC2D: 1 m)").defaults_to(1).above(0),
+      cf::ParamSpec::number("stiffness_radius", "m", "largest particle radius of the bonded materials: sets the bond's k A in the critical time step "
+            "(the contact API gives a law no radii before the run)").above(0),
   };
-  cf::ParamSpec section = param("section", "", "circle (spheres, 3D) or rectangle (discs, 2D: A = 2 r t, no twist)",
-                                kCircle, 0, true);
-  section.max = 1;
-  section.choices = {"circle", "rectangle"};
-  info.params.push_back(section);
+  // The words in the order of kCircle, kRectangle; circle is the default.
+  info.params.push_back(cf::ParamSpec::choice("section", {"circle", "rectangle"},
+                                              "circle (spheres, 3D) or rectangle (discs, 2D: A = 2 r t, no twist)"));
   info.presets = {cf::Preset{"cao2018",
-                             "Table 4.2 of the dissertation, read as SI (SPEC §5.2: needs 0.1 m of opening to break)",
+                             "Table 4.2 of the dissertation, read as SI (needs 0.1 m of opening to break)",
                              {{"radius_multiplier", 0.5},
                               {"normal_stiffness", 5500},
                               {"shear_stiffness", 600},
