@@ -3,7 +3,7 @@ add_library(cfcore STATIC
   neighbors/neighbor_search.cpp
   geometry/shapes.cpp geometry/fill.cpp
   plugin/registry.cpp
-  scene/yaml_cursor.cpp scene/scene.cpp scene/run_model.cpp
+  scene/yaml_cursor.cpp scene/scene.cpp scene/run_model.cpp scene/param_reader.cpp
   methods/sph/sph.cpp methods/sph/kernel.cpp methods/sph/seeding.cpp methods/sph/velocity_gradient.cpp
   methods/sph/pair_pass.cpp methods/sph/law_batches.cpp methods/sph/normal_stress.cpp methods/sph/integrator.cpp
   methods/sph/implicit_viscosity.cpp solvers/linear_solver.cpp

@@ -8,7 +8,9 @@
 #include "app/wait_policy.hpp"
 #include "core/errors.hpp"
 #include "core/log.hpp"
+#include "methods/registry.hpp"
 #include "plugin/registry.hpp"
+#include "scene/param_reader.hpp"
 #include "scene/yaml_cursor.hpp"
 #include "version.hpp"
 
@@ -24,7 +26,7 @@ void print_plugin(const cf::RegisteredPlugin& rp, bool full) {
   std::cout << fmt::format("{} {} (version {}) — {}\n  library: {}\n", cf::to_string(i.kind), i.name, i.version, i.summary, rp.library);
   if (full && !i.formula.empty()) std::cout << "  law: " << i.formula << "\n";
   for (const auto& p : i.params) {
-    std::string range = p.choices.empty() ? cf::Range{p.min, p.max, p.min_inclusive, p.max_inclusive}.str()
+    std::string range = p.choices.empty() ? cf::range_text(p)
                                           : fmt::format("one of {}", fmt::join(p.choices, ", "));
     std::cout << fmt::format("    {:<20} {:<8} default {:<10} {:<18} {}\n", p.name, p.unit.empty() ? "-" : p.unit,
                              default_str(p), range, p.description);
@@ -67,9 +69,9 @@ int plugins_command(const std::string& name) {
 
 int main(int argc, char** argv) {
   cf::choose_openmp_wait_policy(argv);
-  CLI::App app{"cfsim — particle simulation of fresh concrete and mortar: SPH for the paste as a viscoplastic fluid, "
-               "DEM for grains, bonds and clumps",
-               "cfsim"};
+  std::string description = "cfsim — particle simulation of fresh concrete and mortar. Methods (a scene's `method:`):";
+  for (const auto& m : cf::method_registry()) description += fmt::format("\n  {}: {}", m.name, m.summary);
+  CLI::App app{description, "cfsim"};
   app.set_version_flag("--version", std::string(cf::kVersion) + " (" + cf::kGitRevision + ")");
   app.require_subcommand(1);
 
@@ -128,7 +130,6 @@ int main(int argc, char** argv) {
   } catch (const cf::InputError& e) {
     std::cerr << "cfsim: " << e.what() << "\n";
     return 2;
-
   } catch (const std::exception& e) {
     std::cerr << "cfsim: internal error: " << e.what() << "\n";
     return 1;

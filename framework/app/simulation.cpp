@@ -8,9 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <limits>
 #include <map>
-#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -48,8 +46,8 @@ void set_threads(const Scene& scene, int requested);
 // threads: as RunOptions::threads; set before the method's set-up, which may run a settle stage.
 // `text`: the scene as a resumed run saved it (variant applied; `variant_label` names it), else read
 // from `file` with `variant` applied.
-// The scene's description, its run model and probes: every check that needs no particles, so that
-// a scene with an input error makes no output folder.
+// The scene's description, its run model, probes and method: every check that needs no particles,
+// so that a scene with an input error makes no output folder.
 std::unique_ptr<AssembledRun> resolve(const std::string& file, const std::string& text, const Overrides& overrides, int threads,
                                       const std::string& variant = "", const std::string& variant_label = "") {
   auto p = std::make_unique<AssembledRun>();
@@ -59,12 +57,12 @@ std::unique_ptr<AssembledRun> resolve(const std::string& file, const std::string
   p->loader = std::make_unique<PluginLoader>(PluginLoader::search_path(scene.plugin_paths));
   p->model = std::make_unique<const RunModel>(std::move(scene), *p->loader);
   p->probes = make_probes(*p->model);
+  p->method = find_method(p->model->scene().method).make(*p->model);
   return p;
 }
 
-// The method and its particles: the set-up, which may run a stage of its own (a settle stage).
+// The particles: the method's set-up, which may run a stage of its own (a settle stage).
 void set_up(AssembledRun& p, bool skip_stages) {
-  p.method = find_method(p.model->scene().method).make(*p.model);
   if (skip_stages) p.method->skip_set_up_stages();
   p.method->setup(p.store);
   for (const auto& pr : p.probes) pr->check_fields(p.store);
@@ -150,7 +148,7 @@ class Runner {
       write_vtp(opts_.out_dir + "/last_good.vtp", p_.store, s.domain.dim);
       logger().error("the simulation went unstable: {}\n  last good state: {}/last_good.vtp", diagnostic, opts_.out_dir);
     }
-    if (progress && progress_shown_) std::cerr << "\n";
+    if (progress && progress_line_showing()) std::cerr << "\n";
     set_progress_line_showing(false);
     if (code == 0) {
       if (p_.probes.empty() || p_.probes[0]->rows().empty() || p_.probes[0]->rows().back()[0] < clock.time) sample_probes();
@@ -238,7 +236,6 @@ class Runner {
                              p_.model->scene().time.end, c.step, c.dt, rate, remaining, extra)
               << std::flush;
     set_progress_line_showing(true);
-    progress_shown_ = true;
   }
   void write_summary(const std::string& status, const std::string& diagnostic, double wall_s) {
     const Scene& s = p_.model->scene();
@@ -294,7 +291,6 @@ class Runner {
   std::int64_t vtk_written_ = 0, probe_samples_ = 0;
   double wall_before_ = 0;
   std::string ended_by_;
-  bool progress_shown_ = false;
   RunState stats_;  // only its time-step statistics are used here
 };
 
@@ -304,22 +300,45 @@ void set_threads(const Scene& scene, int requested) {
   else if (scene.deterministic) omp_set_num_threads(1);  // fixed count unless the user names one
 }
 
+// Loads the checkpoint into the set-up run and runs on from it.
+int continue_run(AssembledRun& p, const RunOptions& opts, const std::string& dir) {
+  // A kill while a file was being written leaves its <name>.tmp beside the intact previous file;
+  // the resumed run rewrites it, so the leftover goes.
+  for (const auto& f : fs::directory_iterator(dir))
+    if (f.is_regular_file() && f.path().extension() == ".tmp") fs::remove(f.path());
+  RunState st;
+  try {
+    read_checkpoint(dir, p.store, st);
+  } catch (const std::runtime_error& e) {
+    throw InputError(SourceLocation{dir, 0, 0, ""}, e.what());
+  }
+  p.method->clock() = st.clock;
+  p.method->restore_state(st.method_state);
+  p.method->restore_counters(st.method_counters);
+  p.method->resume(p.store);
+  Runner runner(p, opts);
+  runner.restore(st);
+  return runner.run(true);
+}
+
 }  // namespace
 
 int run_scene(const std::string& scene_file, const RunOptions& opts) {
   auto p = resolve(scene_file, "", opts.overrides, opts.threads, opts.variant);
   fs::create_directories(opts.out_dir);
   LogFile log(opts.out_dir + "/cfsim.log");
-  log.recording_errors([&] { set_up(*p, false); });
-  // What a resumed run needs: the scene as resolved (overrides applied) and where it came from.
-  // The thread count is recorded as used: the per-thread sums of a resumed run must be the same.
-  nlohmann::json origin = {{"scene_file", fs::absolute(scene_file).string()},
-                           {"variant", opts.variant},
-                           {"threads", omp_get_max_threads()}};
-  write_file_atomic(opts.out_dir + "/scene.yaml", p->model->scene().text + "\n");
-  write_file_atomic(opts.out_dir + "/run.json", origin.dump(2) + "\n");
-  Runner runner(*p, opts);
-  return runner.run(false);
+  return log.recording_errors([&] {
+    set_up(*p, false);
+    // What a resumed run needs: the scene as resolved (overrides applied) and where it came from.
+    // The thread count is recorded as used: the per-thread sums of a resumed run must be the same.
+    nlohmann::json origin = {{"scene_file", fs::absolute(scene_file).string()},
+                             {"variant", opts.variant},
+                             {"threads", omp_get_max_threads()}};
+    write_file_atomic(opts.out_dir + "/scene.yaml", p->model->scene().text + "\n");
+    write_file_atomic(opts.out_dir + "/run.json", origin.dump(2) + "\n");
+    Runner runner(*p, opts);
+    return runner.run(false);
+  });
 }
 
 int resume_run(const std::string& dir, const RunOptions& opts_in) {
@@ -335,29 +354,14 @@ int resume_run(const std::string& dir, const RunOptions& opts_in) {
   opts.out_dir = dir;
   if (opts.threads == 0) opts.threads = origin["threads"].get<int>();
   LogFile log(dir + "/cfsim.log", LogFile::Mode::append);
-  // scene.yaml holds the variant already applied.
-  auto p = log.recording_errors([&] {
-    return resolve(origin["scene_file"].get<std::string>(), text.str(), {}, opts.threads, "", origin.value("variant", ""));
+  return log.recording_errors([&] {
+    // scene.yaml holds the variant already applied.
+    auto p = resolve(origin["scene_file"].get<std::string>(), text.str(), {}, opts.threads, "", origin.value("variant", ""));
+    set_up(*p, true);
+    return continue_run(*p, opts, dir);
   });
-  log.recording_errors([&] { set_up(*p, true); });
-  // A kill while a file was being written leaves its <name>.tmp beside the intact previous file;
-  // the resumed run rewrites it, so the leftover goes.
-  for (const auto& f : fs::directory_iterator(dir))
-    if (f.is_regular_file() && f.path().extension() == ".tmp") fs::remove(f.path());
-  RunState st;
-  try {
-    read_checkpoint(dir, p->store, st);
-  } catch (const std::runtime_error& e) {
-    throw InputError(SourceLocation{dir, 0, 0, ""}, e.what());
-  }
-  p->method->clock() = st.clock;
-  p->method->restore_state(st.method_state);
-  p->method->restore_counters(st.method_counters);
-  p->method->resume(p->store);
-  Runner runner(*p, opts);
-  runner.restore(st);
-  return runner.run(true);
 }
+
 
 void explain_scene(const std::string& scene_file, const Overrides& overrides, std::ostream& out, const std::string& variant) {
   auto p = assemble(scene_file, overrides, variant);

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <mutex>
 #include <stdexcept>
@@ -14,7 +15,8 @@
 namespace cf {
 namespace {
 
-bool progress_showing = false;
+// Only the run loop writes the progress line and logs, on the main thread; atomic all the same.
+std::atomic<bool> progress_showing{false};
 spdlog::level::level_enum terminal_level = spdlog::level::info;
 
 class TerminalSink final : public spdlog::sinks::base_sink<std::mutex> {
@@ -43,7 +45,7 @@ std::shared_ptr<spdlog::logger> make_logger() {
   terminal->set_level(terminal_level);
   auto l = std::make_shared<spdlog::logger>("cfsim", terminal);
   l->set_level(spdlog::level::trace);  // the sinks filter
-  l->flush_on(spdlog::level::warn);
+  l->flush_on(spdlog::level::info);  // a killed run keeps every line it logged
   return l;
 }
 
@@ -90,5 +92,7 @@ void LogFile::record_error(const std::string& message) {
 }
 
 void set_progress_line_showing(bool showing) { progress_showing = showing; }
+
+bool progress_line_showing() { return progress_showing; }
 
 }  // namespace cf

@@ -49,5 +49,6 @@ class LogFile {
 // The terminal's progress line is on stderr and ends without a newline; a log line written while it
 // shows erases it first. The runner tells the log whether one is showing.
 void set_progress_line_showing(bool showing);
+bool progress_line_showing();
 
 }  // namespace cf

@@ -23,7 +23,7 @@ void require_dem(const Scene& s, const ProbeSpec& spec) {
 
 // A particle id (ids count the particles from 0 in region order, as the regions create them).
 std::int64_t particle_id(const ProbeArgs& a, const std::string& k) {
-  const double v = a.number(k, "");
+  const double v = a.number(k);
   if (!(v >= 0) || v != std::floor(v)) throw InputError(a.where(k), fmt::format("{} is a particle id, a whole number >= 0, got {:g}", k, v));
   return static_cast<std::int64_t>(v);
 }
@@ -134,7 +134,12 @@ std::pair<double, double> pair_gap(const Kinematics& p, const Kinematics& q) {
 class ImpactProbe final : public Probe {
  public:
   ImpactProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), where_(spec.where) {
-    ProbeArgs a(s, spec, {"particle", "other", "reference_restitution", "reference_duration"}, {"wall"}, {});
+    using P = ParamSpec;
+    ProbeArgs a(s, spec,
+                {P::number("particle", "", "the id of the impacting particle"), P::number("other", "", "the id of the particle it hits"),
+                 P::number("reference_restitution", "", "the expected restitution coefficient").at_least(0).at_most(1),
+                 P::number("reference_duration", "s", "the expected contact duration").above(0)},
+                {"wall"}, {});
     require_dem(s, spec);
     name_ = spec.name;
     particle_ = particle_id(a, "particle");
@@ -150,15 +155,8 @@ class ImpactProbe final : public Probe {
     if (s.output.probe_interval > 0)
       throw InputError(spec.where, fmt::format("an impact probe times the contact within a step: it needs output.probe_interval: 0 "
                                                "(every step), not {:g} s", s.output.probe_interval));
-    if (a.has("reference_restitution")) {
-      e_ref_ = a.number("reference_restitution", "");
-      if (!(*e_ref_ >= 0 && *e_ref_ <= 1))
-        throw InputError(a.where("reference_restitution"), fmt::format("reference_restitution must be in [0, 1], got {:g}", *e_ref_));
-    }
-    if (a.has("reference_duration")) {
-      tc_ref_ = a.number("reference_duration", "s");
-      if (!(*tc_ref_ > 0)) throw InputError(a.where("reference_duration"), fmt::format("reference_duration must be > 0 s, got {:g}", *tc_ref_));
-    }
+    if (a.has("reference_restitution")) e_ref_ = a.number("reference_restitution");
+    if (a.has("reference_duration")) tc_ref_ = a.number("reference_duration");
   }
   void check_fields(const ParticleStore& store) const override {
     std::vector<std::int64_t> ids = {particle_};
@@ -241,7 +239,11 @@ class SeparationProbe final : public Probe {
   enum class Motion { opening, sliding, twisting, bending };
 
   SeparationProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), where_(spec.where) {
-    ProbeArgs a(s, spec, {"particle", "other", "reference_speed_ratio"}, {"motion"}, {});
+    using P = ParamSpec;
+    ProbeArgs a(s, spec,
+                {P::number("particle", "", "the id of one particle of the pair"), P::number("other", "", "the id of the other"),
+                 P::number("reference_speed_ratio", "", "the expected ratio of the separation speed to the approach speed").at_least(0)},
+                {"motion"}, {});
     require_dem(s, spec);
     name_ = spec.name;
     particle_ = particle_id(a, "particle");
@@ -251,10 +253,7 @@ class SeparationProbe final : public Probe {
     motion_ = motion == "sliding" ? Motion::sliding : motion == "twisting" ? Motion::twisting : motion == "bending" ? Motion::bending : Motion::opening;
     if (motion_ == Motion::twisting && dim_ == 2)
       throw InputError(a.where("motion"), "discs (2D) spin about z alone and cannot twist about their line of centres; use bending");
-    if (a.has("reference_speed_ratio")) {
-      ref_ = a.number("reference_speed_ratio", "");
-      if (!(*ref_ >= 0)) throw InputError(a.where("reference_speed_ratio"), fmt::format("reference_speed_ratio must be >= 0, got {:g}", *ref_));
-    }
+    if (a.has("reference_speed_ratio")) ref_ = a.number("reference_speed_ratio");
   }
   void check_fields(const ParticleStore& store) const override { check_ids(store, {particle_, other_}, where_); }
   std::vector<std::string> columns() const override { return {"t", "gap", rate_name()}; }
@@ -321,25 +320,30 @@ class SeparationProbe final : public Probe {
 class AccelerationProbe final : public Probe {
  public:
   AccelerationProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), where_(spec.where), g_(gravity_magnitude(s)) {
-    ProbeArgs a(s, spec, {"from", "to", "reference", "reference_spin"}, {"axis", "spin_axis", "wall"}, {"particles"});
+    using P = ParamSpec;
+    ProbeArgs a(s, spec,
+                {P::number("from", "s", "the window starts").defaults_to(0).at_least(0),
+                 P::number("to", "s", "the window ends (default: the run's end)"),
+                 P::number("reference", "m/s^2", "the expected acceleration along the axis"),
+                 P::number("reference_spin", "1/s^2", "the expected angular acceleration about spin_axis")},
+                {"axis", "spin_axis", "wall"}, {"particles"});
     require_dem(s, spec);
     name_ = spec.name;
     const auto ids = particle_ids(a, "particles");
     ids_.insert(ids.begin(), ids.end());
     axis_ = a.axis("axis", 0, dim_);
-    from_ = a.number("from", "s", 0.0);
-    to_ = a.number("to", "s", s.time.end);
-    if (!(from_ >= 0)) throw InputError(a.where("from"), fmt::format("from must be >= 0 s, got {:g}", from_));
+    from_ = a.number("from");
+    to_ = a.number("to", s.time.end);
     if (!(to_ > from_)) throw InputError(a.where("to"), fmt::format("to must be after from = {:g} s, got {:g}", from_, to_));
     if (a.has("spin_axis")) {
       // A disc spins about z alone.
       spin_ = dim_ == 3 ? a.axis("spin_axis", 2, 3) : a.word("spin_axis", {"z"}, "z")[0] - 'x';
       has_spin_ = true;
     }
-    if (a.has("reference")) ref_ = a.number("reference", "m/s^2");
+    if (a.has("reference")) ref_ = a.number("reference");
     if (a.has("reference_spin")) {
       if (!has_spin_) throw InputError(a.where("reference_spin"), "reference_spin needs spin_axis (the axis the spin is about)");
-      spin_ref_ = a.number("reference_spin", "1/s^2");
+      spin_ref_ = a.number("reference_spin");
     }
     if (ref_ && *ref_ == 0 && g_ == 0)
       throw InputError(a.where("reference"), "a reference acceleration of 0 is measured against |g|, and this scene has no gravity");
@@ -488,7 +492,13 @@ class ConservationProbe final : public Probe {
 class BedProbe final : public Probe {
  public:
   BedProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), gravity_(s.gravity) {
-    ProbeArgs a(s, spec, {"margin", "grid", "packing_min", "packing_max"}, {"up"}, {"min", "max"});
+    using P = ParamSpec;
+    ProbeArgs a(s, spec,
+                {P::number("margin", "m", "how far outside the container a particle may be").defaults_to(0).at_least(0),
+                 P::number("grid", "", "points per side of the packing grid").defaults_to(40),
+                 P::number("packing_min", "", "the packing fraction must reach at least this"),
+                 P::number("packing_max", "", "and at most this")},
+                {"up"}, {"min", "max"});
     require_dem(s, spec);
     name_ = spec.name;
     for (const char* k : {"min", "max"}) {
@@ -500,13 +510,12 @@ class BedProbe final : public Probe {
     for (int c = 0; c < dim_; ++c)
       if (!(lo_[c] < hi_[c])) throw InputError(a.where("max"), fmt::format("the container is empty along axis {}: min {:g} >= max {:g}", c, lo_[c], hi_[c]));
     up_ = a.axis("up", dim_ - 1, dim_);
-    margin_ = a.number("margin", "m", 0.0);
-    if (!(margin_ >= 0)) throw InputError(a.where("margin"), fmt::format("margin must be >= 0 m, got {:g}", margin_));
-    const double g = a.number("grid", "", 40);
+    margin_ = a.number("margin");
+    const double g = a.number("grid");
     if (g != std::floor(g) || g < 2 || g > 200) throw InputError(a.where("grid"), fmt::format("grid is a whole number of points per side in 2..200, got {:g}", g));
     grid_ = static_cast<int>(g);
-    pmin_ = a.number("packing_min", "");
-    pmax_ = a.number("packing_max", "");
+    pmin_ = a.number("packing_min");
+    pmax_ = a.number("packing_max");
     if (!(pmin_ > 0 && pmin_ < pmax_ && pmax_ <= 1))
       throw InputError(a.where("packing_max"), fmt::format("the packing bounds need 0 < packing_min < packing_max <= 1, got {:g} and {:g}", pmin_, pmax_));
   }

@@ -19,7 +19,17 @@ namespace {
 class FrontProbe final : public Probe {
  public:
   FrontProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), dx_(s.sph.spacing) {
-    ProbeArgs a(s, spec, {"origin", "column_width", "viscosity", "density", "fit_after", "stop_speed", "stop_window", "stop_after", "print_interval"},
+    using P = ParamSpec;
+    ProbeArgs a(s, spec,
+                {P::number("origin", "m", "the front is measured from here along the axis").defaults_to(0),
+                 P::number("column_width", "m", "the initial column's width (reference martin_moyce)"),
+                 P::number("viscosity", "Pa.s", "the current's dynamic viscosity (reference huppert)"),
+                 P::number("density", "kg/m^3", "the current's density (reference huppert)"),
+                 P::number("fit_after", "s", "the similarity fit starts here (reference huppert)"),
+                 P::number("stop_speed", "m/s", "the run ends when the front is slower (0: never stop)").defaults_to(0).at_least(0),
+                 P::number("stop_window", "s", "the front speed is taken over this window").defaults_to(0.5).above(0),
+                 P::number("stop_after", "s", "the stop criterion is looked at from here on").defaults_to(0).at_least(0),
+                 P::number("print_interval", "s", "a line on stdout this often (0: no lines)").defaults_to(0).at_least(0)},
                 {"axis", "reference"}, {});
     name_ = spec.name;
     // "-x" measures against the axis: the front of a spread on the far side of its centre.
@@ -28,23 +38,19 @@ class FrontProbe final : public Probe {
     const std::string axis = a.word("axis", axes, "x");
     sign_ = axis[0] == '-' ? -1 : 1;
     axis_ = axis.back() - 'x';
-    origin_ = a.number("origin", "m", 0.0);
-    stop_speed_ = a.number("stop_speed", "m/s", 0.0);
-    stop_window_ = a.number("stop_window", "s", 0.5);
-    stop_after_ = a.number("stop_after", "s", 0.0);
-    print_interval_ = a.number("print_interval", "s", 0.0);
-    if (stop_speed_ < 0) throw InputError(a.where("stop_speed"), fmt::format("stop_speed must be >= 0 m/s (0: never stop), got {:g}", stop_speed_));
-    if (stop_window_ <= 0) throw InputError(a.where("stop_window"), fmt::format("stop_window must be > 0 s, got {:g}", stop_window_));
-    if (stop_after_ < 0) throw InputError(a.where("stop_after"), fmt::format("stop_after must be >= 0 s, got {:g}", stop_after_));
-    if (print_interval_ < 0) throw InputError(a.where("print_interval"), fmt::format("print_interval must be >= 0 s (0: no lines), got {:g}", print_interval_));
+    origin_ = a.number("origin");
+    stop_speed_ = a.number("stop_speed");
+    stop_window_ = a.number("stop_window");
+    stop_after_ = a.number("stop_after");
+    print_interval_ = a.number("print_interval");
     const std::string ref = a.word("reference", {"none", "martin_moyce", "huppert"}, "none");
     reference_ = ref == "martin_moyce" ? Reference::martin_moyce : ref == "huppert" ? Reference::huppert : Reference::none;
-    if (reference_ == Reference::martin_moyce) width_ = a.number("column_width", "m");
+    if (reference_ == Reference::martin_moyce) width_ = a.number("column_width");
     if (reference_ == Reference::huppert) {
       if (dim_ != 2) throw InputError(spec.where, "reference huppert is the 2D (planar) similarity solution: use dimension 2");
-      viscosity_ = a.number("viscosity", "Pa.s");
-      density_ = a.number("density", "kg/m^3");
-      fit_after_ = a.number("fit_after", "s");
+      viscosity_ = a.number("viscosity");
+      density_ = a.number("density");
+      fit_after_ = a.number("fit_after");
     }
     g_ = gravity_magnitude(s);
   }
@@ -201,9 +207,9 @@ class HydrostaticProbe final : public Probe {
  public:
   HydrostaticProbe(const Scene& s, const ProbeSpec& spec)
       : dim_(s.domain.dim), dx_(s.sph.spacing), eos_(s.sph.sound_speed, s.materials[0].density) {
-    ProbeArgs a(s, spec, {"settle"}, {}, {});
+    ProbeArgs a(s, spec, {ParamSpec::number("settle", "s", "the errors are averaged over t >= settle").defaults_to(0.5)}, {}, {});
     name_ = spec.name;
-    settle_ = a.number("settle", "s", 0.5);
+    settle_ = a.number("settle");
     g_ = gravity_magnitude(s);
     rho0_ = s.materials[0].density;
   }
@@ -274,8 +280,20 @@ class ProfileProbe final : public Probe {
  public:
   ProfileProbe(const RunModel& model, const ProbeSpec& spec) : dim_(model.scene().domain.dim) {
     const Scene& s = model.scene();
-    ProbeArgs a(s, spec, {"wall", "width", "force", "viscosity", "density", "yield_stress", "steady_after", "slip_yield_stress",
-                       "slip_viscosity"},
+    using P = ParamSpec;
+    // The Bingham reference takes the plastic viscosity; the Newtonian ones the kinematic viscosity.
+    const bool plastic = spec.words.count("reference") && spec.words.at("reference") == "bingham_poiseuille";
+    ProbeArgs a(s, spec,
+                {P::number("wall", "m", "the lower wall's coordinate across the channel"),
+                 P::number("width", "m", "the channel's width"),
+                 P::number("force", "m/s^2", "the body force per unit mass driving the flow"),
+                 plastic ? P::number("viscosity", "Pa.s", "the plastic viscosity eta_b")
+                         : P::number("viscosity", "m^2/s", "the kinematic viscosity nu"),
+                 P::number("density", "kg/m^3", "the fluid's density (references bingham_poiseuille, slip_poiseuille)"),
+                 P::number("yield_stress", "Pa", "the yield stress tau0 (reference bingham_poiseuille)"),
+                 P::number("steady_after", "s", "the flow is steady from here on").defaults_to(0),
+                 P::number("slip_yield_stress", "Pa", "the walls' slip yield stress (reference slip_poiseuille)"),
+                 P::number("slip_viscosity", "Pa.s/m", "the walls' slip viscosity (reference slip_poiseuille)")},
                 {"component", "across", "reference"}, {"times"});
     name_ = spec.name;
     comp_ = a.axis("component", 0, dim_);
@@ -283,14 +301,14 @@ class ProfileProbe final : public Probe {
     const std::string ref = a.word("reference", {"poiseuille", "bingham_poiseuille", "slip_poiseuille"}, "poiseuille");
     bingham_ = ref == "bingham_poiseuille";
     slip_ = ref == "slip_poiseuille";
-    wall_ = a.number("wall", "m");
-    width_ = a.number("width", "m");
-    force_ = a.number("force", "m/s^2");
+    wall_ = a.number("wall");
+    width_ = a.number("width");
+    force_ = a.number("force");
     if (bingham_) {
-      density_ = a.number("density", "kg/m^3");
-      eta_ = a.number("viscosity", "Pa.s");
-      tau0_ = a.number("yield_stress", "Pa");
-      steady_after_ = a.number("steady_after", "s", 0.0);
+      density_ = a.number("density");
+      eta_ = a.number("viscosity");
+      tau0_ = a.number("yield_stress");
+      steady_after_ = a.number("steady_after");
       const LoadedLaw& law = model.law(s.materials[0].law);
       const auto& info = law.info();
       if (!info.fields.empty() || info.needs_normal_stress)
@@ -299,17 +317,17 @@ class ProfileProbe final : public Probe {
       tabulate_law_solution(*law.constitutive);
     } else if (slip_) {
       // Both walls carry the body force: τ_w = ρ F L/2, and the wall slips where τ_w > τ_sy.
-      nu_ = a.number("viscosity", "m^2/s");
-      density_ = a.number("density", "kg/m^3");
-      steady_after_ = a.number("steady_after", "s", 0.0);
+      nu_ = a.number("viscosity");
+      density_ = a.number("density");
+      steady_after_ = a.number("steady_after");
       if (steady_after_ > s.time.end)
         throw InputError(spec.key_where.count("steady_after") ? spec.key_where.at("steady_after") : spec.where,
                          fmt::format("steady_after = {:g} s is after the end of the run (time.end = {:g} s)", steady_after_, s.time.end));
-      const double tau_sy = a.number("slip_yield_stress", "Pa"), eta_s = a.number("slip_viscosity", "Pa.s/m");
+      const double tau_sy = a.number("slip_yield_stress"), eta_s = a.number("slip_viscosity");
       const double tau_w = density_ * force_ * 0.5 * width_;
       slip_velocity_ = tau_w > tau_sy ? (tau_w - tau_sy) / eta_s : 0.0;
     } else {
-      nu_ = a.number("viscosity", "m^2/s");
+      nu_ = a.number("viscosity");
       times_ = a.list("times", "s");
     }
   }
@@ -460,9 +478,9 @@ class ProfileProbe final : public Probe {
 class MotionProbe final : public Probe {
  public:
   MotionProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), dx_(s.sph.spacing), gravity_(s.gravity) {
-    ProbeArgs a(s, spec, {"after"}, {"reference"}, {});
+    ProbeArgs a(s, spec, {ParamSpec::number("after", "s", "the travel bound integrates from here on").defaults_to(0)}, {"reference"}, {});
     name_ = spec.name;
-    after_ = a.number("after", "s", 0.0);
+    after_ = a.number("after");
     free_fall_ = a.word("reference", {"none", "free_fall"}, "none") == "free_fall";
     for (const auto& m : s.materials) rho0_.push_back(m.density);
   }
@@ -559,11 +577,11 @@ class FieldMeansProbe final : public Probe {
  public:
   FieldMeansProbe(const RunModel& model, const ProbeSpec& spec) : dim_(model.scene().domain.dim) {
     const Scene& s = model.scene();
-    ProbeArgs a(s, spec, {"min_speed"}, {}, {"min", "max"}, {"fields"});
+    // 0.015 m/s: the speed below which the source calls a flow stopped (dissertation §5.4).
+    ProbeArgs a(s, spec, {ParamSpec::number("min_speed", "m/s", "only particles this fast count").defaults_to(0.015).at_least(0)}, {},
+                {"min", "max"}, {"fields"});
     name_ = spec.name;
-    // The speed below which the source calls a flow stopped (dissertation §5.4).
-    min_speed_ = a.number("min_speed", "m/s", 0.015);
-    if (!(min_speed_ >= 0)) throw InputError(a.where("min_speed"), fmt::format("min_speed must be >= 0 m/s, got {:g}", min_speed_));
+    min_speed_ = a.number("min_speed");
     // An optional box (min, max; either may be given): only the particles inside it at a sample count,
     // e.g. the lower and the upper half of a column.
     for (int c = 0; c < 3; ++c) lo_[c] = -std::numeric_limits<double>::infinity(), hi_[c] = -lo_[c];

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -12,26 +13,31 @@
 
 #include "core/errors.hpp"
 #include "probes/probes.hpp"
+#include "scene/param_reader.hpp"
 #include "scene/yaml_cursor.hpp"
 
 namespace cf {
 
-// Checks a probe's keys and reads its values: numbers are quantities in the unit each read names
-// ("0.5 s", "15 mm/s" or plain SI), with the scene's error style.
+// Checks a probe's keys and reads its values. A probe kind declares its numbers as plugins declare
+// their parameters (ParamSpec: unit, description, default, range) and they are read by the same
+// reader (read_param: "0.5 s", "15 mm/s" or plain SI, ranges checked with the plugins' message);
+// words and lists are declared by name.
 class ProbeArgs {
  public:
-  ProbeArgs(const Scene& scene, const ProbeSpec& spec, std::vector<std::string> numbers, std::vector<std::string> words,
+  ProbeArgs(const Scene& scene, const ProbeSpec& spec, std::vector<ParamSpec> numbers, std::vector<std::string> words,
             std::vector<std::string> lists, std::vector<std::string> word_lists = {})
-      : spec_(spec) {
-    ctx_.file = scene.file;
-    ctx_.overridden.insert(scene.overridden.begin(), scene.overridden.end());
-    std::vector<std::string> all = numbers;
+      : spec_(spec), ctx_(scene.yaml_context()), numbers_(std::move(numbers)) {
+    std::vector<std::string> names;
+    for (const auto& p : numbers_) names.push_back(p.name);
+    std::vector<std::string> all = names;
     all.insert(all.end(), words.begin(), words.end());
     all.insert(all.end(), lists.begin(), lists.end());
     all.insert(all.end(), word_lists.begin(), word_lists.end());
-    // A number given with its unit is read as a word; it is checked when it is read.
-    std::vector<std::string> scalars = words;
-    scalars.insert(scalars.end(), numbers.begin(), numbers.end());
+    // A number given with its unit is read as a word, a list of them as a list of words; they are
+    // checked when they are read.
+    std::vector<std::string> scalars = words, listed = word_lists;
+    scalars.insert(scalars.end(), names.begin(), names.end());
+    listed.insert(listed.end(), lists.begin(), lists.end());
     auto check = [&](const auto& given, const std::vector<std::string>& allowed, const char* what) {
       for (const auto& [k, v] : given) {
         if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
@@ -43,20 +49,23 @@ class ProbeArgs {
                                                            fmt::join(all, ", ")));
       }
     };
-    check(spec.numbers, numbers, "a number");
+    check(spec.numbers, names, "a number");
     check(spec.words, scalars, "a word");
     check(spec.lists, lists, "a list of numbers");
-    check(spec.word_lists, word_lists, "a list of words");
+    check(spec.word_lists, listed, "a list of words");
   }
   bool has(const std::string& k) const { return spec_.node[k].IsDefined(); }
-  // A quantity in `unit` (its SI unit, "" for a pure number).
-  double number(const std::string& k, const std::string& unit, std::optional<double> fallback = std::nullopt) const {
-    if (!has(k)) {
-      if (!fallback) throw InputError(where(k), fmt::format("a {} probe with this reference needs '{}'", spec_.type, k));
-      return *fallback;
-    }
-    return cursor().child(k).quantity(unit, Range{});
+  // The declared number k: as given, else its declared default (a required one is an error).
+  double number(const std::string& k) const {
+    const ParamSpec& p = declared(k);
+    if (has(k)) return read_param(cursor().child(k), p);
+    if (p.required())
+      throw InputError(where(k), fmt::format("a {} probe with this reference needs '{}' ({}{})", spec_.type, k, p.description,
+                                             p.unit.empty() ? "" : ", " + p.unit));
+    return p.default_value;
   }
+  // The same with a default that depends on the scene (the run's end, its dimension).
+  double number(const std::string& k, double fallback) const { return has(k) ? read_param(cursor().child(k), declared(k)) : fallback; }
   std::string word(const std::string& k, const std::vector<std::string>& choices, const std::string& fallback) const {
     auto it = spec_.words.find(k);
     if (it == spec_.words.end()) return fallback;
@@ -64,8 +73,9 @@ class ProbeArgs {
       throw InputError(where(k), fmt::format("'{}' is not one of {}", it->second, fmt::join(choices, ", ")));
     return it->second;
   }
+  // A list of quantities in `unit`; empty when not given.
   std::vector<double> list(const std::string& k, const std::string& unit) const {
-    if (!spec_.lists.count(k)) return {};
+    if (!has(k)) return {};
     return cursor().child(k).list(unit, Range{});
   }
   const std::vector<std::string>& words(const std::string& k) const {
@@ -89,8 +99,14 @@ class ProbeArgs {
 
  private:
   YamlCursor cursor() const { return YamlCursor(spec_.node, spec_.key_path, &ctx_); }
+  const ParamSpec& declared(const std::string& k) const {
+    for (const auto& p : numbers_)
+      if (p.name == k) return p;
+    throw std::logic_error("probe number '" + k + "' is not declared");
+  }
   const ProbeSpec& spec_;
   YamlContext ctx_;
+  std::vector<ParamSpec> numbers_;
 };
 
 // SPH flows (probes/flow_probes.cpp).

@@ -19,6 +19,8 @@ class Probe {
   virtual ~Probe() = default;
   const std::string& name() const { return name_; }
   virtual std::vector<std::string> columns() const = 0;
+  // n_fluid: Method::material_particle_count(), the particles of the materials (SPH fluid, DEM
+  // grains), stored first.
   virtual void sample(const ParticleStore& store, std::size_t n_fluid, double t) = 0;
   // Adds metrics (name → number) and errors ({name, norm, value, reference}) to the summary.
   virtual void finish(nlohmann::json& metrics, nlohmann::json& errors) const = 0;

@@ -24,23 +24,31 @@ namespace {
 class BalanceProbe final : public Probe {
  public:
   BalanceProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim) {
-    ProbeArgs a(s, spec, {"level", "start", "flow_fraction", "stall_time", "stall_rate", "empty_fraction"}, {"axis", "stop"}, {});
+    using P = ParamSpec;
+    ProbeArgs a(s, spec,
+                {P::number("level", "m", "the balance's level along the axis: what is below has flowed out"),
+                 P::number("start", "s", "the flow starts (the plug is pulled)").defaults_to(0),
+                 P::number("flow_fraction", "", "the flow time ends when the outflow reaches this fraction of its final value")
+                     .defaults_to(0.95)
+                     .above(0)
+                     .at_most(1),
+                 P::number("stall_time", "s", "no flow: the outflow over this long is below stall_rate").defaults_to(1).above(0),
+                 // Not given: 1 % of the initial mass per second (the default is a marker, never read as a rate).
+                 P::number("stall_rate", "kg/s", "the outflow rate below which the flow has stalled").defaults_to(-1).above(0),
+                 P::number("empty_fraction", "", "the container is empty when it holds at most this fraction")
+                     .defaults_to(0.01)
+                     .at_least(0)
+                     .below(1)},
+                {"axis", "stop"}, {});
     name_ = spec.name;
     axis_ = a.axis("axis", dim_ - 1, dim_);
-    level_ = a.number("level", "m");
-    start_ = a.number("start", "s", 0.0);
-    flow_fraction_ = a.number("flow_fraction", "", 0.95);
-    stall_time_ = a.number("stall_time", "s", 1.0);
-    stall_rate_ = a.number("stall_rate", "kg/s", -1.0);
-    empty_fraction_ = a.number("empty_fraction", "", 0.01);
+    level_ = a.number("level");
+    start_ = a.number("start");
+    flow_fraction_ = a.number("flow_fraction");
+    stall_time_ = a.number("stall_time");
+    stall_rate_ = a.number("stall_rate");
+    empty_fraction_ = a.number("empty_fraction");
     stop_ = a.word("stop", {"yes", "no"}, "yes") == "yes";
-    auto check = [&](const char* k, double v, bool ok, const char* range) {
-      if (!ok) throw InputError(a.where(k), fmt::format("{} must be {}, got {:g}", k, range, v));
-    };
-    check("flow_fraction", flow_fraction_, flow_fraction_ > 0 && flow_fraction_ <= 1, "in (0, 1]");
-    check("stall_time", stall_time_, stall_time_ > 0, "> 0 s");
-    if (a.has("stall_rate")) check("stall_rate", stall_rate_, stall_rate_ > 0, "> 0 kg/s");
-    check("empty_fraction", empty_fraction_, empty_fraction_ >= 0 && empty_fraction_ < 1, "in [0, 1)");
     where_ = spec.where;
   }
   void check_fields(const ParticleStore& store) const override {
@@ -139,29 +147,37 @@ class BalanceProbe final : public Probe {
 class SpreadProbe final : public Probe {
  public:
   SpreadProbe(const Scene& s, const ProbeSpec& spec) : dim_(s.domain.dim), half_spacing_(0.5 * s.sph.spacing) {
-    ProbeArgs a(s, spec, {"table", "layer", "band", "gap", "directions", "stop_speed", "hold", "after"}, {"up", "end_run"}, {"centre"});
+    using P = ParamSpec;
+    ProbeArgs a(s, spec,
+                {P::number("table", "m", "the table's surface along up").defaults_to(0),
+                 // 10 mm: the bottom of a spread mortar; a grain thrown up or carried on the lifted
+                 // cone is not part of the spread.
+                 P::number("layer", "m", "particles with their centre within this of the table count").defaults_to(0.01).above(0),
+                 // 5 mm either side of the line: a few grains of 1-2 mm (or SPH spacings) wide.
+                 P::number("band", "m", "the half-width of a diameter's band").defaults_to(0.005).above(0),
+                 // 10 mm: 2.5 of the largest grain diameters of the flow-table mortar (Table 4.1, r <= 2 mm).
+                 P::number("gap", "m", "a side ends at the first gap this wide between successive centres")
+                     .defaults_to(0.01)
+                     .above(0),
+                 P::number("directions", "", "how many diameters (default 4 in 3D, 1 in 2D)"),
+                 // A settled spread creeps by a grain now and then: 5 mm/s of the radius held for 0.5 s
+                 // lets it grow by at most 2.5 mm (5 mm, 2.4 % of the 210 mm spread of series 1) in the
+                 // last half second.
+                 P::number("stop_speed", "m/s", "the spreading has stopped below this radius speed").defaults_to(0.005).above(0),
+                 P::number("hold", "s", "... held this long").defaults_to(0.5).above(0),
+                 P::number("after", "s", "and not before").defaults_to(0).at_least(0)},
+                {"up", "end_run"}, {"centre"});
     name_ = spec.name;
     up_ = a.axis("up", dim_ - 1, dim_);
-    table_ = a.number("table", "m", 0.0);
-    // 10 mm: the bottom of a spread mortar; a grain thrown up or carried on the lifted cone is not
-    // part of the spread.
-    layer_ = a.number("layer", "m", 0.01);
-    // 5 mm either side of the line: a few grains of 1-2 mm (or SPH spacings) wide.
-    band_ = a.number("band", "m", 0.005);
-    // 10 mm: 2.5 of the largest grain diameters of the flow-table mortar (Table 4.1, r <= 2 mm).
-    gap_ = a.number("gap", "m", 0.01);
-    const double dirs = a.number("directions", "", dim_ == 3 ? 4 : 1);
-    // A settled spread creeps by a grain now and then: 5 mm/s of the radius held for 0.5 s lets it
-    // grow by at most 2.5 mm (5 mm, 2.4 % of the 210 mm spread of series 1) in the last half second.
-    stop_speed_ = a.number("stop_speed", "m/s", 0.005);
-    hold_ = a.number("hold", "s", 0.5);
-    after_ = a.number("after", "s", 0.0);
+    table_ = a.number("table");
+    layer_ = a.number("layer");
+    band_ = a.number("band");
+    gap_ = a.number("gap");
+    const double dirs = a.number("directions", dim_ == 3 ? 4 : 1);
+    stop_speed_ = a.number("stop_speed");
+    hold_ = a.number("hold");
+    after_ = a.number("after");
     end_run_ = a.word("end_run", {"true", "false"}, "true") == "true";
-    auto positive = [&](const char* k, double v) {
-      if (!(v > 0)) throw InputError(a.where(k), fmt::format("{} must be > 0, got {:g}", k, v));
-    };
-    positive("layer", layer_), positive("band", band_), positive("gap", gap_), positive("stop_speed", stop_speed_), positive("hold", hold_);
-    if (!(after_ >= 0)) throw InputError(a.where("after"), fmt::format("after must be >= 0 s, got {:g}", after_));
     if (dim_ == 2 && dirs != 1) throw InputError(a.where("directions"), "a 2D spread has one diameter (directions: 1)");
     if (dirs != std::floor(dirs) || dirs < 1 || dirs > 36)
       throw InputError(a.where("directions"), fmt::format("directions is a whole number of diameters in 1..36, got {:g}", dirs));

@@ -8,14 +8,10 @@
 
 #include "methods/dem/standing_time.hpp"
 #include "plugin/registry.hpp"
+#include "scene/param_reader.hpp"
 #include "scene/yaml_cursor.hpp"
 
 namespace cf {
-namespace {
-
-std::string quote_range(const ParamSpec& p) { return Range{p.min, p.max, p.min_inclusive, p.max_inclusive}.str(); }
-
-}  // namespace
 
 const PluginInfo& LoadedLaw::info() const { return plugin->info; }
 
@@ -45,108 +41,92 @@ RunModel::RunModel(Scene description, PluginLoader& loader) : scene_(std::make_s
 
 void RunModel::load(const PluginUse& use_ref, PluginLoader& loader) {
   const Scene& scene = *scene_;
-  const PluginUse* use = &use_ref;
+  const PluginUse* use = &use_ref;  // compared with the scene's own uses (the clump law)
   LoadedLaw& loaded = laws_[use];
-  YamlContext ctx;
-  ctx.file = scene.file;
-  ctx.overridden.insert(scene.overridden.begin(), scene.overridden.end());
-  {
-    const RegisteredPlugin& rp = loader.require(use->kind, use->name, use->where);
-    const PluginInfo& info = rp.info;
-    loaded.plugin = &rp;
-    if (use->kind == PluginKind::contact) {
-      const bool link = info.contact_role == ContactRole::rigid_link;
-      if (use == &scene.dem.clump_law && !link)
-        throw InputError(use->where, fmt::format("clumps need a rigid-link law (such as clump); '{}' computes contact forces", use->name));
-      if (use != &scene.dem.clump_law && link)
-        throw InputError(use->where, fmt::format("'{}' is a rigid-link law: it links the particles of dem.clumps and computes no "
-                                                 "contact forces",
-                                                 use->name));
+  const YamlContext ctx = scene.yaml_context();
+  const RegisteredPlugin& rp = loader.require(use->kind, use->name, use->where);
+  const PluginInfo& info = rp.info;
+  loaded.plugin = &rp;
+  if (use->kind == PluginKind::contact) {
+    const bool link = info.contact_role == ContactRole::rigid_link;
+    if (use == &scene.dem.clump_law && !link)
+      throw InputError(use->where, fmt::format("clumps need a rigid-link law (such as clump); '{}' computes contact forces", use->name));
+    if (use != &scene.dem.clump_law && link)
+      throw InputError(use->where, fmt::format("'{}' is a rigid-link law: it links the particles of dem.clumps and computes no "
+                                               "contact forces",
+                                               use->name));
+  }
+  std::map<std::string, double> values;
+  std::map<std::string, std::string> source;
+  for (const auto& p : info.params)
+    if (!p.required()) values[p.name] = p.default_value, source[p.name] = "default";
+  if (!use->preset.empty()) {
+    const Preset* preset = nullptr;
+    std::vector<std::string> names;
+    for (const auto& pr : info.presets) {
+      names.push_back(pr.name);
+      if (pr.name == use->preset) preset = &pr;
     }
-    std::map<std::string, double> values;
-    std::map<std::string, std::string> source;
+    if (!preset) {
+      std::string near = nearest(use->preset, names);
+      throw InputError(use->preset_where,
+                       fmt::format("{} '{}' has no preset '{}'{}; presets: {}", to_string(use->kind), use->name, use->preset,
+                                   near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near),
+                                   names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "))));
+    }
+    for (const auto& [k, v] : preset->values) values[k] = v, source[k] = "preset " + preset->name;
+  }
+  YamlCursor c(use->params, use->key_path, &ctx);
+  std::vector<std::string> declared;
+  for (const auto& p : info.params) declared.push_back(p.name);
+  for (const auto& key : c.keys()) {
+    if (std::find(use->reserved.begin(), use->reserved.end(), key) != use->reserved.end()) continue;
+    const ParamSpec* spec = nullptr;
     for (const auto& p : info.params)
-      if (!p.required()) values[p.name] = p.default_value, source[p.name] = "default";
-    if (!use->preset.empty()) {
-      const Preset* preset = nullptr;
-      std::vector<std::string> names;
-      for (const auto& pr : info.presets) {
-        names.push_back(pr.name);
-        if (pr.name == use->preset) preset = &pr;
-      }
-      if (!preset) {
-        std::string near = nearest(use->preset, names);
-        throw InputError(use->preset_where,
-                         fmt::format("{} '{}' has no preset '{}'{}; presets: {}", to_string(use->kind), use->name, use->preset,
-                                     near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near),
-                                     names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "))));
-      }
-      for (const auto& [k, v] : preset->values) values[k] = v, source[k] = "preset " + preset->name;
+      if (p.name == key) spec = &p;
+    if (!spec) {
+      std::vector<std::string> valid = declared;
+      valid.insert(valid.end(), use->reserved.begin(), use->reserved.end());
+      std::string near = nearest(key, valid);
+      throw InputError(c.key_loc(key), fmt::format("unknown parameter '{}' of {} '{}'{}; its parameters: {}", key,
+                                                   to_string(use->kind), use->name,
+                                                   near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near),
+                                                   declared.empty() ? std::string("none") : fmt::format("{}", fmt::join(declared, ", "))));
     }
-    YamlCursor c(use->params, use->key_path, &ctx);
-    std::vector<std::string> declared;
-    for (const auto& p : info.params) declared.push_back(p.name);
-    for (const auto& key : c.keys()) {
-      if (std::find(use->reserved.begin(), use->reserved.end(), key) != use->reserved.end()) continue;
-      const ParamSpec* spec = nullptr;
-      for (const auto& p : info.params)
-        if (p.name == key) spec = &p;
-      if (!spec) {
-        std::vector<std::string> valid = declared;
-        valid.insert(valid.end(), use->reserved.begin(), use->reserved.end());
-        std::string near = nearest(key, valid);
-        throw InputError(c.key_loc(key), fmt::format("unknown parameter '{}' of {} '{}'{}; its parameters: {}", key,
-                                                     to_string(use->kind), use->name,
-                                                     near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near),
-                                                     declared.empty() ? std::string("none") : fmt::format("{}", fmt::join(declared, ", "))));
-      }
-      YamlCursor v = c.child(key);
-      double value = 0;
-      if (!spec->choices.empty()) {
-        std::string w = v.node().IsScalar() ? v.node().Scalar() : "";
-        auto it = std::find(spec->choices.begin(), spec->choices.end(), w);
-        if (it == spec->choices.end()) v.fail(fmt::format("'{}' is not one of {}", w, fmt::join(spec->choices, ", ")));
-        value = static_cast<double>(it - spec->choices.begin());
-      } else {
-        value = v.quantity(spec->unit, Range{});
-        if (!Range{spec->min, spec->max, spec->min_inclusive, spec->max_inclusive}.contains(value))
-          v.fail(fmt::format("{} must be {}{}, got {} ({})", key, quote_range(*spec),
-                             spec->unit.empty() ? "" : " " + spec->unit, v.node().Scalar(), spec->description));
-      }
-      values[key] = value;
-      SourceLocation l = v.loc();
-      source[key] = l.line > 0 ? fmt::format("{}:{}:{}", l.file, l.line, l.column) : l.file;
+    YamlCursor v = c.child(key);
+    values[key] = read_param(v, *spec);
+    SourceLocation l = v.loc();
+    source[key] = l.line > 0 ? fmt::format("{}:{}:{}", l.file, l.line, l.column) : l.file;
+  }
+  for (const auto& p : info.params) {
+    if (!values.count(p.name))
+      throw InputError(use->where, fmt::format("{} '{}' needs parameter '{}' ({}{}, {})", to_string(use->kind), use->name,
+                                               p.name, p.description, p.unit.empty() ? "" : ", " + p.unit, range_text(p)));
+    // A preset's value is checked like any other.
+    if (p.choices.empty() && !in_range(p, values[p.name]))
+      throw InputError(use->where, fmt::format("{} must be {} (from {}), got {:g}", p.name, range_text(p), source[p.name],
+                                               values[p.name]));
+    values_.push_back({use->key_path + "." + p.name, values[p.name], p.unit, source[p.name]});
+  }
+  loaded.values = ParamValues(values);
+  // Laws check relations between their parameters (a cap below η_b, say) when they are built.
+  try {
+    if (use->kind == PluginKind::constitutive) {
+      if (!info.make_constitutive) throw std::invalid_argument("the plugin is not a constitutive law");
+      loaded.constitutive = info.make_constitutive(loaded.values);
+    } else if (use->kind == PluginKind::boundary) {
+      if (!info.make_boundary) throw std::invalid_argument("the plugin is not a boundary law");
+      info.make_boundary(loaded.values);  // checks the relations between its parameters
+    } else if (use == &scene.dem.clump_law) {
+      // A rigid link has nothing to build: the method merges the clumps' particles.
+    } else if (!info.make_contact) {
+      throw std::invalid_argument("the plugin is not a contact law");
+    } else {
+      // An entity's values are checked here; its contacts' laws are built by combine_pairs().
+      info.make_contact(loaded.values);
     }
-    for (const auto& p : info.params) {
-      if (!values.count(p.name))
-        throw InputError(use->where, fmt::format("{} '{}' needs parameter '{}' ({}{}, {})", to_string(use->kind), use->name,
-                                                 p.name, p.description, p.unit.empty() ? "" : ", " + p.unit, quote_range(p)));
-      // A preset's value is checked like any other.
-      if (p.choices.empty() && !Range{p.min, p.max, p.min_inclusive, p.max_inclusive}.contains(values[p.name]))
-        throw InputError(use->where, fmt::format("{} must be {} (from {}), got {:g}", p.name, quote_range(p), source[p.name],
-                                                 values[p.name]));
-      values_.push_back({use->key_path + "." + p.name, values[p.name], p.unit, source[p.name]});
-    }
-    loaded.values = ParamValues(values);
-    // Laws check relations between their parameters (a cap below η_b, say) when they are built.
-    try {
-      if (use->kind == PluginKind::constitutive) {
-        if (!info.make_constitutive) throw std::invalid_argument("the plugin is not a constitutive law");
-        loaded.constitutive = info.make_constitutive(loaded.values);
-      } else if (use->kind == PluginKind::boundary) {
-        if (!info.make_boundary) throw std::invalid_argument("the plugin is not a boundary law");
-        loaded.boundary = info.make_boundary(loaded.values);
-      } else if (use == &scene.dem.clump_law) {
-        // A rigid link has nothing to build: the method merges the clumps' particles.
-      } else if (!info.make_contact) {
-        throw std::invalid_argument("the plugin is not a contact law");
-      } else {
-        // An entity's values are checked here; its contacts' laws are built by combine_pairs().
-        info.make_contact(loaded.values);
-      }
-    } catch (const std::invalid_argument& e) {
-      throw InputError(use->where, fmt::format("{} '{}': {}", to_string(use->kind), use->name, e.what()));
-    }
+  } catch (const std::invalid_argument& e) {
+    throw InputError(use->where, fmt::format("{} '{}': {}", to_string(use->kind), use->name, e.what()));
   }
 }
 
@@ -262,6 +242,11 @@ void RunModel::combine_pairs() {
         if (st.given && pair.law->bond_gap() >= 0) {
           // (4-27, 4-28): the law's stiffnesses are k_n0, k_s0; the bonds get k(t) = (N_f/N) Δk + k_0.
           dem::StandingTimeInputs in = st.inputs;
+          for (const char* k : {"normal_stiffness", "shear_stiffness"})
+            if (!pair.values.all().count(k))
+              throw InputError(st.where, fmt::format("the standing-time model sets a bonding law's normal_stiffness and "
+                                                     "shear_stiffness (k_n0, k_s0 of (4-27, 4-28)); '{}' has no '{}'",
+                                                     pair.plugin->info.name, k));
           in.kn0 = pair.values["normal_stiffness"], in.ks0 = pair.values["shear_stiffness"];
           const dem::StandingTimeState state = dem::evaluate(in, st.time);
           std::map<std::string, double> v = pair.values.all();

@@ -19,12 +19,13 @@ class PluginLoader;
 struct RegisteredPlugin;
 
 // One plugin use of the scene, loaded: its plugin, its values (SI, defaults and preset applied,
-// ranges checked) and, for a constitutive or boundary law, the law object.
+// ranges checked) and, for a constitutive law, the law object (stateless: its state is in particle
+// fields, so one object serves every batch). A boundary law keeps what prepare() tells it: each
+// method builds its own from the values (info().make_boundary).
 struct LoadedLaw {
   const RegisteredPlugin* plugin = nullptr;
   ParamValues values;
-  std::shared_ptr<ConstitutiveLaw> constitutive;
-  std::shared_ptr<BoundaryLaw> boundary;
+  std::shared_ptr<const ConstitutiveLaw> constitutive;
   const PluginInfo& info() const;
 };
 

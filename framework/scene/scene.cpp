@@ -274,6 +274,7 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
   ctx.from_variant = apply_variant(root, file, variant);
   for (const auto& o : overrides) ctx.overridden.insert(apply_override(root, o));
   s.overridden.assign(ctx.overridden.begin(), ctx.overridden.end());
+  s.from_variant = ctx.from_variant;
   YamlCursor top(root, "", &ctx);
   if (!root.IsMap()) throw InputError(SourceLocation{file, 1, 1, ""}, "a scene file is a YAML mapping (key: value pairs)");
   top.allow_keys(kTopKeys);
@@ -510,6 +511,14 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
 }
 
 }  // namespace
+
+YamlContext Scene::yaml_context() const {
+  YamlContext ctx;
+  ctx.file = file;
+  ctx.overridden.insert(overridden.begin(), overridden.end());
+  ctx.from_variant = from_variant;
+  return ctx;
+}
 
 std::vector<const PluginUse*> Scene::plugin_uses() const {
   std::vector<const PluginUse*> uses;

@@ -1,6 +1,7 @@
-// A validated scene: what the YAML file says, in SI, with every value's source recorded.
-// The schema is documented in docs/scenes.md; parse_scene() checks structure, keys, units and
-// ranges, and resolve_plugins() checks each plugin's own parameters once the plugin is loaded.
+// A validated scene description: what the YAML file says, in SI, with every value's source
+// recorded. The schema is documented in docs/scenes.md; parse_scene_file() checks structure, keys,
+// units and ranges (each method's own section through the method registry); the run model
+// (run_model.hpp) loads the plugins it names and checks their parameters. Immutable from then on.
 #pragma once
 
 #include <cmath>
@@ -19,6 +20,7 @@
 #include "methods/dem/standing_time.hpp"
 #include "neighbors/domain.hpp"
 #include "plugin/plugin_api.hpp"
+#include "scene/yaml_cursor.hpp"
 #include "solvers/linear_solver.hpp"
 
 namespace cf {
@@ -123,7 +125,7 @@ struct StandingTimeSpec {
   bool given = false;
   SourceLocation where;
   std::string preset;           // empty: every input given
-  dem::StandingTimeInputs inputs;  // kn0, ks0 come from the parallel_bond law at set-up
+  dem::StandingTimeInputs inputs;  // kn0, ks0 are the bonding law's stiffnesses (RunModel)
   double time = 0;              // standing time t after mixing, s
   std::size_t clump_size = 10;
   double clump_gap = 0;         // m: particles this close count as touching when clumps and flocs grow
@@ -238,11 +240,15 @@ struct Scene {
   bool deterministic = false;
   std::vector<std::string> plugin_paths;
   std::vector<std::string> overridden;  // key paths set with --set: their errors say "--set"
+  std::map<std::string, SourceLocation> from_variant;  // key paths the variant set, and where
   std::vector<ResolvedValue> values;
   std::string variant;                  // the `variants:` entry applied, empty if none
   std::string text;  // the YAML after the variant and --set overrides, for checkpoints and summaries
 
   std::vector<const PluginUse*> plugin_uses() const;
+  // Where the scene's values come from, for reading the YAML it keeps (plugin parameters, probes)
+  // with errors located as the parser locates them.
+  YamlContext yaml_context() const;
 };
 
 // |g|, m/s².

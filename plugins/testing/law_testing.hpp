@@ -66,7 +66,7 @@ inline std::string one_material_scene(const std::string& law, const std::string&
 // `text` parsed as the scene file `file`, its plugins resolved from CFSIM_PLUGIN_DIR (as cfsim
 // does: errors are located InputErrors).
 inline RunModel resolve_scene(const std::string& text, const std::string& file) {
-  PluginLoader loader({CFSIM_PLUGIN_DIR});
+  static PluginLoader loader({CFSIM_PLUGIN_DIR});  // the model points into it: it outlives every model
   return RunModel(parse_scene_text(text, file), loader);
 }
 

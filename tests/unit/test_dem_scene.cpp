@@ -42,7 +42,6 @@ std::string edit(const std::string& find, const std::string& replace) {
 }
 
 struct Prepared {
-  std::unique_ptr<cf::Scene> scene;
   std::unique_ptr<cf::PluginLoader> loader;
   std::unique_ptr<const cf::RunModel> model;
   std::unique_ptr<cf::Method> method;
@@ -52,9 +51,8 @@ struct Prepared {
 std::unique_ptr<Prepared> prepare(const std::string& text) {
   omp_set_num_threads(1);
   auto p = std::make_unique<Prepared>();
-  p->scene = std::make_unique<cf::Scene>(cf::parse_scene_text(text, "dem.yaml"));
   p->loader = std::make_unique<cf::PluginLoader>(std::vector<std::string>{CFSIM_PLUGIN_DIR});
-  p->model = std::make_unique<const cf::RunModel>(*p->scene, *p->loader);
+  p->model = std::make_unique<const cf::RunModel>(cf::parse_scene_text(text, "dem.yaml"), *p->loader);
   p->method = cf::make_dem(*p->model);
   p->method->setup(p->store);
   return p;

@@ -91,7 +91,6 @@ Explained explain(const std::string& file) {
 
 // The store built in-process the way cfsim builds it.
 struct Built {
-  cf::Scene scene;
   std::unique_ptr<cf::PluginLoader> loader;
   std::unique_ptr<const cf::RunModel> model;
   std::unique_ptr<cf::Method> method;
@@ -100,9 +99,8 @@ struct Built {
 
 std::unique_ptr<Built> build(const std::string& file) {
   auto b = std::make_unique<Built>();
-  b->scene = cf::parse_scene_file(file);
   b->loader = std::make_unique<cf::PluginLoader>(std::vector<std::string>{CFSIM_PLUGIN_DIR});
-  b->model = std::make_unique<const cf::RunModel>(b->scene, *b->loader);
+  b->model = std::make_unique<const cf::RunModel>(cf::parse_scene_file(file), *b->loader);
   b->method = cf::make_sph(*b->model);
   b->method->setup(b->store);
   return b;

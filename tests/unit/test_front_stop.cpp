@@ -102,6 +102,7 @@ TEST(FrontStop, ProbeValuesTakeUnitsAndAWrongUnitIsALocatedError) {
   const std::string dir = scratch_dir("front_stop_units");
   std::string text = with_stop("\"15 mm/s\"");
   text.replace(text.find("stop_window: 0.02"), 17, "stop_window: \"20 ms\"");
+  text.replace(text.find("max: [0.05, 1]"), 14, "max: [\"50 mm\", 1 m]");  // a list of quantities
   write_text(dir + "/units.yaml", text);
   Result r = run_cfsim("run " + dir + "/units.yaml -o " + dir + "/units --threads 1 -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -111,6 +112,7 @@ TEST(FrontStop, ProbeValuesTakeUnitsAndAWrongUnitIsALocatedError) {
   const auto with_units = read_json(dir + "/units/summary.json"), plain = read_json(dir + "/plain/summary.json");
   EXPECT_EQ(with_units["metrics"]["front_stop_time_s"], plain["metrics"]["front_stop_time_s"]);
   EXPECT_EQ(with_units["metrics"]["front_distance_mm"], plain["metrics"]["front_distance_mm"]);
+  EXPECT_EQ(read_text(dir + "/units/left.csv"), read_text(dir + "/plain/left.csv"));
 
   text = with_stop("0.015");
   text.replace(text.find("stop_window: 0.02"), 17, "stop_window: \"0.5 m\"");

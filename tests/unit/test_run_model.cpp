@@ -6,6 +6,8 @@
 #include <type_traits>
 #include <utility>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <yaml-cpp/yaml.h>
 
 #include "core/particle_store.hpp"
@@ -29,25 +31,39 @@ static_assert(std::is_same_v<decltype(&make_probes), std::vector<std::unique_ptr
 
 }  // namespace
 
-TEST(RunModel, TheStandingTimeSetUpSeedsItsClumpsWithoutTouchingTheDescription) {
+// What of a scene could still change behind const: the YAML trees it keeps (plugin parameters,
+// probe specs; YAML::Node is a handle, const only on the surface) and the clumps it lists.
+std::string description_dump(const Scene& s) {
+  YAML::Emitter out;
+  out << YAML::BeginSeq;
+  for (const PluginUse* use : s.plugin_uses()) out << use->params;
+  for (const auto& p : s.probes) out << p.node;
+  out << YAML::EndSeq;
+  std::vector<std::int64_t> ids;
+  for (const auto& c : s.dem.clumps) ids.insert(ids.end(), c.members.begin(), c.members.end());
+  return fmt::format("{} clumps {} [{}] values {}", out.c_str(), s.dem.clumps.size(), fmt::join(ids, " "), s.values.size());
+}
+
+TEST(RunModel, ARunSeedingClumpsLeavesTheDescriptionAsItWas) {
+  // The standing-time set-up seeds clumps (it wrote them into the scene before the run model).
   PluginLoader loader({CFSIM_PLUGIN_DIR});
   const RunModel model(parse_scene_file(source_path("configs/verification/dem_standing_time.yaml"), {"run.deterministic=true"}),
                        loader);
   const Scene& scene = model.scene();
-  const std::size_t clumps_given = scene.dem.clumps.size(), values = scene.values.size();
-  YAML::Emitter before;
-  before << YAML::Load(scene.text);
+  const std::string before = description_dump(scene);
   auto method = find_method(scene.method).make(model);
+  auto probes = make_probes(model);
   ParticleStore store;
   method->setup(store);
   ASSERT_GT(method->metrics().at("standing_time.clumps_made"), 0) << "the set-up seeded clumps";
-  EXPECT_EQ(scene.dem.clumps.size(), clumps_given);
-  EXPECT_EQ(scene.values.size(), values);
-  YAML::Emitter after;
-  after << YAML::Load(scene.text);
-  EXPECT_EQ(std::string(before.c_str()), std::string(after.c_str()));
+  for (int step = 0; step < 20; ++step) {
+    method->begin_step(store);
+    method->advance(store);
+    for (auto& p : probes) p->sample(store, method->material_particle_count(), method->clock().time);
+  }
+  EXPECT_EQ(description_dump(scene), before);
   // The resolved values (the plugins' parameters, the standing-time stiffnesses) are the model's.
-  EXPECT_GT(model.values().size(), values);
+  EXPECT_GT(model.values().size(), scene.values.size());
 }
 
 TEST(RunModel, AWallWhoseLawIsItsTractionIsFreeSlipInTheModelNotInTheDescription) {

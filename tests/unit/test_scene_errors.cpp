@@ -140,7 +140,7 @@ const std::vector<BadScene>& bad_scenes() {
       {"missing_law", "law: newtonian, ", "", {},
        "{file}:10:10: materials.water.law: missing key: the name of the constitutive law (a plugin; `cfsim plugins` "
        "lists them)"},
-      // Plugins and their parameters (resolve_plugins).
+      // Plugins and their parameters (the run model).
       {"unknown_plugin", "law: newtonian", "law: newtonain", {},
        "{file}:10:11: materials.water.law: unknown constitutive plugin 'newtonain' (did you mean 'newtonian'?); "
        "available: {constitutive} (searched {plugins})"},

@@ -49,9 +49,8 @@ double kn_closed_form(double t_min, double growth_scale = 1) {
 
 // The bed set up in-process (one thread), with the store's fields at hand.
 struct Bed {
-  std::unique_ptr<cf::Scene> scene;
+  std::unique_ptr<cf::PluginLoader> loader;  // before the model, which points into it
   std::unique_ptr<const cf::RunModel> model;
-  std::unique_ptr<cf::PluginLoader> loader;
   std::unique_ptr<cf::Method> method;
   cf::ParticleStore store;
   std::size_t n = 0;
@@ -60,9 +59,8 @@ struct Bed {
     omp_set_num_threads(1);
     more.push_back("dem.standing_time.time=" + std::to_string(minutes) + " min");
     more.push_back("run.seed=" + std::to_string(seed));
-    scene = std::make_unique<cf::Scene>(cf::parse_scene_file(source_path(kScene), more));
     loader = std::make_unique<cf::PluginLoader>(std::vector<std::string>{CFSIM_PLUGIN_DIR});
-    model = std::make_unique<const cf::RunModel>(*scene, *loader);
+    model = std::make_unique<const cf::RunModel>(cf::parse_scene_file(source_path(kScene), more), *loader);
     method = cf::make_dem(*model);
     method->setup(store);
     n = store.size();

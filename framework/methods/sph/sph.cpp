@@ -28,13 +28,18 @@ namespace cf {
 
 namespace {
 
-std::vector<BoundaryGroup> boundary_groups(const RunModel& model) {
+// The boundaries' groups, with the method's own instance of each boundary law (kept in `laws`).
+std::vector<BoundaryGroup> boundary_groups(const RunModel& model, std::vector<std::unique_ptr<BoundaryLaw>>& laws) {
   std::vector<BoundaryGroup> groups;
   for (std::size_t k = 0; k < model.scene().boundaries.size(); ++k) {
     const BoundarySpec& b = model.scene().boundaries[k];
     BoundaryGroup g;
     g.spec = &b;
-    if (b.law) g.law = model.law(*b.law).boundary.get();
+    if (b.law) {
+      const LoadedLaw& law = model.law(*b.law);
+      laws.push_back(law.info().make_boundary(law.values));
+      g.law = laws.back().get();
+    }
     g.no_slip = model.no_slip(k);
     groups.push_back(g);
   }
@@ -59,9 +64,7 @@ std::optional<std::string> compressibility_warning(const RunModel& model, const 
   const Scene& s = model.scene();
   constexpr double kDelta = 0.01;
   const int dim = s.domain.dim;
-  double g = 0;
-  for (int a = 0; a < dim; ++a) g += s.gravity[a] * s.gravity[a];
-  g = std::sqrt(g);
+  const double g = gravity_magnitude(s);
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (std::size_t i = 0; i < n_fluid && g > 0; ++i) {
     double up = 0;
@@ -140,6 +143,7 @@ class Sph final : public Method {
   MethodClock clock_;
   double dx_, h_;
   std::vector<TaitEquationOfState> eos_;  // per group
+  std::vector<std::unique_ptr<BoundaryLaw>> boundary_laws_;
   std::vector<BoundaryGroup> groups_;
   bool viscous_ = false, needs_normal_stress_ = false;
   bool wall_geometry_ = false;  // boundary particles know their wall's normal and distance
@@ -178,7 +182,7 @@ Sph<D>::Sph(const RunModel& model)
       dx_(scene_.sph.spacing),
       h_(scene_.sph.smoothing_ratio * scene_.sph.spacing),
       eos_(equations_of_state(scene_)),
-      groups_(boundary_groups(model)),
+      groups_(boundary_groups(model, boundary_laws_)),
       velocity_gradient_(scene_.domain, kernel_, groups_),
       normal_stress_(model),
       laws_(model),
@@ -481,7 +485,6 @@ StepStats Sph<D>::advance(ParticleStore&) {
   check(dt);
   pressures();
   if (implicit_) {
-    count_solves(solve, t + dt, st);
     if (solve.converged) {
       unconverged_steps_ = 0;
     } else {
@@ -497,6 +500,7 @@ StepStats Sph<D>::advance(ParticleStore&) {
             clock_.step + 1, clock_.time));
       }
     }
+    count_solves(solve, t + dt, st);  // a step that stops the run is not counted, as it is not taken
   }
   clock_.time = t + dt;
   clock_.dt = dt;

@@ -37,14 +37,11 @@ CF_PLUGIN_ENTRY(registrar) {
   info.version = "1.0";
   info.summary = "Bingham plastic with a finite pre-yield viscosity (bi-viscosity model)";
   info.formula = "mu_app = mu_y below gamma_c = tau0/(mu_y - eta_b), else eta_b + tau0/gamma_dot; mu_y = ratio * eta_b";
-  cf::ParamSpec ratio;
-  ratio.name = "viscosity_ratio";
-  ratio.unit = "";
-  ratio.description = "mu_y / eta_b: pre-yield viscosity over plastic viscosity (mu_y must exceed eta_b)";
-  ratio.default_value = 1000;
-  ratio.min = 1;
-  ratio.min_inclusive = false;
-  info.params = {cf::bingham_family::yield_stress(), cf::bingham_family::plastic_viscosity(), ratio};
+  info.params = {cf::bingham_family::yield_stress(), cf::bingham_family::plastic_viscosity(),
+                 cf::ParamSpec::number("viscosity_ratio", "",
+                                       "mu_y / eta_b: pre-yield viscosity over plastic viscosity (mu_y must exceed eta_b)")
+                     .defaults_to(1000)
+                     .above(1)};
   info.make_constitutive = [](const cf::ParamValues& p) {
     return std::make_unique<BiViscosity>(p["yield_stress"], p["plastic_viscosity"], p["viscosity_ratio"]);
   };

@@ -37,14 +37,10 @@ CF_PLUGIN_ENTRY(registrar) {
   info.version = "1.0";
   info.summary = "Bingham plastic, Bercovier-Engelman regularisation";
   info.formula = "mu_app = eta_b + tau0 / sqrt(gamma_dot^2 + epsilon^2)  (ideal: tau = tau0 + eta_b gamma_dot)";
-  cf::ParamSpec eps;
-  eps.name = "epsilon";
-  eps.unit = "1/s";
-  eps.description = "regularisation shear rate (smaller: closer to the ideal law, stiffer)";
-  eps.default_value = 0.01;
-  eps.min = 0;
-  eps.min_inclusive = false;
-  info.params = {cf::bingham_family::yield_stress(), cf::bingham_family::plastic_viscosity(), eps};
+  info.params = {cf::bingham_family::yield_stress(), cf::bingham_family::plastic_viscosity(),
+                 cf::ParamSpec::number("epsilon", "1/s", "regularisation shear rate (smaller: closer to the ideal law, stiffer)")
+                     .defaults_to(0.01)
+                     .above(0)};
   info.make_constitutive = [](const cf::ParamValues& p) {
     return std::make_unique<Bingham>(p["yield_stress"], p["plastic_viscosity"], p["epsilon"]);
   };

@@ -28,12 +28,7 @@ CF_PLUGIN_ENTRY(registrar) {
   info.summary = "Newtonian fluid, constant viscosity";
   info.formula = "tau = mu * gamma_dot; mu_app = mu";
   info.needs_shear_rate = false;
-  cf::ParamSpec mu;
-  mu.name = "viscosity";
-  mu.unit = "Pa.s";
-  mu.description = "dynamic viscosity mu";
-  mu.min = 0;
-  info.params = {mu};
+  info.params = {cf::ParamSpec::number("viscosity", "Pa.s", "dynamic viscosity mu").at_least(0)};
   info.make_constitutive = [](const cf::ParamValues& p) { return std::make_unique<Newtonian>(p["viscosity"]); };
   registrar.add(std::move(info));
 }

@@ -40,14 +40,10 @@ CF_PLUGIN_ENTRY(registrar) {
   info.version = "1.0";
   info.summary = "Bingham plastic, Papanastasiou exponential regularisation";
   info.formula = "mu_app = eta_b + tau0 (1 - exp(-beta gamma_dot)) / gamma_dot; eta_b + tau0 beta at rest";
-  const cf::ParamSpec beta{.name = "beta",
-                           .unit = "s",
-                           .description = "regularisation time (larger: closer to the ideal law, stiffer)",
-                           .default_value = 1000,
-                           .min = 0,
-                           .min_inclusive = false,
-                           .choices = {}};
-  info.params = {cf::bingham_family::yield_stress(), cf::bingham_family::plastic_viscosity(), beta};
+  info.params = {cf::bingham_family::yield_stress(), cf::bingham_family::plastic_viscosity(),
+                 cf::ParamSpec::number("beta", "s", "regularisation time (larger: closer to the ideal law, stiffer)")
+                     .defaults_to(1000)
+                     .above(0)};
   info.make_constitutive = [](const cf::ParamValues& p) {
     return std::make_unique<Papanastasiou>(p["yield_stress"], p["plastic_viscosity"], p["beta"]);
   };

@@ -136,9 +136,10 @@ CF_PLUGIN_ENTRY(registrar) {
                             "gamma_dot >= gamma_dot_f"),
       cf::ParamSpec::choice("theta_update", {"accumulated", "literal"}, "theta = theta_f exp(-kappa Gamma) (accumulated) or theta_f exp(-kappa gamma_dot (t - t_f)) "
                              "with the current rate (literal, 2-14)"),
-      cf::ParamSpec::number("rebuild_rate", "1/s", "relaxation rate of Gamma (and t - t_f) towards 0 off the failed branch").at_least(0),
+      cf::ParamSpec::number("rebuild_rate", "1/s", "relaxation rate of Gamma (and t - t_f) towards 0 off the failed branch")
+          .defaults_to(0)
+          .at_least(0),
   };
-  info.params.back().default_value = 0;
   info.fields = {
       {"failed", 1, true, true, "1 on the post-failure branch (5-23), 0 on the pre-failure line (5-25)"},
       {"shear_strain", 1, true, true, "Gamma, shear strain accumulated on the failed branch"},
