@@ -43,6 +43,14 @@ const char* kind_of(const YAML::Node& n) {
   return "nothing";
 }
 
+// The name a range error gives the value: its key, or "key[i]" for an element of a list.
+std::string value_name(const std::string& path) {
+  const auto dot = path.rfind('.');
+  const std::string last = dot == std::string::npos ? path : path.substr(dot + 1);
+  if (dot == std::string::npos || last.empty() || last.find_first_not_of("0123456789") != std::string::npos) return last;
+  return value_name(path.substr(0, dot)) + "[" + last + "]";
+}
+
 }  // namespace
 
 bool Range::contains(double v) const {
@@ -185,7 +193,7 @@ double YamlCursor::quantity(const std::string& unit, const Range& range) const {
     }
   }
   if (!range.contains(v))
-    fail(fmt::format("expected a value {}{}, got {}", range.str(), unit.empty() ? "" : " (" + unit + ")", s));
+    fail(fmt::format("{} must be {}{}, got {}", value_name(path_), range.str(), unit.empty() ? "" : " " + unit, s));
   return v;
 }
 
@@ -211,7 +219,7 @@ long YamlCursor::integer(const std::string& key, const Range& range, std::option
   YamlCursor c = child(key);
   double v = 0;
   if (!c.node_.IsScalar() || !plain_number(c.node_.Scalar(), v) || v != std::floor(v)) c.fail("expected an integer");
-  if (!range.contains(v)) c.fail(fmt::format("expected an integer {}, got {}", range.str(), c.node_.Scalar()));
+  if (!range.contains(v)) c.fail(fmt::format("{} must be an integer {}, got {}", value_name(c.path_), range.str(), c.node_.Scalar()));
   return static_cast<long>(v);
 }
 

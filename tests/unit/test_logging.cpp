@@ -78,7 +78,7 @@ time: {end: 0.1}
   // An error the scene's checks find before any particle exists leaves no folder (and no log).
   r = run_cfsim(still_water(dir + "/bad", "--set sph.cfl=7"));
   ASSERT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("cfsim: --set: sph.cfl: expected a value in (0, 1], got 7"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("cfsim: --set: sph.cfl: cfl must be in (0, 1], got 7"), std::string::npos) << r.output;
   EXPECT_FALSE(std::ifstream(dir + "/bad/cfsim.log").good());
 }
 

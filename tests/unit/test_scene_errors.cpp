@@ -99,7 +99,7 @@ const std::vector<BadScene>& bad_scenes() {
       {"list_for_number", "spacing: 0.02", "spacing: [0.02]", {},
        "{file}:7:12: sph.spacing: expected a number or a quantity in m, > 0; got a list"},
       {"negative_spacing", "spacing: 0.02", "spacing: -0.02", {},
-       "{file}:7:12: sph.spacing: expected a value > 0 (m), got -0.02"},
+       "{file}:7:12: sph.spacing: spacing must be > 0 m, got -0.02"},
       {"bad_unit", "spacing: 0.02", "spacing: \"2 furlong\"", {},
        "{file}:7:12: sph.spacing: unknown unit 'furlong' (known: m, cm, mm, um, km, kg, g, mg, s, ms, min, h, K, mol, N, "
        "kN, Pa, mPa, kPa, MPa, GPa, J, kJ, rad, deg, %, 1, degC, combined with '.', '/' and '^'); expected a number or a "
@@ -112,7 +112,7 @@ const std::vector<BadScene>& bad_scenes() {
        "{file}:7:12: sph.spacing: '4 s' has dimension s, expected m (a quantity in m)"},
       {"unknown_method", "method: sph", "method: sphh", {},
        "{file}:2:9: method: 'sphh' is not one of sph, dem (did you mean 'sph'?)"},
-      {"dimension_4", "dimension: 2", "dimension: 4", {}, "{file}:3:12: dimension: expected an integer in [2, 3], got 4"},
+      {"dimension_4", "dimension: 2", "dimension: 4", {}, "{file}:3:12: dimension: dimension must be an integer in [2, 3], got 4"},
       {"unknown_material", "material: water,", "material: watr,", {},
        "{file}:14:30: regions.0.material: no material 'watr' under materials (did you mean 'water'?); defined: water"},
       {"unknown_boundary", "boundary: tank,", "boundary: tnk,", {},
@@ -172,7 +172,7 @@ const std::vector<BadScene>& bad_scenes() {
       {"boundary_law_relation", "tank: {}", "tank: {law: repulsive, p1: 2, p2: 4}", {},
        "{file}:12:10: boundaries.tank.law: boundary 'repulsive': p1 must exceed p2 (the force must repel at short range)"},
       // Values from the command line are reported as "--set", not as a place in the file.
-      {"set_bad_value", "", "", {"sph.spacing=-1"}, "--set: sph.spacing: expected a value > 0 (m), got -1"},
+      {"set_bad_value", "", "", {"sph.spacing=-1"}, "--set: sph.spacing: spacing must be > 0 m, got -1"},
       {"set_unknown_key", "", "", {"sph.spacingg=0.01"},
        "--set: sph.spacingg: unknown key 'spacingg' (did you mean 'spacing'?); valid keys: spacing, smoothing_ratio, "
        "sound_speed, artificial_viscosity, cfl, max_density_error, skin, viscosity, implicit"},
@@ -180,7 +180,7 @@ const std::vector<BadScene>& bad_scenes() {
        "{file}:9:13: sph.implicit: the implicit solver's settings need 'viscosity: implicit'"},
       {"implicit_tolerance_out_of_range", "  sound_speed: 20\n",
        "  sound_speed: 20\n  viscosity: implicit\n  implicit: {tolerance: 2}\n", {},
-       "{file}:10:25: sph.implicit.tolerance: expected a value in (0, 1), got 2"},
+       "{file}:10:25: sph.implicit.tolerance: tolerance must be in (0, 1), got 2"},
       {"set_plugin_parameter", "", "", {"materials.water.viscosity=-3"},
        "--set: materials.water.viscosity: viscosity must be >= 0 Pa.s, got -3 (dynamic viscosity mu)"},
       {"set_singular_materials", "", "", {"material.water.viscosity=3"},
@@ -252,13 +252,13 @@ TEST(SceneErrorsCli, ValidateExitCodes) {
   text.replace(text.find("spacing: 0.02"), 13, "spacing: -0.02");
   write_text(bad, text);
   int code = -1;
-  EXPECT_EQ(stderr_of("validate " + bad, code), "cfsim: " + bad + ":7:12: sph.spacing: expected a value > 0 (m), got -0.02\n");
+  EXPECT_EQ(stderr_of("validate " + bad, code), "cfsim: " + bad + ":7:12: sph.spacing: spacing must be > 0 m, got -0.02\n");
   EXPECT_EQ(code, 2);
 
   // A --set value is checked like a file value, and reported as coming from --set.
   const std::string good = dir + "/good.yaml";
   write_text(good, kBase);
-  EXPECT_EQ(stderr_of("validate " + good + " --set time.end=-1", code), "cfsim: --set: time.end: expected a value > 0 (s), got -1\n");
+  EXPECT_EQ(stderr_of("validate " + good + " --set time.end=-1", code), "cfsim: --set: time.end: end must be > 0 s, got -1\n");
   EXPECT_EQ(code, 2);
 
   auto ok = cf::test::run_cfsim("validate " + good);

@@ -272,7 +272,7 @@ TEST(DemStandingTime, TheGrowthScaleMultipliesThePresetGrowth) {
   EXPECT_TRUE(found) << j["parameters"].dump();
   auto e = run_cfsim("validate " + source_path(kScene) + " --set dem.standing_time.bond_stiffness_growth_scale=0");
   EXPECT_EQ(e.exit_code, 2) << e.output;
-  EXPECT_NE(e.output.find("dem.standing_time.bond_stiffness_growth_scale: expected a value > 0"), std::string::npos) << e.output;
+  EXPECT_NE(e.output.find("dem.standing_time.bond_stiffness_growth_scale: bond_stiffness_growth_scale must be > 0"), std::string::npos) << e.output;
   // With the growth written out the scale would make the explained growth differ from the one used.
   auto both = run_cfsim("validate " + source_path(kScene) +
                         " --set dem.standing_time.bond_stiffness_growth_scale=45 --set dem.standing_time.bond_stiffness_growth.normal=2000");
@@ -318,7 +318,7 @@ TEST(DemStandingTime, BadInputsAreRefusedWhereTheyAreWritten) {
             "cfsim: " + f + ":18:16: dem.standing_time.floc_size: a floc links at least two particles, got floc_size 1; a "
             "flocculated particle is bonded to flocculated neighbours");
   EXPECT_EQ(refused("time: 26 min", "time: -5 min"),
-            "cfsim: " + f + ":14:11: dem.standing_time.time: expected a value >= 0 (s), got -5 min");
+            "cfsim: " + f + ":14:11: dem.standing_time.time: time must be >= 0 s, got -5 min (standing time t after mixing)");
   EXPECT_EQ(refused("preset: series_1", "preset: series_9"),
             "cfsim: " + f + ":13:13: dem.standing_time.preset: standing-time model: unknown mortar preset 'series_9' (did you "
             "mean 'series_1'?); valid: series_1, series_2, series_3, series_4");

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "methods/dem/standing_time.hpp"
+#include "scene/param_reader.hpp"
 #include "scene/scene_parsing.hpp"
 
 namespace cf {
@@ -83,6 +84,29 @@ void parse_dem_region(const YamlCursor& r, RegionSpec& spec, const Scene& s) {
 
 namespace {
 
+// The numbers of dem.standing_time, declared as plugins declare their parameters and read by the
+// same reader. The mortar's inputs (temperature ... water_viscosity) are required unless a preset
+// gives them.
+const std::vector<ParamSpec>& standing_time_params() {
+  using P = ParamSpec;
+  static const std::vector<ParamSpec> params = {
+      P::number("time", "s", "standing time t after mixing").at_least(0),
+      P::number("temperature", "K", "curing temperature (\"22 degC\" converts)").above(0),
+      P::number("activation_energy", "J/mol", "apparent activation energy E of (4-14), or the binder's composition (4-15, 4-16)")
+          .at_least(0),
+      P::number("setting_time", "s", "initial setting time").above(0),
+      P::number("water_binder", "", "water-binder ratio W/B").above(0),
+      P::number("number_concentration", "1/m^3", "number concentration of the binder particles").above(0),
+      P::number("water_viscosity", "Pa.s", "viscosity of the mixing water").above(0),
+      P::number("clock_origin", "s", "the mixing clock's origin (a preset's, else 0)").defaults_to(0).at_least(0),
+      P::number("bond_stiffness_growth_scale", "", "factor on a preset's bond_stiffness_growth (a calibration)")
+          .defaults_to(1)
+          .above(0),
+      P::number("clump_gap", "m", "particles this close count as touching when clumps and flocs grow").defaults_to(0).at_least(0),
+  };
+  return params;
+}
+
 // dem.standing_time: a named mortar (Table 4.3) with key-by-key overrides; without a preset every
 // input is given. Temperatures are read in kelvin (SI, "22 degC" converts) and kept in °C, as the
 // formulas take them.
@@ -104,16 +128,32 @@ void parse_standing_time(const YamlCursor& st, Scene& s) {
     }
     spec.inputs = preset->inputs;
   }
-  // A key given wins; else the preset's value (recorded with the preset as its source); else, for
-  // the mortar's inputs, the key is required.
-  auto input = [&](const YamlCursor& c, const std::string& key, const std::string& unit, const Range& range, double from_preset) {
-    if (c.has(key) || !preset) return c.quantity(key, unit, range);
-    s.values.push_back({c.path() + "." + key, from_preset, unit, "preset " + preset->name});
-    return from_preset;
+  // A key given wins; else the preset's value (recorded with the preset as its source); else the
+  // declared default; else the key is required.
+  auto number = [&](const std::string& key, std::optional<double> from_preset = std::nullopt) {
+    const ParamSpec& p = *std::find_if(standing_time_params().begin(), standing_time_params().end(),
+                                       [&](const ParamSpec& q) { return q.name == key; });
+    const std::string path = st.path() + "." + key;
+    if (st.has(key)) {
+      const YamlCursor v = st.child(key);
+      const double value = read_param(v, p);
+      const SourceLocation l = v.loc();
+      s.values.push_back({path, value, p.unit, l.line > 0 ? fmt::format("{}:{}:{}", l.file, l.line, l.column) : l.file});
+      return value;
+    }
+    if (preset && from_preset) {
+      s.values.push_back({path, *from_preset, p.unit, "preset " + preset->name});
+      return *from_preset;
+    }
+    if (p.required())
+      throw InputError(st.key_loc(key), fmt::format("missing key {} ({}, {}{})", key, p.description, range_text(p),
+                                                    p.unit.empty() ? "" : " " + p.unit));
+    s.values.push_back({path, p.default_value, p.unit, "default"});
+    return p.default_value;
   };
   dem::StandingTimeInputs& in = spec.inputs;
-  spec.time = st.quantity("time", "s", Range::non_negative());
-  in.temperature_c = input(st, "temperature", "K", Range::positive(), in.temperature_c + 273.15) - 273.15;
+  spec.time = number("time");
+  in.temperature_c = number("temperature", in.temperature_c + 273.15) - 273.15;
   if (st.has("activation_energy") && st.child("activation_energy").is_map()) {
     // E from the binder by (4-15) with the corrected admixture factor (4-16).
     YamlCursor ae = st.child("activation_energy");
@@ -127,20 +167,20 @@ void parse_standing_time(const YamlCursor& st, Scene& s) {
                                                   ae.quantity("blaine", "m^2/kg", Range::positive()));
     s.values.push_back({ae.path(), in.activation_energy, "J/mol", "derived (4-15, 4-16)"});
   } else {
-    in.activation_energy = input(st, "activation_energy", "J/mol", Range::non_negative(), in.activation_energy);
+    in.activation_energy = number("activation_energy", in.activation_energy);
   }
-  in.setting_time = input(st, "setting_time", "s", Range::positive(), in.setting_time);
-  in.water_binder = input(st, "water_binder", "", Range::positive(), in.water_binder);
-  in.number_concentration = input(st, "number_concentration", "1/m^3", Range::positive(), in.number_concentration);
-  in.water_viscosity = input(st, "water_viscosity", "Pa.s", Range::positive(), in.water_viscosity);
-  in.clock_origin = st.quantity("clock_origin", "s", Range::non_negative(), preset ? in.clock_origin : 0.0);
+  in.setting_time = number("setting_time", in.setting_time);
+  in.water_binder = number("water_binder", in.water_binder);
+  in.number_concentration = number("number_concentration", in.number_concentration);
+  in.water_viscosity = number("water_viscosity", in.water_viscosity);
+  in.clock_origin = number("clock_origin", in.clock_origin);
   // The scale carries a calibrated unit factor of the bond tables (docs/calibration_dem.md) onto
   // the preset's growth, so that a case switching the preset keeps the calibration.
   // A growth given outright is the growth used (and explained); only the preset's is scaled.
   if (st.has("bond_stiffness_growth_scale") && (st.has("bond_stiffness_growth") || !preset))
     st.child("bond_stiffness_growth_scale")
         .fail("scales a preset's bond_stiffness_growth; where the growth is written out, write the scaled values instead");
-  const double growth_scale = st.quantity("bond_stiffness_growth_scale", "", Range::positive(), 1.0);
+  const double growth_scale = number("bond_stiffness_growth_scale");
   if (st.has("bond_stiffness_growth") || !preset) {
     YamlCursor g = st.child("bond_stiffness_growth");
     g.expect_map();
@@ -163,7 +203,7 @@ void parse_standing_time(const YamlCursor& st, Scene& s) {
     return static_cast<std::size_t>(v);
   };
   if (st.has("clump_size")) spec.clump_size = group_size("clump_size", "clump", "a clump of one particle is a plain particle");
-  spec.clump_gap = st.quantity("clump_gap", "m", Range::non_negative(), 0.0);
+  spec.clump_gap = number("clump_gap");
   const std::string placement = st.word("bond_placement", {"free_pairs", "across_clumps", "flocculated"}, "free_pairs");
   using Placement = StandingTimeSpec::BondPlacement;
   spec.bond_placement = placement == "flocculated" ? Placement::flocculated
