@@ -13,7 +13,7 @@ namespace cf {
 struct RunOptions {
   std::string out_dir = "out";
   int threads = 0;  // 0: all cores
-  bool quiet = false;
+  bool quiet = false;  // no progress line (the terminal's log level is set apart: set_log_level)
   Overrides overrides;
   std::string variant;  // one of the scene's `variants:`, applied before the overrides
 };

@@ -11,10 +11,10 @@ namespace cf {
 
 const std::vector<MethodEntry>& method_registry() {
   static const std::vector<MethodEntry> entries = {
-      {"sph", "smoothed particle hydrodynamics: the paste or mortar as a free-surface viscoplastic fluid", parse_sph_section,
-       nullptr, make_sph},
-      {"dem", "discrete elements: spheres or discs with contacts, bonds and rigid clumps", parse_dem_section, parse_dem_region,
-       make_dem},
+      {"sph", "smoothed particle hydrodynamics: the paste or mortar as a free-surface viscoplastic fluid", false,
+       parse_sph_section, nullptr, make_sph},
+      {"dem", "discrete elements: spheres or discs with contacts, bonds and rigid clumps", true, parse_dem_section,
+       parse_dem_region, make_dem},
   };
   return entries;
 }

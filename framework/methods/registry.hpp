@@ -13,7 +13,10 @@ namespace cf {
 
 struct MethodEntry {
   std::string name;     // the scene's `method:` (also the name of its own section, `sph:`, `dem:`)
-  std::string summary;  // for --help and errors
+  std::string summary;  // for --help
+  // Whether its materials and walls take contact laws, combined into the law of every pair type
+  // (RunModel::dem_pairs()).
+  bool contact_pairs = false;
   // Reads the method's own section (`sph:`, `dem:`) of the file's top level into the scene; called
   // once the materials, boundaries and regions are read.
   void (*parse_section)(const YamlCursor& top, Scene& scene) = nullptr;

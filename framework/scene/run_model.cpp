@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "methods/dem/standing_time.hpp"
+#include "methods/registry.hpp"
 #include "plugin/registry.hpp"
 #include "scene/param_reader.hpp"
 #include "scene/yaml_cursor.hpp"
@@ -36,7 +37,7 @@ RunModel::RunModel(Scene description, PluginLoader& loader) : scene_(std::make_s
                                    b.name, b.law->name));
     no_slip_.back() = false;
   }
-  if (scene.method == "dem") combine_pairs();
+  if (find_method(scene.method).contact_pairs) combine_pairs();
 }
 
 void RunModel::load(const PluginUse& use_ref, PluginLoader& loader) {

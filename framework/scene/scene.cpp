@@ -18,9 +18,16 @@ const std::vector<std::string> kShapeKeys = {"box", "cylinder", "cone", "polygon
 
 namespace {
 
-const std::vector<std::string> kTopKeys = {"name",      "description", "method", "dimension", "domain", "gravity",
-                                           "plugin_paths", "sph",      "dem",       "materials", "boundaries", "regions", "time",
-                                           "output",    "probes",      "run",       "variants", "settle"};
+// The top-level keys: the scene's own, and each registered method's section.
+const std::vector<std::string>& top_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k = {"name", "description", "method", "dimension", "domain", "gravity", "plugin_paths"};
+    for (const auto& m : method_names()) k.push_back(m);
+    for (const char* own : {"materials", "boundaries", "regions", "time", "output", "probes", "run", "variants", "settle"}) k.push_back(own);
+    return k;
+  }();
+  return keys;
+}
 
 // Sets `value` at the dotted key path in the YAML tree (list elements by index, missing map keys
 // created); `where` locates the assignment in errors.
@@ -63,12 +70,13 @@ void assign_at_path(YAML::Node root, const std::string& path, const YAML::Node& 
 // The first key of an override or variant path must be a top-level key of the schema.
 void check_top_key(const std::string& path, const SourceLocation& where) {
   const std::string top = path.substr(0, path.find('.'));
-  if (std::find(kTopKeys.begin(), kTopKeys.end(), top) != kTopKeys.end()) return;
-  const std::string near = nearest(top, kTopKeys);
+  const auto& keys = top_keys();
+  if (std::find(keys.begin(), keys.end(), top) != keys.end()) return;
+  const std::string near = nearest(top, keys);
   SourceLocation l = where;
   l.key_path = path;
   throw InputError(l, fmt::format("unknown key '{}'{}; valid keys: {}", top, near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near),
-                                  fmt::join(kTopKeys, ", ")));
+                                  fmt::join(keys, ", ")));
 }
 
 // Applies "a.b.c=value" to the YAML tree.
@@ -277,7 +285,7 @@ Scene parse(YAML::Node root, const std::string& file, const Overrides& overrides
   s.from_variant = ctx.from_variant;
   YamlCursor top(root, "", &ctx);
   if (!root.IsMap()) throw InputError(SourceLocation{file, 1, 1, ""}, "a scene file is a YAML mapping (key: value pairs)");
-  top.allow_keys(kTopKeys);
+  top.allow_keys(top_keys());
   {
     YAML::Emitter out;
     out << root;
