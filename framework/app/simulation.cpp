@@ -110,12 +110,12 @@ class Runner {
     auto last_ckpt = start, last_progress = start;
     const bool progress = !opts_.quiet && isatty(STDERR_FILENO);
     MethodClock& clock = p_.method->clock();
+    logger().info("{} {} ({}, {}D, {} particles, {} thread{}) into {}", resumed ? "resuming" : "running", s.name, s.method,
+                  s.domain.dim, p_.store.size(), omp_get_max_threads(), omp_get_max_threads() > 1 ? "s" : "", opts_.out_dir);
     if (!resumed) {
       sample_probes();
       write_vtk();
     }
-    logger().info("{} {} ({}, {}D, {} particles, {} thread{}) into {}", resumed ? "resuming" : "running", s.name, s.method,
-                  s.domain.dim, p_.store.size(), omp_get_max_threads(), omp_get_max_threads() > 1 ? "s" : "", opts_.out_dir);
     for (const auto& w : p_.warnings) logger().warn(w);
     std::string status = "completed", diagnostic;
     int code = 0;
