@@ -309,7 +309,7 @@ class ProfileProbe final : public Probe {
       eta_ = a.number("viscosity");
       tau0_ = a.number("yield_stress");
       steady_after_ = a.number("steady_after");
-      const LoadedLaw& law = model.law(s.materials[0].law);
+      const ResolvedPlugin& law = model.law(s.materials[0].law);
       const auto& info = law.info();
       if (!info.fields.empty() || info.needs_normal_stress)
         throw InputError(spec.where, fmt::format("the bingham_poiseuille reference needs a law without state or normal "

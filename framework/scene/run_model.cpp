@@ -14,9 +14,9 @@
 
 namespace cf {
 
-const PluginInfo& LoadedLaw::info() const { return plugin->info; }
+const PluginInfo& ResolvedPlugin::info() const { return plugin->info; }
 
-const LoadedLaw& RunModel::law(const PluginUse& use) const {
+const ResolvedPlugin& RunModel::law(const PluginUse& use) const {
   auto it = laws_.find(&use);
   if (it == laws_.end()) throw std::out_of_range("plugin use '" + use.key_path + "' is not one of this run model's scene");
   return it->second;
@@ -43,7 +43,7 @@ RunModel::RunModel(Scene description, PluginLoader& loader) : scene_(std::make_s
 void RunModel::load(const PluginUse& use_ref, PluginLoader& loader) {
   const Scene& scene = *scene_;
   const PluginUse* use = &use_ref;  // compared with the scene's own uses (the clump law)
-  LoadedLaw& loaded = laws_[use];
+  ResolvedPlugin& loaded = laws_[use];
   const YamlContext ctx = scene.yaml_context();
   const RegisteredPlugin& rp = loader.require(use->kind, use->name, use->where);
   const PluginInfo& info = rp.info;
@@ -190,7 +190,7 @@ void RunModel::combine_pairs() {
         if (ua.name != ub.name)
           throw InputError(ub.where, fmt::format("{} and {} name different contact laws ({}, {}): give the pair under dem.contacts",
                                                  entity_name(a), entity_name(b), ua.name, ub.name));
-        const LoadedLaw &la = law(ua), &lb = law(ub);
+        const ResolvedPlugin &la = law(ua), &lb = law(ub);
         pair.plugin = la.plugin;
         std::map<std::string, double> v;
         for (const auto& p : la.info().params) {

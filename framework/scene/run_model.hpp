@@ -22,7 +22,7 @@ struct RegisteredPlugin;
 // ranges checked) and, for a constitutive law, the law object (stateless: its state is in particle
 // fields, so one object serves every batch). A boundary law keeps what prepare() tells it: each
 // method builds its own from the values (info().make_boundary).
-struct LoadedLaw {
+struct ResolvedPlugin {
   const RegisteredPlugin* plugin = nullptr;
   ParamValues values;
   std::shared_ptr<const ConstitutiveLaw> constitutive;
@@ -50,10 +50,10 @@ class RunModel {
 
   const Scene& scene() const { return *scene_; }
   // The loaded form of one of this scene's plugin uses.
-  const LoadedLaw& law(const PluginUse& use) const;
-  const LoadedLaw& material_law(std::size_t material) const { return law(scene_->materials[material].law); }
+  const ResolvedPlugin& law(const PluginUse& use) const;
+  const ResolvedPlugin& material_law(std::size_t material) const { return law(scene_->materials[material].law); }
   // nullptr for a boundary that names no law.
-  const LoadedLaw* boundary_law(std::size_t boundary) const {
+  const ResolvedPlugin* boundary_law(std::size_t boundary) const {
     const auto& use = scene_->boundaries[boundary].law;
     return use ? &law(*use) : nullptr;
   }
@@ -69,7 +69,7 @@ class RunModel {
   void combine_pairs();
 
   std::shared_ptr<const Scene> scene_;  // shared, so that copies of the model keep the laws' keys valid
-  std::map<const PluginUse*, LoadedLaw> laws_;
+  std::map<const PluginUse*, ResolvedPlugin> laws_;
   std::vector<bool> no_slip_;
   std::vector<DemPair> pairs_;
   std::vector<ResolvedValue> values_;

@@ -36,7 +36,7 @@ std::vector<BoundaryGroup> boundary_groups(const RunModel& model, std::vector<st
     BoundaryGroup g;
     g.spec = &b;
     if (b.law) {
-      const LoadedLaw& law = model.law(*b.law);
+      const ResolvedPlugin& law = model.law(*b.law);
       laws.push_back(law.info().make_boundary(law.values));
       g.law = laws.back().get();
     }
@@ -192,7 +192,7 @@ Sph<D>::Sph(const RunModel& model)
       integrator_(scene_, groups_, min_reference_density(eos_)) {
   const Scene& scene = scene_;
   for (const auto& m : scene.materials) {
-    const LoadedLaw& law = model.law(m.law);
+    const ResolvedPlugin& law = model.law(m.law);
     if (law.info().needs_shear_rate || law.constitutive->max_viscosity() > 0) viscous_ = true;
     needs_normal_stress_ |= law.info().needs_normal_stress;
   }
