@@ -73,10 +73,11 @@ def main():
             json.dump({"steps": a.steps, "threads": a.threads, "hashes": hashes}, f, indent=1)
     if a.compare:
         ref = json.load(open(a.compare))["hashes"]
-        differ = [k for k in ref if ref[k] != hashes.get(k)]
+        # The scenes of this run (--methods may run a part of the file's).
+        differ = [k for k in hashes if ref.get(k) != hashes[k]]
         for k in differ:
-            print(f"DIFFERS: {k}: {ref[k]} -> {hashes.get(k)}")
-        print(f"{len(ref) - len(differ)} of {len(ref)} identical")
+            print(f"DIFFERS: {k}: {ref.get(k)} -> {hashes[k]}")
+        print(f"{len(hashes) - len(differ)} of {len(hashes)} identical")
         return 1 if differ else 0
     return 0
 
