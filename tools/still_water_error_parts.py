@@ -73,7 +73,7 @@ def parts(run_dir, dx, rho0=1000.0, g=9.81, settle=0.5):
     mean_part = math.sqrt(sum(counts[i] * (sums[i] / counts[i]) ** 2 for i in sums) / n)
     oscillating = math.sqrt(max(total * total - mean_part * mean_part, 0.0))
     return {"frames": len(probe_rms), "probe_pressure_error": sum(probe_rms) / len(probe_rms), "total_rms": total,
-            "time_mean_part": mean_part, "oscillating_part": oscillating}
+            "time_mean_part": mean_part, "oscillating_part": oscillating, "depth": depth}
 
 
 def run_case(a, out, label, spacings, sets, end, settle):
@@ -87,7 +87,10 @@ def run_case(a, out, label, spacings, sets, end, settle):
         res = subprocess.run(cmd, capture_output=True, text=True)
         if res.returncode != 0:
             sys.exit(f"{' '.join(cmd)}: exit {res.returncode}: {res.stderr.strip()[-300:]}")
-        r = {"case": label, "spacing": dx, "sets": sets, "end": end, "window_start": settle, **parts(run_dir, dx, settle=settle)}
+        summary = json.load(open(os.path.join(run_dir, "summary.json")))
+        r = {"case": label, "spacing": dx, "sets": sets, "end": end, "window_start": settle, **parts(run_dir, dx, settle=settle),
+             "max_density_error": summary["metrics"]["max_density_error"],
+             "sound_speed": next(v["value"] for v in summary["parameters"] if v["key"] == "sph.sound_speed")}
         results.append(r)
         print(f"{label}: dx {dx:<6g} probe {r['probe_pressure_error']:.4f}  total {r['total_rms']:.4f}  "
               f"time-mean {r['time_mean_part']:.4f}  oscillating {r['oscillating_part']:.4f}  ({r['frames']} frames)", flush=True)
@@ -97,7 +100,7 @@ def run_case(a, out, label, spacings, sets, end, settle):
 def write_doc(path, results):
     def row(r):
         return (f"| {r['case']} | {r['spacing']:g} | {r['probe_pressure_error']:.4f} | {r['total_rms']:.4f} | "
-                f"{r['time_mean_part']:.4f} | {r['oscillating_part']:.4f} |")
+                f"{r['time_mean_part']:.4f} | {r['oscillating_part']:.4f} | {r['max_density_error']:.4f} |")
     by = {(r["case"], r["spacing"]): r for r in results}
     base, damped, late = (c[0] for c in CASES)
     lines = [
@@ -111,10 +114,11 @@ def write_doc(path, results):
         "dev = (p - rho0 g (z_surface - z)) / (rho0 g H), is split over the window into its time mean "
         "(a steady error of the pressure field) and what oscillates about it; the squares of the two "
         "parts add to the square of the total RMS over particles and frames. `probe` is the "
-        "hydrostatic probe's `pressure_error` over the same frames.",
+        "hydrostatic probe's `pressure_error` over the same frames; `max density error` is its largest "
+        "|rho/rho_hydrostatic - 1| over the run.",
         "",
-        "| case | spacing (m) | probe | total RMS | time-mean part | oscillating part |",
-        "|---|---|---|---|---|---|",
+        "| case | spacing (m) | probe | total RMS | time-mean part | oscillating part | max density error |",
+        "|---|---|---|---|---|---|---|",
     ] + [row(r) for r in results] + [""]
     b1, b2 = by[(base, 0.02)], by[(base, 0.01)]
     d1, d2 = by[(damped, 0.02)], by[(damped, 0.01)]
@@ -131,7 +135,11 @@ def write_doc(path, results):
         f"* Run to 6 s, the oscillating part has decayed ({l1['oscillating_part']:.4f} at 0.02 m, "
         f"{l2['oscillating_part']:.4f} at 0.01 m) but the time-mean part has grown to {l1['time_mean_part']:.4f} "
         f"and {l2['time_mean_part']:.4f}, at both spacings: a steady error that builds up in time, a defect "
-        "rather than a resolution effect. Whether it is the density noise of the continuity equation "
+        "rather than a resolution effect. The density stays within "
+        f"{max(l1['max_density_error'], l2['max_density_error']):.2%} of the hydrostatic one, but through the "
+        f"equation of state a density error d rho/rho0 is a pressure error c0^2 d rho, here about "
+        f"{l2['sound_speed'] ** 2 / (9.81 * l2['depth']):.0f} d rho/rho0 in units of rho0 g H: small density noise is a "
+        "large pressure scatter. Whether it is the density noise of the continuity equation "
         "(which density diffusion removes: Molteni & Colagrossi 2009; Antuono et al. 2010) or a drift at "
         "the walls is not settled here; the implicit-pressure solver, with no equation of state, is the "
         "other side of the comparison.",
