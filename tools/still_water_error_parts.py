@@ -37,6 +37,7 @@ CASES = [
     ("as the scene is (alpha = 0.1), t >= 0.5 s", [0.02, 0.01, 0.005], [], 2.0, 0.5),
     ("alpha = 0.3, t >= 0.5 s", [0.02, 0.01, 0.005], ["sph.artificial_viscosity=0.3"], 2.0, 0.5),
     ("alpha = 0.1, run to 6 s, 4 s <= t <= 6 s", [0.02, 0.01], [], 6.0, 4.0),
+    ("density diffusion delta = 0.1, 4 s <= t <= 6 s", [0.02, 0.01], ["sph.density_diffusion=0.1"], 6.0, 4.0),
 ]
 
 
@@ -102,7 +103,7 @@ def write_doc(path, results):
         return (f"| {r['case']} | {r['spacing']:g} | {r['probe_pressure_error']:.4f} | {r['total_rms']:.4f} | "
                 f"{r['time_mean_part']:.4f} | {r['oscillating_part']:.4f} | {r['max_density_error']:.4f} |")
     by = {(r["case"], r["spacing"]): r for r in results}
-    base, damped, late = (c[0] for c in CASES)
+    base, damped, late, diffused = (c[0] for c in CASES)
     lines = [
         "# Still water 2D: the pressure error's parts",
         "",
@@ -123,6 +124,7 @@ def write_doc(path, results):
     b1, b2 = by[(base, 0.02)], by[(base, 0.01)]
     d1, d2 = by[(damped, 0.02)], by[(damped, 0.01)]
     l1, l2 = by[(late, 0.02)], by[(late, 0.01)]
+    f1, f2 = by[(diffused, 0.02)], by[(diffused, 0.01)]
     lines += [
         "What the figures show:",
         "",
@@ -141,8 +143,12 @@ def write_doc(path, results):
         f"{l2['sound_speed'] ** 2 / (9.81 * l2['depth']):.0f} d rho/rho0 in units of rho0 g H: small density noise is a "
         "large pressure scatter. Whether it is the density noise of the continuity equation "
         "(which density diffusion removes: Molteni & Colagrossi 2009; Antuono et al. 2010) or a drift at "
-        "the walls is not settled here; the implicit-pressure solver, with no equation of state, is the "
-        "other side of the comparison.",
+        "the walls, the last two rows answer.",
+        f"* With density diffusion (`sph.density_diffusion: 0.1`, the hydrostatic density difference taken "
+        f"out as Fourtakas et al. 2019 do) the error over 4-6 s is {f1['total_rms']:.4f} and {f2['total_rms']:.4f} "
+        f"instead of {l1['total_rms']:.4f} and {l2['total_rms']:.4f}, and it no longer changes with the spacing: "
+        "the build-up was density noise. What is left is steady; the implicit-pressure solver, with no "
+        "equation of state, is the other side of the comparison.",
         "",
     ]
     with open(path, "w") as f:

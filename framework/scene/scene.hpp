@@ -182,6 +182,9 @@ struct SphSpec {
   double smoothing_ratio = 1.3;
   double sound_speed = 0;
   double artificial_viscosity = 0.1;
+  // delta of the density-diffusion term in the continuity equation (0: none; Molteni & Colagrossi
+  // 2009, less the hydrostatic density difference, Fourtakas et al. 2019).
+  double density_diffusion = 0;
   double cfl = 0.3;
   double max_density_error = 0.2;
   double skin = 0.25;  // fraction of the support radius (0.25 was fastest on the dam break)

@@ -91,7 +91,7 @@ const std::vector<BadScene>& bad_scenes() {
        "{file}:14:43: regions.0.box.mn: unknown key 'mn' (did you mean 'min'?); valid keys: min, max"},
       {"unknown_sph_key", "  sound_speed: 20\n", "  sound_speed: 20\n  cfll: 0.3\n", {},
        "{file}:9:3: sph.cfll: unknown key 'cfll' (did you mean 'cfl'?); valid keys: spacing, smoothing_ratio, "
-       "sound_speed, artificial_viscosity, cfl, max_density_error, skin, viscosity, implicit"},
+       "sound_speed, artificial_viscosity, density_diffusion, cfl, max_density_error, skin, viscosity, implicit"},
       {"duplicate_key", "  sound_speed: 20\n", "  sound_speed: 20\n  spacing: 0.01\n", {},
        "{file}:9:3: sph.spacing: key 'spacing' given twice (first at line 7)"},
       {"missing_required_key", "  sound_speed: 20\n", "", {},
@@ -175,7 +175,7 @@ const std::vector<BadScene>& bad_scenes() {
       {"set_bad_value", "", "", {"sph.spacing=-1"}, "--set: sph.spacing: spacing must be > 0 m, got -1"},
       {"set_unknown_key", "", "", {"sph.spacingg=0.01"},
        "--set: sph.spacingg: unknown key 'spacingg' (did you mean 'spacing'?); valid keys: spacing, smoothing_ratio, "
-       "sound_speed, artificial_viscosity, cfl, max_density_error, skin, viscosity, implicit"},
+       "sound_speed, artificial_viscosity, density_diffusion, cfl, max_density_error, skin, viscosity, implicit"},
       {"implicit_settings_with_explicit_viscosity", "  sound_speed: 20\n", "  sound_speed: 20\n  implicit: {tolerance: 1e-8}\n", {},
        "{file}:9:13: sph.implicit: the implicit solver's settings need 'viscosity: implicit'"},
       {"implicit_tolerance_out_of_range", "  sound_speed: 20\n",

@@ -33,6 +33,22 @@ TEST(Verification, StillWater2D) {
   EXPECT_LT(m["max_surface_drift_spacings"].get<double>(), 0.01);
 }
 
+// Left longer, the weakly compressible column builds up a steady pressure scatter (density noise of
+// the continuity equation: docs/still_water_error.md). Over 4-6 s, 25 x 25 particles: 4.2 % of
+// rho0 g H without density diffusion, 1.1 % with delta = 0.1 (hydrostatic part taken out, Fourtakas
+// et al. 2019), the surface drifting 0.011 spacings in 6 s; bounds 1.3x those.
+TEST(Verification, StillWater2DDensityDiffusionRemovesTheLateScatter) {
+  const std::string late = "--set time.end=6 --set probes.0.settle=4 --set output.vtk=false";
+  const double without = run_scene("still_water.yaml", "still_water_2d_late", late)["metrics"]["pressure_error"].get<double>();
+  auto s = run_scene("still_water.yaml", "still_water_2d_late_diffusion", late + " --set sph.density_diffusion=0.1");
+  const auto& m = s["metrics"];
+  EXPECT_GT(without, 0.03) << "the scatter the term is for";
+  EXPECT_LT(without, 0.055);
+  EXPECT_LT(m["pressure_error"].get<double>(), 0.0146);
+  EXPECT_LT(m["max_density_error"].get<double>(), 0.01);
+  EXPECT_LT(m["max_surface_drift_spacings"].get<double>(), 0.015);
+}
+
 // The same in 3D, 8 x 8 x 12 particles, 1 s: pressure 1.3 %, density 0.05 %, drift 0.007 spacings.
 TEST(Verification, StillWater3D) {
   auto s = run_scene("still_water_3d.yaml", "still_water_3d");

@@ -22,6 +22,12 @@ double PairPass<D>::pass(const SphParticles<D>& p, const NeighborSearch& search,
   const int nm = p.materials;
   const double h = kernel_.h;
   const double alpha_c0_h = scene_.sph.artificial_viscosity * scene_.sph.sound_speed * h;
+  // Density diffusion between particles of one material: D_i = delta h c0 sum_j psi_ji . grad_i W_ij
+  // m_j / rho_j, psi_ji = 2 (rho_j - rho_i - (rho_j - rho_i)_hydrostatic) x_ji / |x_ji|^2 (Molteni
+  // & Colagrossi 2009; the hydrostatic part, rho0 g . x_ji / c0^2, taken out as Fourtakas et al.
+  // 2019 do, so that a column at rest is left alone).
+  const double delta_h_c0 = scene_.sph.density_diffusion * scene_.sph.sound_speed * h;
+  const double inv_c02 = 1 / (scene_.sph.sound_speed * scene_.sph.sound_speed);
   const double eta2 = 0.01 * h * h;
   const double support2 = 4 * h * h;
   const Domain& dom = scene_.domain;
@@ -44,6 +50,8 @@ double PairPass<D>::pass(const SphParticles<D>& p, const NeighborSearch& search,
       double drho = 0;
       const double pi = p.p_rho2[i], rhoi = p.rho[i], mi = p.m[i];
       const double mui = Viscous ? p.mu[i] : 0;
+      const std::int32_t gi = p.group[i];
+      const double rho0_i = scene_.materials[gi].density;
       if constexpr (Weights)
         for (int a = 0; a < D; ++a) weights->wall_diag[i * D + a] = 0, weights->wall_rhs[i * D + a] = 0;
       for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it) {
@@ -62,6 +70,14 @@ double PairPass<D>::pass(const SphParticles<D>& p, const NeighborSearch& search,
         const bool j_fluid = j < n_fluid;
         drho += mj * vr * fr;
         out[j * W + D] += mi * vr * fr;
+        if (delta_h_c0 > 0 && j_fluid && p.group[j] == gi) {
+          double gd = 0;
+          for (int a = 0; a < D; ++a) gd += scene_.gravity[a] * d[a];
+          const double jump = (p.rho[j] - rhoi) + rho0_i * gd * inv_c02;  // less the hydrostatic difference
+          const double flux = 2 * delta_h_c0 * jump * fr;
+          drho -= flux * mj / p.rho[j];
+          out[j * W + D] += flux * mi / rhoi;
+        }
         max_vterm = std::max(max_vterm, std::abs(vr) * inv_r * inv_r);
         // The pair's symmetric part: −(P_i + P_j) + Π_ij, with the masses applied per side. Π uses
         // c̄_ij = c0: the Tait sound speed c0 (ρ/ρ0)³ differs from it by 3δ, about 3 % at δ = 1 %.

@@ -6,12 +6,13 @@ namespace cf {
 
 void parse_sph_section(const YamlCursor& top, Scene& s) {
   YamlCursor sph = top.child("sph");
-  sph.allow_keys({"spacing", "smoothing_ratio", "sound_speed", "artificial_viscosity", "cfl", "max_density_error",
+  sph.allow_keys({"spacing", "smoothing_ratio", "sound_speed", "artificial_viscosity", "density_diffusion", "cfl", "max_density_error",
                   "skin", "viscosity", "implicit"});
   s.sph.spacing = sph.quantity("spacing", "m", Range::positive());
   s.sph.smoothing_ratio = sph.quantity("smoothing_ratio", "", Range::closed(0.5, 3), 1.3);
   s.sph.sound_speed = sph.quantity("sound_speed", "m/s", Range::positive());
   s.sph.artificial_viscosity = sph.quantity("artificial_viscosity", "", Range::closed(0, 1), 0.1);
+  s.sph.density_diffusion = sph.quantity("density_diffusion", "", Range::closed(0, 1), 0.0);
   s.sph.cfl = sph.quantity("cfl", "", {0, 1, false, true}, 0.3);
   s.sph.max_density_error = sph.quantity("max_density_error", "", {0, 1, false, true}, 0.2);
   s.sph.skin = sph.quantity("skin", "", Range::closed(0, 1), 0.25);
