@@ -247,12 +247,17 @@ std::string YamlCursor::text(const std::string& key, std::optional<std::string> 
 
 std::string YamlCursor::word(const std::string& key, const std::vector<std::string>& choices,
                              std::optional<std::string> fallback) const {
-  if (!has(key) && fallback) return *fallback;
-  std::string w = text(key);
-  if (std::find(choices.begin(), choices.end(), w) != choices.end()) return w;
-  std::string near = nearest(w, choices);
-  child(key).fail(fmt::format("'{}' is not one of {}{}", w, fmt::join(choices, ", "),
-                              near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near)));
+  if (!has(key)) return fallback ? *fallback : text(key);  // text() reports the missing key
+  return choices[child(key).choice(choices)];
+}
+
+std::size_t YamlCursor::choice(const std::vector<std::string>& choices) const {
+  if (!node_.IsScalar()) fail("expected a string");
+  const std::string w = node_.Scalar();
+  auto it = std::find(choices.begin(), choices.end(), w);
+  if (it != choices.end()) return static_cast<std::size_t>(it - choices.begin());
+  const std::string near = nearest(w, choices);
+  fail(fmt::format("'{}' is not one of {}{}", w, fmt::join(choices, ", "), near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near)));
 }
 
 Vec3 YamlCursor::vector(const std::string& key, const std::string& unit, int dim) const {

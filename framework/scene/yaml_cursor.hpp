@@ -69,6 +69,8 @@ class YamlCursor {
   std::string text(const std::string& key, std::optional<std::string> fallback = std::nullopt) const;
   std::string word(const std::string& key, const std::vector<std::string>& choices,
                    std::optional<std::string> fallback = std::nullopt) const;
+  // This scalar as the index of one of `choices` (an error names the nearest).
+  std::size_t choice(const std::vector<std::string>& choices) const;
   // A list of `dim` quantities.
   Vec3 vector(const std::string& key, const std::string& unit, int dim) const;
   std::vector<double> list(const std::string& unit, const Range& range) const;
