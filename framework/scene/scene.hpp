@@ -177,6 +177,20 @@ struct ImplicitViscositySpec {
   int max_unconverged_steps = 10;
 };
 
+// Incompressible pressure (sph.pressure: implicit): the pressure Poisson equation of a projection,
+// solved by conjugate gradients with IC(0) to |r| <= tolerance |b|; `density_relaxation` (γ) is
+// the share of a compression corrected per step; fluid particles whose kernel sum is below
+// `free_surface` (of a full support's) are the free surface, where p = 0.
+struct ImplicitPressureSpec {
+  double tolerance = 1e-6;
+  int max_iterations = 2000;
+  double density_relaxation = 0.1;
+  double free_surface = 0.9;
+  int max_unconverged_steps = 10;
+};
+
+enum class PressureSolver { weakly_compressible, implicit };
+
 struct SphSpec {
   double spacing = 0;
   double smoothing_ratio = 1.3;
@@ -190,6 +204,8 @@ struct SphSpec {
   double skin = 0.25;  // fraction of the support radius (0.25 was fastest on the dam break)
   bool implicit_viscosity = false;
   ImplicitViscositySpec implicit;
+  PressureSolver pressure = PressureSolver::weakly_compressible;
+  ImplicitPressureSpec implicit_pressure;
 };
 
 // A pre-stage (top-level `settle:`, any method that implements it): the particles fall under gravity

@@ -97,6 +97,15 @@ TEST(Restart, KilledAndResumedImplicitViscosityEndsBitIdentical) {
                   " --set time.end=5 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q", "front.csv");
 }
 
+// The implicit pressure solve starts from the last step's pressure, which is a restart field under
+// it (and σ_n is the last step's). 50 x 50 particles to t = 2.4 s: 1.4 s of wall time measured.
+TEST(Restart, KilledAndResumedImplicitPressureEndsBitIdentical) {
+  kill_and_resume("implicit_pressure", source_path("configs/verification/still_water.yaml"),
+                  " --variant implicit --set sph.spacing=0.01 --set time.end=2.4 --set run.deterministic=true"
+                  " --set output.checkpoint_interval=0.2 -q",
+                  "hydrostatic.csv");
+}
+
 // A standing-time scene (clumps and bonds made at the start) killed and resumed: first checks on a
 // short run that it has at least `clumps` clumps and `bonds` bonds, so the resume has both to rebuild.
 void expect_standing_time_scene_resumes(const std::string& tag, const std::string& text, double clumps, double bonds) {

@@ -91,7 +91,13 @@ const std::vector<BadScene>& bad_scenes() {
        "{file}:14:43: regions.0.box.mn: unknown key 'mn' (did you mean 'min'?); valid keys: min, max"},
       {"unknown_sph_key", "  sound_speed: 20\n", "  sound_speed: 20\n  cfll: 0.3\n", {},
        "{file}:9:3: sph.cfll: unknown key 'cfll' (did you mean 'cfl'?); valid keys: spacing, smoothing_ratio, "
-       "sound_speed, artificial_viscosity, density_diffusion, cfl, max_density_error, skin, viscosity, implicit"},
+       "sound_speed, artificial_viscosity, density_diffusion, cfl, max_density_error, skin, viscosity, implicit, pressure, "
+       "implicit_pressure"},
+      {"implicit_pressure_has_no_sound_speed", "  sound_speed: 20\n", "  sound_speed: 20\n  pressure: implicit\n", {},
+       "{file}:8:16: sph.sound_speed: 'sound_speed' has no meaning with 'pressure: implicit' (the pressure solves for "
+       "constant density; there is no equation of state); remove it, or with a variant set it to ~"},
+      {"implicit_pressure_settings_need_it", "  sound_speed: 20\n", "  sound_speed: 20\n  implicit_pressure: {tolerance: 1e-8}\n", {},
+       "{file}:9:22: sph.implicit_pressure: the implicit pressure solver's settings need 'pressure: implicit'"},
       {"duplicate_key", "  sound_speed: 20\n", "  sound_speed: 20\n  spacing: 0.01\n", {},
        "{file}:9:3: sph.spacing: key 'spacing' given twice (first at line 7)"},
       {"missing_required_key", "  sound_speed: 20\n", "", {},
@@ -175,7 +181,8 @@ const std::vector<BadScene>& bad_scenes() {
       {"set_bad_value", "", "", {"sph.spacing=-1"}, "--set: sph.spacing: spacing must be > 0 m, got -1"},
       {"set_unknown_key", "", "", {"sph.spacingg=0.01"},
        "--set: sph.spacingg: unknown key 'spacingg' (did you mean 'spacing'?); valid keys: spacing, smoothing_ratio, "
-       "sound_speed, artificial_viscosity, density_diffusion, cfl, max_density_error, skin, viscosity, implicit"},
+       "sound_speed, artificial_viscosity, density_diffusion, cfl, max_density_error, skin, viscosity, implicit, pressure, "
+       "implicit_pressure"},
       {"implicit_settings_with_explicit_viscosity", "  sound_speed: 20\n", "  sound_speed: 20\n  implicit: {tolerance: 1e-8}\n", {},
        "{file}:9:13: sph.implicit: the implicit solver's settings need 'viscosity: implicit'"},
       {"implicit_tolerance_out_of_range", "  sound_speed: 20\n",

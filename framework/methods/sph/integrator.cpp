@@ -43,6 +43,51 @@ StepStats PredictorCorrector<D>::step_size(const StepRates& r, double t, std::in
 }
 
 template <int D>
+StepStats PredictorCorrector<D>::projected_step_size(const StepRates& r, double t, std::int64_t step, bool explicit_viscosity) const {
+  StepStats st;
+  const double inf = std::numeric_limits<double>::infinity();
+  st.dt = r.max_speed > 0 ? scene_.sph.cfl * h_ / r.max_speed : inf, st.limiter = "velocity";
+  const double dt_f = r.max_accel > 0 ? scene_.sph.cfl * std::sqrt(h_ / r.max_accel) : inf;
+  if (dt_f < st.dt) st.dt = dt_f, st.limiter = "force";
+  if (explicit_viscosity && r.max_mu > 0) {
+    const double dt_nu = 0.125 * h_ * h_ * rho0_min_ / r.max_mu;
+    if (dt_nu < st.dt) st.dt = dt_nu, st.limiter = "viscous";
+  }
+  if (scene_.time.dt_max > 0 && scene_.time.dt_max < st.dt) st.dt = scene_.time.dt_max, st.limiter = "dt_max";
+  if (t + st.dt > scene_.time.end) st.dt = scene_.time.end - t, st.limiter = "end";
+  if (!(st.dt > 0) || !std::isfinite(st.dt))
+    throw UnstableError(fmt::format("step {}: the time step became {:g} s (max |v| = {:g} m/s, max |a| = {:g} m/s^2; a scene "
+                                    "with neither motion nor force needs time.dt_max)",
+                                    step, st.dt, r.max_speed, r.max_accel));
+  return st;
+}
+
+template <int D>
+double PredictorCorrector<D>::max_wall_speed() const {
+  double v2 = 0;
+  for (const auto& g : groups_)
+    for (const Vec3& v : g.spec->motion.velocity) v2 = std::max(v2, v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  return std::sqrt(v2);
+}
+
+template <int D>
+void PredictorCorrector<D>::step_velocities(const SphParticles<D>& p, double t0, double t1) const {
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = p.fluid; i < p.n; ++i) {
+    const VelocityProgram& prog = groups_[p.group[i] - p.materials].spec->motion;
+    if (prog.empty()) continue;
+    const Vec3 a = prog.displacement(t0), b = prog.displacement(t1);
+    for (int k = 0; k < D; ++k) p.v[i * D + k] = (b[k] - a[k]) / (t1 - t0);
+  }
+}
+
+template <int D>
+void PredictorCorrector<D>::advance_positions(const SphParticles<D>& p, double dt) const {
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < p.fluid * D; ++i) p.x[i] = p.xn[i] + dt * p.v[i];
+}
+
+template <int D>
 void PredictorCorrector<D>::predict(const SphParticles<D>& p, double half) const {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < p.fluid; ++i)

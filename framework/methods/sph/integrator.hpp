@@ -15,6 +15,7 @@ struct StepRates {
   double max_accel = 0;  // max |a| over the fluid
   double max_vterm = 0;  // H max |v_ij · r_ij| / r_ij²
   double max_mu = 0;     // max μ_app (explicit viscosity)
+  double max_speed = 0;  // implicit pressure: max |v| over the fluid and the walls' motions
 };
 
 template <int D>
@@ -26,6 +27,16 @@ class PredictorCorrector {
   // The step from the predictor's rates, and which condition set it; throws UnstableError when it
   // is not a positive finite number.
   StepStats step_size(const StepRates& rates, double t, std::int64_t step, bool explicit_viscosity) const;
+  // Implicit pressure: no acoustic limit; Δt = cfl H / max |v| ("velocity") unless the force, the
+  // explicit viscous limit, time.dt_max or the end is smaller.
+  StepStats projected_step_size(const StepRates& rates, double t, std::int64_t step, bool explicit_viscosity) const;
+  // The fastest speed of any wall's motion program (m/s): a step never outruns a wall that starts
+  // moving within it.
+  double max_wall_speed() const;
+  // Boundary particles with a motion program: their mean velocity over [t0, t1] (the projection's).
+  void step_velocities(const SphParticles<D>& p, double t0, double t1) const;
+  // Fluid x to x_n + Δt v (semi-implicit Euler, after the projection).
+  void advance_positions(const SphParticles<D>& p, double dt) const;
   // Fluid x, v and every ρ to t + Δt/2.
   void predict(const SphParticles<D>& p, double half) const;
   // Fluid v and x to t + Δt from the corrector's rates.

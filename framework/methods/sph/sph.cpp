@@ -19,6 +19,7 @@
 #include "methods/sph/normal_stress.hpp"
 #include "methods/sph/pair_pass.hpp"
 #include "methods/sph/particles.hpp"
+#include "methods/sph/pressure_projection.hpp"
 #include "methods/sph/seeding.hpp"
 #include "methods/sph/velocity_gradient.hpp"
 #include "neighbors/neighbor_search.hpp"
@@ -116,6 +117,7 @@ class Sph final : public Method {
   void restore_counters(const std::map<std::string, std::int64_t>& saved) override { solver_counters_ = saved; }
   void report(nlohmann::json& summary) const override;
   std::vector<std::string> warnings() const override {
+    if (projected_) return {};
     if (auto w = compressibility_warning(model_, p_.x, p_.fluid)) return {*w};
     return {};
   }
@@ -127,7 +129,12 @@ class Sph final : public Method {
   void build_list();
   StepRates evaluate(bool commit, double dt);
   void viscosity(bool commit, double dt);
-  void pressures() { tait_pressures(eos_, p_.group, p_.rho, p_.p, p_.n); }
+  void pressures() {
+    if (!projected_) tait_pressures(eos_, p_.group, p_.rho, p_.p, p_.n);
+  }
+  StepStats advance_projected();
+  void count_pressure_solve(const PressureSolveStats& solve, double t, double dt, StepStats& st);
+  void viscous_solve_done(const ViscousSolveStats& solve, double t, double dt, StepStats& st);
   void check(double dt);
   void restore_last_good();
   void check_overlaps() const;
@@ -148,6 +155,7 @@ class Sph final : public Method {
   bool viscous_ = false, needs_normal_stress_ = false;
   bool wall_geometry_ = false;  // boundary particles know their wall's normal and distance
   bool implicit_ = false;       // backward-Euler viscous solve instead of the explicit term
+  bool projected_ = false;      // implicit pressure (a projection) instead of the equation of state
   SphParticles<D> p_;
   VelocityGradient<D> velocity_gradient_;
   NormalStress<D> normal_stress_;
@@ -155,6 +163,11 @@ class Sph final : public Method {
   WallLawBatches<D> wall_laws_;
   PairPass<D> pair_pass_;
   ImplicitViscosity<D> implicit_viscosity_;
+  PressureProjection<D> projection_;
+  std::vector<double> pressure_start_;  // implicit pressure: p at the step's start (a failed step's)
+  int unconverged_pressure_steps_ = 0;
+  bool pressure_unconverged_before_ = false;
+  std::size_t pressure_unconverged_runs_ = 0;
   PredictorCorrector<D> integrator_;
   // The implicit solve's unconverged steps in a row, and the state at the start of the first of
   // them: where a run that cannot get its solve to converge stops.
@@ -189,6 +202,7 @@ Sph<D>::Sph(const RunModel& model)
       wall_laws_(model, groups_),
       pair_pass_(scene_, kernel_, groups_),
       implicit_viscosity_(scene_, kernel_, groups_),
+      projection_(scene_, kernel_, groups_),
       integrator_(scene_, groups_, min_reference_density(eos_)) {
   const Scene& scene = scene_;
   for (const auto& m : scene.materials) {
@@ -199,6 +213,7 @@ Sph<D>::Sph(const RunModel& model)
   p_.materials = static_cast<int>(scene.materials.size());
   wall_geometry_ = !scene.boundaries.empty() && (viscous_ || wall_laws_.any());
   implicit_ = viscous_ && scene.sph.implicit_viscosity;
+  projected_ = scene.sph.pressure == PressureSolver::implicit;
 }
 
 template <int D>
@@ -209,7 +224,9 @@ void Sph<D>::declare(ParticleStore& s) {
   f("position", D, true, true);
   f("velocity", D, true, true);
   f("density", 1, true, true);
-  f("pressure", 1, true, false);
+  // The implicit solve starts from the last pressure, and σ_n = max(p, 0) is the last step's: a
+  // resumed run needs it. WCSPH's follows from the density.
+  f("pressure", 1, true, projected_);
   f("mass", 1, false, true);
   f("group", 1, true, true, FieldType::i32);
   // Predictor–corrector: the state at the start of the step, and the rates.
@@ -285,7 +302,12 @@ void Sph<D>::setup(ParticleStore& store) {
     const TaitEquationOfState& eos = eos_[sd.group];
     p_.m[i] = eos.rho0 * volume;
     p_.rho[i] = eos.rho0;
-    if (scene_.regions[sd.region].hydrostatic) p_.rho[i] = eos.density(eos.rho0 * g * (along_g(sd.x) - surface[sd.region]));
+    p_.p[i] = 0;
+    if (scene_.regions[sd.region].hydrostatic) {
+      const double p_static = eos.rho0 * g * (along_g(sd.x) - surface[sd.region]);
+      if (projected_) p_.p[i] = p_static;  // the first solve's start
+      else p_.rho[i] = eos.density(p_static);
+    }
     if (p_.normal) {
       for (int a = 0; a < D; ++a) p_.normal[i * D + a] = sd.n[a];
       p_.wall_dist[i] = sd.wall_distance;
@@ -314,11 +336,16 @@ void Sph<D>::setup(ParticleStore& store) {
       if (!std::isfinite(column_surface[j])) continue;
       const double depth = along_g({p_.x[j * D], p_.x[j * D + 1], D == 3 ? p_.x[j * D + 2] : 0}) - column_surface[j];
       const TaitEquationOfState& eos = eos_[p_.group[j]];
-      if (depth > 0) p_.rho[j] = eos.density(eos.rho0 * g * depth);
+      if (depth <= 0) continue;
+      if (projected_) p_.p[j] = eos.rho0 * g * depth;
+      else p_.rho[j] = eos.density(eos.rho0 * g * depth);
     }
   }
   check_overlaps();
   prepare_wall_laws();
+  if (projected_) {
+    projection_.densities(p_, search_);
+  }
   pressures();
 }
 
@@ -363,7 +390,9 @@ void Sph<D>::prepare_wall_laws() {
   ctx.fluid_height = hi - lo + dx_;
   ctx.fluid_density = std::numeric_limits<double>::infinity();
   for (int m = 0; m < nm; ++m) ctx.fluid_density = std::min(ctx.fluid_density, eos_[m].rho0);
-  ctx.max_time_step = scene_.sph.cfl * h_ / scene_.sph.sound_speed;
+  // Implicit pressure has no acoustic limit: the force limit under gravity alone bounds its step.
+  ctx.max_time_step = projected_ ? (g > 0 ? scene_.sph.cfl * std::sqrt(h_ / g) : std::numeric_limits<double>::infinity())
+                                 : scene_.sph.cfl * h_ / scene_.sph.sound_speed;
   if (scene_.time.dt_max > 0) ctx.max_time_step = std::min(ctx.max_time_step, scene_.time.dt_max);
   ctx.explicit_viscosity = viscous_ && !implicit_;
   ctx.implicit_traction = implicit_;
@@ -406,6 +435,7 @@ void Sph<D>::resume(ParticleStore& store) {
   update_fluid_count();
   search_.build(p_.x_build, p_.n, p_.fluid);
   pressures();
+  if (projected_) projection_.densities(p_, search_);
 }
 
 // γ̇, σ_n and μ_app at the current velocities (commit: the laws advance their state by dt).
@@ -448,11 +478,13 @@ StepRates Sph<D>::evaluate(bool commit, double dt) {
 template <int D>
 std::size_t Sph<D>::auxiliary_bytes() const {
   return search_.allocated_bytes() + velocity_gradient_.bytes() + pair_pass_.bytes() + laws_.bytes() + wall_laws_.bytes() +
-         normal_stress_.bytes() + (implicit_ ? implicit_viscosity_.bytes() : 0);
+         normal_stress_.bytes() + (implicit_ ? implicit_viscosity_.bytes() : 0) + (projected_ ? projection_.bytes() : 0) +
+         pressure_start_.capacity() * sizeof(double);
 }
 
 template <int D>
 StepStats Sph<D>::advance(ParticleStore&) {
+  if (projected_) return advance_projected();
   const double t = clock_.time;
   integrator_.begin(p_);
   laws_.back_up();
@@ -484,28 +516,119 @@ StepStats Sph<D>::advance(ParticleStore&) {
   integrator_.wrap_periodic(p_);
   check(dt);
   pressures();
-  if (implicit_) {
-    if (solve.converged) {
-      unconverged_steps_ = 0;
-    } else {
-      if (unconverged_steps_ == 0) keep_last_converged(p_.fluid * D);
-      if (++unconverged_steps_ >= scene_.sph.implicit.max_unconverged_steps) {
-        const MethodClock now{t + dt, dt, clock_.step + 1};
-        restore_last_converged();
-        throw UnstableError(fmt::format(
-            "step {} (t = {:.6g} s): the implicit viscous solve has not reached its tolerance {:g} within {} iterations for "
-            "{} steps in a row (sph.implicit.max_unconverged_steps); the state at the start of the first of them (step {}, "
-            "t = {:.6g} s) is kept",
-            now.step, now.time, scene_.sph.implicit.tolerance, scene_.sph.implicit.max_iterations, unconverged_steps_,
-            clock_.step + 1, clock_.time));
-      }
-    }
-    count_solves(solve, t + dt, st);  // a step that stops the run is not counted, as it is not taken
-  }
+  if (implicit_) viscous_solve_done(solve, t, dt, st);
   clock_.time = t + dt;
   clock_.dt = dt;
   ++clock_.step;
   return st;
+}
+
+// A run of unconverged viscous solves that grows too long stops the run, with the state at the
+// start of its first step; the others are counted (and the first of each run warned about).
+template <int D>
+void Sph<D>::viscous_solve_done(const ViscousSolveStats& solve, double t, double dt, StepStats& st) {
+  if (solve.converged) {
+    unconverged_steps_ = 0;
+  } else {
+    if (unconverged_steps_ == 0) keep_last_converged(p_.fluid * D);
+    if (++unconverged_steps_ >= scene_.sph.implicit.max_unconverged_steps) {
+      const MethodClock now{t + dt, dt, clock_.step + 1};
+      restore_last_converged();
+      throw UnstableError(fmt::format(
+          "step {} (t = {:.6g} s): the implicit viscous solve has not reached its tolerance {:g} within {} iterations for "
+          "{} steps in a row (sph.implicit.max_unconverged_steps); the state at the start of the first of them (step {}, "
+          "t = {:.6g} s) is kept",
+          now.step, now.time, scene_.sph.implicit.tolerance, scene_.sph.implicit.max_iterations, unconverged_steps_,
+          clock_.step + 1, clock_.time));
+    }
+  }
+  count_solves(solve, t + dt, st);  // a step that stops the run is not counted, as it is not taken
+}
+
+// Implicit pressure, semi-implicit Euler: the other forces at the step's start give v_adv (with
+// implicit viscosity, through its solve), the projection adds the pressure's Δt f/m, and the fluid
+// moves by Δt v.
+template <int D>
+StepStats Sph<D>::advance_projected() {
+  const double t = clock_.time;
+  integrator_.begin(p_);
+  laws_.back_up();
+  pressure_start_.assign(p_.p, p_.p + p_.n);
+  projection_.densities(p_, search_);
+  if (viscous_) viscosity(false, 0);
+  StepRates r;
+  r.max_vterm = pair_pass_.run(p_, search_, viscous_ && !implicit_, nullptr, false);
+  if (wall_laws_.any()) wall_laws_.apply(p_, search_, true);
+  double max_acc2 = 0, max_v2 = 0, max_mu = 0;
+#pragma omp parallel for schedule(static) reduction(max : max_acc2, max_v2, max_mu)
+  for (std::size_t i = 0; i < p_.fluid; ++i) {
+    double a2 = 0, v2 = 0;
+    for (int a = 0; a < D; ++a) a2 += p_.acc[i * D + a] * p_.acc[i * D + a], v2 += p_.v[i * D + a] * p_.v[i * D + a];
+    max_acc2 = std::max(max_acc2, a2), max_v2 = std::max(max_v2, v2);
+    if (p_.mu) max_mu = std::max(max_mu, p_.mu[i]);
+  }
+  r.max_accel = std::sqrt(max_acc2), r.max_mu = max_mu;
+  r.max_speed = std::max(std::sqrt(max_v2), integrator_.max_wall_speed());
+  StepStats st = integrator_.projected_step_size(r, t, clock_.step, viscous_ && !implicit_);
+  const double dt = st.dt;
+  if (viscous_) laws_.evaluate(p_, true, dt);  // the laws' state advances once per step
+
+  ViscousSolveStats solve;
+  if (implicit_) {
+    const bool drag = wall_laws_.implicit_drag();
+    implicit_viscosity_.correct(p_, search_, dt, drag ? wall_laws_.drag() : nullptr, drag ? wall_laws_.drag_velocity() : nullptr,
+                                false, solve, [&] {
+                                  velocity_gradient_.shear_rates(p_, search_);
+                                  laws_.evaluate(p_, false, dt);
+                                });
+  } else {
+#pragma omp parallel for schedule(static)
+    for (std::size_t q = 0; q < p_.fluid * D; ++q) p_.v[q] = p_.vn[q] + dt * p_.acc[q];
+  }
+  integrator_.step_velocities(p_, t, t + dt);
+  const PressureSolveStats pressure = projection_.project(p_, search_, dt);
+  integrator_.advance_positions(p_, dt);
+  integrator_.move_boundaries(p_, t, t + dt, p_.x, p_.xn);
+  integrator_.wrap_periodic(p_);
+  // The output's density at the new positions, while the list still holds every pair (the next
+  // step computes it again, after a rebuild if there is one).
+  if (!search_.needs_rebuild(p_.x, p_.n)) projection_.densities(p_, search_);
+  check(dt);
+  if (implicit_) viscous_solve_done(solve, t, dt, st);
+  count_pressure_solve(pressure, t, dt, st);
+  clock_.time = t + dt;
+  clock_.dt = dt;
+  ++clock_.step;
+  return st;
+}
+
+template <int D>
+void Sph<D>::count_pressure_solve(const PressureSolveStats& solve, double t, double dt, StepStats& st) {
+  const ImplicitPressureSpec& ps = scene_.sph.implicit_pressure;
+  if (solve.converged) {
+    unconverged_pressure_steps_ = 0;
+  } else if (++unconverged_pressure_steps_ >= ps.max_unconverged_steps) {
+    restore_last_good();
+    throw UnstableError(fmt::format("step {} (t = {:.6g} s): the implicit pressure solve has not reached its tolerance {:g} "
+                                    "within {} iterations for {} steps in a row (sph.implicit_pressure.max_unconverged_steps); the "
+                                    "state of the step before is kept",
+                                    clock_.step + 1, t + dt, ps.tolerance, ps.max_iterations, unconverged_pressure_steps_));
+  }
+  auto& c = solver_counters_;
+  c["pressure_steps"] += 1;
+  c["pressure_iterations"] += solve.iterations;
+  c["pressure_iterations_max"] = std::max<std::int64_t>(c["pressure_iterations_max"], solve.iterations);
+  c["pressure_unconverged_steps"] += !solve.converged;
+  c["pressure_rows"] += static_cast<std::int64_t>(solve.rows);
+  if (!solve.converged && !pressure_unconverged_before_ && ++pressure_unconverged_runs_ <= kMaxUnconvergedWarnings) {
+    std::string w = fmt::format("step {} (t = {:.6g} s): the implicit pressure solve did not reach its tolerance {:g} within {} "
+                                "iterations (it went on with the last iterate; {} such steps in a row stop the run)",
+                                clock_.step + 1, t + dt, ps.tolerance, ps.max_iterations, ps.max_unconverged_steps);
+    if (pressure_unconverged_runs_ == kMaxUnconvergedWarnings)
+      w += "; later ones are counted in implicit_pressure.unconverged_steps only";
+    st.warnings.push_back(std::move(w));
+  }
+  pressure_unconverged_before_ = !solve.converged;
 }
 
 template <int D>
@@ -532,7 +655,23 @@ void Sph<D>::count_solves(const ViscousSolveStats& solve, double t_end, StepStat
 template <int D>
 void Sph<D>::report(nlohmann::json& summary) const {
   const auto& c = solver_counters_;
-  if (c.empty()) return;
+  if (projected_ && c.count("pressure_steps")) {
+    const ImplicitPressureSpec& ps = scene_.sph.implicit_pressure;
+    const double steps = double(c.at("pressure_steps"));
+    summary["implicit_pressure"] = {
+        {"method", "projection: pressure Poisson equation, conjugate gradients, IC(0) preconditioner"},
+        {"tolerance", ps.tolerance},
+        {"max_iterations", ps.max_iterations},
+        {"density_relaxation", ps.density_relaxation},
+        {"free_surface", ps.free_surface},
+        {"max_unconverged_steps", ps.max_unconverged_steps},
+        {"steps", c.at("pressure_steps")},
+        {"iterations_mean", double(c.at("pressure_iterations")) / steps},
+        {"iterations_max", c.at("pressure_iterations_max")},
+        {"rows_mean", double(c.at("pressure_rows")) / steps},
+        {"unconverged_steps", c.at("pressure_unconverged_steps")}};
+  }
+  if (!c.count("steps")) return;
   const ImplicitViscositySpec& iv = scene_.sph.implicit;
   const double solves = double(c.at("linear_solves"));
   summary["implicit_viscosity"] = {{"method", fmt::format("backward Euler, conjugate gradients, {} preconditioner",
@@ -589,6 +728,7 @@ void Sph<D>::restore_last_good() {
   integrator_.restore(p_);
   laws_.restore();
   pressures();
+  if (projected_ && pressure_start_.size() == p_.n) std::copy(pressure_start_.begin(), pressure_start_.end(), p_.p);
 }
 
 template <int D>
@@ -598,7 +738,10 @@ void Sph<D>::check(double dt) {
     for (int a = 0; a < D; ++a)
       if (!std::isfinite(p_.x[i * D + a]) || !std::isfinite(p_.v[i * D + a])) return true;
     if (!std::isfinite(p_.rho[i])) return true;
-    return i < p_.fluid && (std::abs(p_.rho[i] / eos_[p_.group[i]].rho0 - 1) > limit || !scene_.domain.inside(p_.x + i * D));
+    if (i >= p_.fluid) return false;
+    // Under implicit pressure a free surface is under-dense by construction: only compression counts.
+    const double error = p_.rho[i] / eos_[p_.group[i]].rho0 - 1;
+    return (projected_ ? error > limit : std::abs(error) > limit) || !scene_.domain.inside(p_.x + i * D);
   };
   std::size_t first = p_.n;
 #pragma omp parallel for schedule(static) reduction(min : first)
@@ -614,7 +757,7 @@ void Sph<D>::check(double dt) {
   }
   const double rho0 = eos_[p_.group[i]].rho0;
   if (what.empty() && !std::isfinite(p_.rho[i])) what = "density", value = p_.rho[i];
-  if (what.empty() && std::abs(p_.rho[i] / rho0 - 1) > limit)
+  if (what.empty() && (projected_ ? p_.rho[i] / rho0 - 1 > limit : std::abs(p_.rho[i] / rho0 - 1) > limit))
     what = fmt::format("density error rho/rho0 - 1 (limit {:g})", limit), value = p_.rho[i] / rho0 - 1;
   if (what.empty()) what = "a position outside the domain: coordinate", value = p_.x[i * D + D - 1];
   const bool fluid = i < p_.fluid;
@@ -637,8 +780,14 @@ void Sph<D>::explain(std::ostream& out) const {
   double lo = hmax;
   for (std::size_t i = 0; i < p_.fluid; ++i) lo = std::min(lo, p_.x[i * D + D - 1]);
   const double height = hmax - lo + dx_;
-  out << fmt::format("  sound speed c0 = {:g} m/s; expected density variation g L / c0^2 = {:.3g} (L = {:g} m)\n", c0,
-                     g * height / (c0 * c0), height);
+  if (projected_)
+    out << fmt::format("  pressure: implicit (projection; Poisson equation by IC(0) conjugate gradients to {:g}, density "
+                       "relaxation {:g}, free surface below {:g} of a full kernel sum); fluid height {:g} m\n",
+                       scene_.sph.implicit_pressure.tolerance, scene_.sph.implicit_pressure.density_relaxation,
+                       scene_.sph.implicit_pressure.free_surface, height);
+  else
+    out << fmt::format("  sound speed c0 = {:g} m/s; expected density variation g L / c0^2 = {:.3g} (L = {:g} m)\n", c0,
+                       g * height / (c0 * c0), height);
   out << fmt::format("  viscous pass: {}; normal stress: {}; wall laws: {}\n", viscous_ ? "yes" : "no (inviscid)",
                      needs_normal_stress_ ? (normal_stress_.any_hydrostatic() ? "yes (hydrostatic where asked)" : "yes, max(p, 0)")
                                           : "no",
