@@ -7,51 +7,14 @@ namespace cf {
 
 template <int D>
 std::size_t ImplicitViscosity<D>::bytes() const {
-  std::size_t b = matrix_.bytes() + solver_.bytes() + (pattern_cols_.capacity() + pattern_entry_.capacity()) * sizeof(std::uint32_t);
+  std::size_t b = matrix_.bytes() + solver_.bytes() + pattern_.bytes();
   for (const auto* v : {&pair_w_, &wall_rhs_, &vstar_, &rhs_, &picard_prev_, &visc_acc_start_}) b += v->capacity() * sizeof(double);
   return b;
 }
 
-// Once per neighbour list: the rows of every fluid pair the list holds, both ways (the half list
-// holds each pair once, in the row of its lower index), sorted by column.
-template <int D>
-void ImplicitViscosity<D>::build_pattern(const SphParticles<D>& p, const NeighborSearch& search) {
-  const std::size_t n_fluid = p.fluid;
-  const std::uint32_t* list0 = search.begin(0);
-  std::vector<std::uint32_t>& row_start = matrix_.row_start;
-  row_start.assign(n_fluid + 1, 0);
-  for (std::size_t i = 0; i < n_fluid; ++i)
-    for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it)
-      if (*it < n_fluid) ++row_start[i + 1], ++row_start[*it + 1];
-  for (std::size_t i = 0; i < n_fluid; ++i) row_start[i + 1] += row_start[i];
-  pattern_cols_.resize(row_start[n_fluid]);
-  pattern_entry_.resize(row_start[n_fluid]);
-  std::vector<std::uint32_t> fill(row_start.begin(), row_start.end() - 1);
-  for (std::size_t i = 0; i < n_fluid; ++i)
-    for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it) {
-      const std::uint32_t j = *it, e = static_cast<std::uint32_t>(it - list0);
-      if (j >= n_fluid) continue;
-      pattern_cols_[fill[i]] = j, pattern_entry_[fill[i]++] = e;
-      pattern_cols_[fill[j]] = static_cast<std::uint32_t>(i), pattern_entry_[fill[j]++] = e;
-    }
-  // Ascending columns in every row (the incomplete factorisation reads a row's lower triangle).
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> row;
-  for (std::size_t i = 0; i < n_fluid; ++i) {
-    row.clear();
-    for (std::uint32_t q = row_start[i]; q < row_start[i + 1]; ++q) row.emplace_back(pattern_cols_[q], pattern_entry_[q]);
-    std::sort(row.begin(), row.end());
-    for (std::size_t k = 0; k < row.size(); ++k) pattern_cols_[row_start[i] + k] = row[k].first, pattern_entry_[row_start[i] + k] = row[k].second;
-  }
-  matrix_.rows = n_fluid;
-  matrix_.row_end.resize(n_fluid);
-  matrix_.cols.resize(pattern_cols_.size());
-  matrix_.vals.resize(pattern_cols_.size());
-  pattern_builds_ = search.builds();
-}
-
 template <int D>
 ViscousWeights ImplicitViscosity<D>::weights(const SphParticles<D>& p, const NeighborSearch& search, double dt) {
-  if (pattern_builds_ != search.builds() || matrix_.rows != p.fluid) build_pattern(p, search);
+  if (!pattern_.current(search, p.fluid, matrix_.rows)) build_pair_pattern(search, p.fluid, matrix_, pattern_);
   const std::uint32_t* list0 = search.begin(0);
   pair_w_.resize(search.end(p.fluid - 1) - list0);
   matrix_.diag.resize(p.fluid * D);
@@ -95,9 +58,9 @@ void ImplicitViscosity<D>::assemble(const SphParticles<D>& p, double dt, const d
     double sum = 0;
     std::uint32_t out = matrix_.row_start[i];
     for (std::uint32_t q = matrix_.row_start[i]; q < matrix_.row_start[i + 1]; ++q) {
-      const double w = pair_w_[pattern_entry_[q]];
+      const double w = pair_w_[pattern_.entry[q]];
       if (w == 0) continue;
-      matrix_.cols[out] = pattern_cols_[q], matrix_.vals[out++] = -w;
+      matrix_.cols[out] = pattern_.cols[q], matrix_.vals[out++] = -w;
       sum += w;
     }
     matrix_.row_end[i] = out;

@@ -10,6 +10,7 @@
 
 #include "methods/method.hpp"
 #include "methods/sph/kernel.hpp"
+#include "methods/sph/pair_pattern.hpp"
 #include "methods/sph/particles.hpp"
 #include "neighbors/neighbor_search.hpp"
 #include "solvers/linear_solver.hpp"
@@ -77,7 +78,6 @@ class ImplicitViscosity {
   std::size_t bytes() const;
 
  private:
-  void build_pattern(const SphParticles<D>& p, const NeighborSearch& search);
   void pair_weights(const SphParticles<D>& p, const NeighborSearch& search, double dt);
   void assemble(const SphParticles<D>& p, double dt, const double* drag, const double* drag_velocity);
 
@@ -88,11 +88,9 @@ class ImplicitViscosity {
   LinearSolver<D> solver_;
   // pair_w_ is per entry of the half neighbour list; wall_rhs_ the wall terms of the right-hand side.
   std::vector<double> pair_w_, wall_rhs_, vstar_, rhs_, picard_prev_, visc_acc_start_;
-  // The matrix's pattern, built with the neighbour list: every fluid pair in the list, both ways,
-  // columns ascending per row (its start in matrix_.row_start), with the list entry of each. A step
-  // keeps the entries that are nonzero.
-  std::vector<std::uint32_t> pattern_cols_, pattern_entry_;
-  std::size_t pattern_builds_ = 0;
+  // The matrix's pattern (every fluid pair in the list, both ways); a step keeps the entries that
+  // are nonzero.
+  PairPattern pattern_;
 };
 
 }  // namespace cf

@@ -25,11 +25,13 @@ void PredictorCorrector<D>::begin(const SphParticles<D>& p) const {
 }
 
 template <int D>
-StepStats PredictorCorrector<D>::step_size(const StepRates& r, double t, std::int64_t step, bool explicit_viscosity) const {
+StepStats PredictorCorrector<D>::step_size(const StepRates& r, double t, std::int64_t step, bool explicit_viscosity,
+                                           bool acoustic) const {
   StepStats st;
-  const double dt_f = r.max_accel > 0 ? std::sqrt(h_ / r.max_accel) : std::numeric_limits<double>::infinity();
-  const double dt_cv = h_ / (c0_ + r.max_vterm);
-  st.dt = scene_.sph.cfl * dt_cv, st.limiter = "acoustic";
+  const double inf = std::numeric_limits<double>::infinity();
+  if (acoustic) st.dt = scene_.sph.cfl * h_ / (c0_ + r.max_vterm), st.limiter = "acoustic";
+  else st.dt = r.max_speed > 0 ? scene_.sph.cfl * h_ / r.max_speed : inf, st.limiter = "velocity";
+  const double dt_f = r.max_accel > 0 ? std::sqrt(h_ / r.max_accel) : inf;
   if (scene_.sph.cfl * dt_f < st.dt) st.dt = scene_.sph.cfl * dt_f, st.limiter = "force";
   if (explicit_viscosity && r.max_mu > 0) {
     const double dt_nu = 0.125 * h_ * h_ * rho0_min_ / r.max_mu;
@@ -38,27 +40,10 @@ StepStats PredictorCorrector<D>::step_size(const StepRates& r, double t, std::in
   if (scene_.time.dt_max > 0 && scene_.time.dt_max < st.dt) st.dt = scene_.time.dt_max, st.limiter = "dt_max";
   if (t + st.dt > scene_.time.end) st.dt = scene_.time.end - t, st.limiter = "end";
   if (!(st.dt > 0) || !std::isfinite(st.dt))
-    throw UnstableError(fmt::format("step {}: the time step became {:g} s (max |a| = {:g} m/s^2)", step, st.dt, r.max_accel));
-  return st;
-}
-
-template <int D>
-StepStats PredictorCorrector<D>::projected_step_size(const StepRates& r, double t, std::int64_t step, bool explicit_viscosity) const {
-  StepStats st;
-  const double inf = std::numeric_limits<double>::infinity();
-  st.dt = r.max_speed > 0 ? scene_.sph.cfl * h_ / r.max_speed : inf, st.limiter = "velocity";
-  const double dt_f = r.max_accel > 0 ? scene_.sph.cfl * std::sqrt(h_ / r.max_accel) : inf;
-  if (dt_f < st.dt) st.dt = dt_f, st.limiter = "force";
-  if (explicit_viscosity && r.max_mu > 0) {
-    const double dt_nu = 0.125 * h_ * h_ * rho0_min_ / r.max_mu;
-    if (dt_nu < st.dt) st.dt = dt_nu, st.limiter = "viscous";
-  }
-  if (scene_.time.dt_max > 0 && scene_.time.dt_max < st.dt) st.dt = scene_.time.dt_max, st.limiter = "dt_max";
-  if (t + st.dt > scene_.time.end) st.dt = scene_.time.end - t, st.limiter = "end";
-  if (!(st.dt > 0) || !std::isfinite(st.dt))
-    throw UnstableError(fmt::format("step {}: the time step became {:g} s (max |v| = {:g} m/s, max |a| = {:g} m/s^2; a scene "
-                                    "with neither motion nor force needs time.dt_max)",
-                                    step, st.dt, r.max_speed, r.max_accel));
+    throw UnstableError(acoustic ? fmt::format("step {}: the time step became {:g} s (max |a| = {:g} m/s^2)", step, st.dt, r.max_accel)
+                                 : fmt::format("step {}: the time step became {:g} s (max |v| = {:g} m/s, max |a| = {:g} m/s^2; "
+                                               "a scene with neither motion nor force needs time.dt_max)",
+                                               step, st.dt, r.max_speed, r.max_accel));
   return st;
 }
 

@@ -26,10 +26,9 @@ class PredictorCorrector {
   void begin(const SphParticles<D>& p) const;
   // The step from the predictor's rates, and which condition set it; throws UnstableError when it
   // is not a positive finite number.
-  StepStats step_size(const StepRates& rates, double t, std::int64_t step, bool explicit_viscosity) const;
-  // Implicit pressure: no acoustic limit; Δt = cfl H / max |v| ("velocity") unless the force, the
-  // explicit viscous limit, time.dt_max or the end is smaller.
-  StepStats projected_step_size(const StepRates& rates, double t, std::int64_t step, bool explicit_viscosity) const;
+  // acoustic (WCSPH): cfl H / (c0 + max_vterm); otherwise (implicit pressure) cfl H / max |v|,
+  // "velocity". Then the force, explicit viscous, time.dt_max and end limits.
+  StepStats step_size(const StepRates& rates, double t, std::int64_t step, bool explicit_viscosity, bool acoustic = true) const;
   // The fastest speed of any wall's motion program (m/s): a step never outruns a wall that starts
   // moving within it.
   double max_wall_speed() const;

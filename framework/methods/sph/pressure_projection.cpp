@@ -55,10 +55,37 @@ PressureProjection<D>::PressureProjection(const Scene& scene, const CubicSpline&
       }
 }
 
+// A symmetric pair loop: pair(i, out) for every fluid row i, adding into this thread's slab `out`
+// (rows × width), then fold(k) for k in [lo, hi), which reads the slabs' sums.
+template <int D>
+template <class Pair, class Fold>
+void PressureProjection<D>::pair_loop(std::size_t rows, int width, std::size_t n_fluid, Pair pair, std::size_t lo, std::size_t hi,
+                                      Fold fold) {
+  slabs_.prepare(rows, width);
+#pragma omp parallel
+  {
+    slabs_.clear_own();
+    double* out = slabs_.slab();
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n_fluid; ++i) pair(i, out);
+#pragma omp barrier
+#pragma omp for schedule(static)
+    for (std::size_t k = lo; k < hi; ++k) fold(k);
+  }
+}
+
+// d = x_i − x_j (nearest image); returns |d|².
+template <int D>
+double PressureProjection<D>::offset(const SphParticles<D>& p, std::size_t i, std::size_t j, double* d) const {
+  d[0] = d[1] = d[2] = 0;
+  for (int a = 0; a < D; ++a) d[a] = p.x[i * D + a] - p.x[j * D + a];
+  scene_.domain.min_image(d);
+  return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+}
+
 template <int D>
 std::size_t PressureProjection<D>::bytes() const {
-  std::size_t b = slabs_.bytes() + surface_.capacity() + matrix_.bytes() + solver_.bytes() +
-                  (pattern_cols_.capacity() + pattern_entry_.capacity()) * sizeof(std::uint32_t);
+  std::size_t b = slabs_.bytes() + surface_.capacity() + matrix_.bytes() + solver_.bytes() + pattern_.bytes();
   for (const auto* v : {&n_, &grad_, &weight_, &jump_, &rate_, &wall_rhs_, &wall_diag_, &rhs_}) b += v->capacity() * sizeof(double);
   return b;
 }
@@ -68,70 +95,21 @@ void PressureProjection<D>::densities(const SphParticles<D>& p, const NeighborSe
   const std::size_t n_fluid = p.fluid;
   const double self = volume_ * kernel_.value(0), support2 = 4 * kernel_.h * kernel_.h;
   n_.resize(n_fluid);
-  slabs_.prepare(n_fluid, 1);
-#pragma omp parallel
-  {
-    slabs_.clear_own();
-    double* out = slabs_.slab();
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n_fluid; ++i) {
-      double s = 0;
-      for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it) {
-        double d[3] = {0, 0, 0};
-        for (int a = 0; a < D; ++a) d[a] = p.x[i * D + a] - p.x[*it * D + a];
-        scene_.domain.min_image(d);
-        const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        if (r2 >= support2) continue;
-        const double w = volume_ * kernel_.value(std::sqrt(r2));
-        s += w;
-        if (*it < n_fluid) out[*it] += w;
-      }
-      out[i] += s;
-    }
-#pragma omp barrier
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n_fluid; ++i) {
-      n_[i] = self + slabs_.sum(i, 0);
-      p.rho[i] = scene_.materials[p.group[i]].density * n_[i];
-    }
-  }
-}
-
-// Once per neighbour list: every fluid pair in both rows, columns ascending (as the implicit
-// viscosity's matrix; IC(0) reads a row's lower triangle).
-template <int D>
-void PressureProjection<D>::build_pattern(const SphParticles<D>& p, const NeighborSearch& search) {
-  const std::size_t n_fluid = p.fluid;
-  const std::uint32_t* list0 = search.begin(0);
-  std::vector<std::uint32_t>& row_start = matrix_.row_start;
-  row_start.assign(n_fluid + 1, 0);
-  for (std::size_t i = 0; i < n_fluid; ++i)
-    for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it)
-      if (*it < n_fluid) ++row_start[i + 1], ++row_start[*it + 1];
-  for (std::size_t i = 0; i < n_fluid; ++i) row_start[i + 1] += row_start[i];
-  pattern_cols_.resize(row_start[n_fluid]);
-  pattern_entry_.resize(row_start[n_fluid]);
-  std::vector<std::uint32_t> fill(row_start.begin(), row_start.end() - 1);
-  for (std::size_t i = 0; i < n_fluid; ++i)
+  pair_loop(n_fluid, 1, n_fluid, [&](std::size_t i, double* out) {
+    double s = 0;
     for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it) {
-      const std::uint32_t j = *it, e = static_cast<std::uint32_t>(it - list0);
-      if (j >= n_fluid) continue;
-      pattern_cols_[fill[i]] = j, pattern_entry_[fill[i]++] = e;
-      pattern_cols_[fill[j]] = static_cast<std::uint32_t>(i), pattern_entry_[fill[j]++] = e;
+      double d[3];
+      const double r2 = offset(p, i, *it, d);
+      if (r2 >= support2) continue;
+      const double w = volume_ * kernel_.value(std::sqrt(r2));
+      s += w;
+      if (*it < n_fluid) out[*it] += w;
     }
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> row;
-  for (std::size_t i = 0; i < n_fluid; ++i) {
-    row.clear();
-    for (std::uint32_t q = row_start[i]; q < row_start[i + 1]; ++q) row.emplace_back(pattern_cols_[q], pattern_entry_[q]);
-    std::sort(row.begin(), row.end());
-    for (std::size_t k = 0; k < row.size(); ++k) pattern_cols_[row_start[i] + k] = row[k].first, pattern_entry_[row_start[i] + k] = row[k].second;
-  }
-  matrix_.rows = n_fluid;
-  matrix_.row_end.resize(n_fluid);
-  matrix_.cols.resize(pattern_cols_.size());
-  matrix_.vals.resize(pattern_cols_.size());
-  matrix_.diag.resize(n_fluid);
-  pattern_builds_ = search.builds();
+    out[i] += s;
+  }, 0, n_fluid, [&](std::size_t i) {
+    n_[i] = self + slabs_.sum(i, 0);
+    p.rho[i] = scene_.materials[p.group[i]].density * n_[i];
+  });
 }
 
 // Per list entry: ∇_i W_ij and the Laplacian's pair weight w_ij = 2 Ṽ |∂W/∂r| r / ((r² + η²) ρ̄_ij);
@@ -145,84 +123,70 @@ void PressureProjection<D>::pair_terms(const SphParticles<D>& p, const NeighborS
   grad_.resize(entries * D), weight_.resize(entries), jump_.resize(entries);
   rate_.resize(n_fluid), wall_rhs_.resize(n_fluid), wall_diag_.resize(n_fluid);
   constexpr int W = 2;  // ṅ / Ṽ, Σ_j w_ij ρ̄_ij
-  slabs_.prepare(n_fluid, W);
-#pragma omp parallel
-  {
-    slabs_.clear_own();
-    double* out = slabs_.slab();
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n_fluid; ++i) {
-      double wall = 0, wall_diag = 0;
-      const double rho0_i = scene_.materials[p.group[i]].density;
-      // The direction to the walls within the support: Σ_b ∇_i W_ib, normalised.
-      double normal[D] = {};
-      for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it) {
-        if (*it < n_fluid) continue;
-        double d[3] = {0, 0, 0};
-        for (int a = 0; a < D; ++a) d[a] = p.x[i * D + a] - p.x[*it * D + a];
-        scene_.domain.min_image(d);
-        const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        if (r2 >= support2 || r2 == 0) continue;
-        const double r = std::sqrt(r2), fr = kernel_.gradient_factor(r, 1 / r);
-        for (int a = 0; a < D; ++a) normal[a] += fr * d[a];
-      }
-      double norm = 0;
-      for (int a = 0; a < D; ++a) norm += normal[a] * normal[a];
-      norm = std::sqrt(norm);
-      for (int a = 0; a < D; ++a) normal[a] = norm > 0 ? normal[a] / norm : 0;
-      for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it) {
-        const std::uint32_t j = *it;
-        const std::size_t e = it - list0;
-        double* g = grad_.data() + e * D;
-        double d[3] = {0, 0, 0};
-        for (int a = 0; a < D; ++a) d[a] = p.x[i * D + a] - p.x[j * D + a];
-        scene_.domain.min_image(d);
-        const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        if (r2 >= support2 || r2 == 0) {
-          for (int a = 0; a < D; ++a) g[a] = 0;
-          weight_[e] = 0;
-          continue;
-        }
-        const double r = std::sqrt(r2), fr = kernel_.gradient_factor(r, 1 / r);
-        double vg = 0;
-        for (int a = 0; a < D; ++a) g[a] = fr * d[a], vg += (p.v[i * D + a] - p.v[j * D + a]) * g[a];
-        const bool j_fluid = j < n_fluid;
-        const double rho_bar = j_fluid ? 0.5 * (rho0_i + scene_.materials[p.group[j]].density) : rho0_i;
-        const double w = -2 * volume_ * fr * r2 / ((r2 + eta2) * rho_bar);
-        weight_[e] = w;
-        out[i * W + 1] += w * rho_bar;
-        if (j_fluid) out[j * W + 1] += w * rho_bar;
-        if (j_fluid) {
-          out[i * W] += vg, out[j * W] += vg;
-        } else {
-          // A wall is a Neumann boundary, ∂p/∂n = ρ (v_adv − v_wall)·n / Δt, entered through the
-          // pair's mirror p_b = p_i + ρ g·(x_b − x_i) + ρ ((v_adv − g Δt − v_b)·n̂)(n̂·(x_b − x_i)) / Δt:
-          // the hydrostatic part exact in any direction, the approach along the wall's normal n̂
-          // only (from the fluid particle's wall neighbours), so that flow along a wall makes no
-          // pressure. Where the mirror is negative at the last pressure (a wall above the free
-          // surface) the wall particle is air, p_b = 0, as in the momentum equation.
-          double gd = 0, along = 0, approach = 0;
-          for (int a = 0; a < D; ++a) {
-            gd -= scene_.gravity[a] * d[a];
-            along -= normal[a] * d[a];
-            approach += (p.v[i * D + a] - dt * scene_.gravity[a] - p.v[j * D + a]) * normal[a];
-          }
-          const double jump = rho0_i * (gd + approach * along / dt);
-          if (p.p[i] + jump >= 0) wall += w * jump, jump_[e] = jump;
-          else wall_diag += w, jump_[e] = kAir;
-        }
-      }
-      wall_rhs_[i] = wall;
-      wall_diag_[i] = wall_diag;
+  pair_loop(n_fluid, W, n_fluid, [&](std::size_t i, double* out) {
+    double wall = 0, wall_diag = 0;
+    const double rho0_i = scene_.materials[p.group[i]].density;
+    // The direction to the walls within the support: Σ_b ∇_i W_ib, normalised.
+    double normal[D] = {};
+    for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it) {
+      if (*it < n_fluid) continue;
+      double d[3];
+      const double r2 = offset(p, i, *it, d);
+      if (r2 >= support2 || r2 == 0) continue;
+      const double r = std::sqrt(r2), fr = kernel_.gradient_factor(r, 1 / r);
+      for (int a = 0; a < D; ++a) normal[a] += fr * d[a];
     }
-#pragma omp barrier
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n_fluid; ++i) {
-      rate_[i] = volume_ * slabs_.sum(i, 0);
-      // Where the free surface cuts the support, the missing neighbours are air at p = 0.
-      wall_diag_[i] += std::max(lattice_weight_ - slabs_.sum(i, 1), 0.0) / scene_.materials[p.group[i]].density;
+    double norm = 0;
+    for (int a = 0; a < D; ++a) norm += normal[a] * normal[a];
+    norm = std::sqrt(norm);
+    for (int a = 0; a < D; ++a) normal[a] = norm > 0 ? normal[a] / norm : 0;
+    for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it) {
+      const std::uint32_t j = *it;
+      const std::size_t e = it - list0;
+      double* g = grad_.data() + e * D;
+      double d[3];
+      const double r2 = offset(p, i, j, d);
+      if (r2 >= support2 || r2 == 0) {
+        for (int a = 0; a < D; ++a) g[a] = 0;
+        weight_[e] = 0;
+        continue;
+      }
+      const double r = std::sqrt(r2), fr = kernel_.gradient_factor(r, 1 / r);
+      double vg = 0;
+      for (int a = 0; a < D; ++a) g[a] = fr * d[a], vg += (p.v[i * D + a] - p.v[j * D + a]) * g[a];
+      const bool j_fluid = j < n_fluid;
+      const double rho_bar = j_fluid ? 0.5 * (rho0_i + scene_.materials[p.group[j]].density) : rho0_i;
+      const double w = -2 * volume_ * fr * r2 / ((r2 + eta2) * rho_bar);
+      weight_[e] = w;
+      out[i * W + 1] += w * rho_bar;
+      if (j_fluid) out[j * W + 1] += w * rho_bar;
+      if (j_fluid) {
+        out[i * W] += vg, out[j * W] += vg;
+      } else {
+        // A wall is a Neumann boundary, ∂p/∂n = ρ (v_adv − v_wall)·n / Δt, entered through the
+        // pair's mirror p_b = p_i + ρ g·(x_b − x_i) + ρ ((v_adv − g Δt − v_b)·n̂)(n̂·(x_b − x_i)) / Δt:
+        // the hydrostatic part exact in any direction, the approach along the wall's normal n̂
+        // only (from the fluid particle's wall neighbours), so that flow along a wall makes no
+        // pressure. Where the mirror is negative at the last pressure (a wall above the free
+        // surface) the wall particle is air, p_b = 0, as in the momentum equation.
+        double gd = 0, along = 0, approach = 0;
+        for (int a = 0; a < D; ++a) {
+          gd -= scene_.gravity[a] * d[a];
+          along -= normal[a] * d[a];
+          approach += (p.v[i * D + a] - dt * scene_.gravity[a] - p.v[j * D + a]) * normal[a];
+        }
+        const double jump = rho0_i * (gd + approach * along / dt);
+        if (p.p[i] + jump >= 0) wall += w * jump, jump_[e] = jump;
+        else wall_diag += w, jump_[e] = kAir;
+      }
     }
-  }
+    wall_rhs_[i] = wall;
+    wall_diag_[i] = wall_diag;
+  }, 0, n_fluid, [&](std::size_t i) {
+    rate_[i] = volume_ * slabs_.sum(i, 0);
+    // Where the free surface cuts the support, the missing neighbours are air at p = 0.
+    wall_diag_[i] += std::max(lattice_weight_ - slabs_.sum(i, 1), 0.0) / scene_.materials[p.group[i]].density;
+  });
 }
 
 // Rows of −∇·(∇/ρ) over the fluid below the free surface; a surface particle's row is p = 0.
@@ -234,11 +198,11 @@ void PressureProjection<D>::assemble(std::size_t n_fluid) {
     double sum = 0;
     if (!surface_[i])
       for (std::uint32_t q = matrix_.row_start[i]; q < matrix_.row_start[i + 1]; ++q) {
-        const double w = weight_[pattern_entry_[q]];
+        const double w = weight_[pattern_.entry[q]];
         if (w == 0) continue;
         sum += w;
-        if (surface_[pattern_cols_[q]]) continue;  // a known p = 0
-        matrix_.cols[out] = pattern_cols_[q], matrix_.vals[out++] = -w;
+        if (surface_[pattern_.cols[q]]) continue;  // a known p = 0
+        matrix_.cols[out] = pattern_.cols[q], matrix_.vals[out++] = -w;
       }
     matrix_.row_end[i] = out;
     matrix_.diag[i] = surface_[i] ? 1 : sum + wall_diag_[i];
@@ -252,37 +216,25 @@ void PressureProjection<D>::wall_pressures(const SphParticles<D>& p, const Neigh
   const std::size_t n = p.n, n_fluid = p.fluid;
   if (n == n_fluid) return;
   const double support2 = 4 * kernel_.h * kernel_.h;
-  slabs_.prepare(n, 2);
-#pragma omp parallel
-  {
-    slabs_.clear_own();
-    double* out = slabs_.slab();
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n_fluid; ++i) {
-      const double rho0_i = scene_.materials[p.group[i]].density;
-      for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it) {
-        const std::uint32_t b = *it;
-        if (b < n_fluid) continue;
-        double d[3] = {0, 0, 0};
-        for (int a = 0; a < D; ++a) d[a] = p.x[i * D + a] - p.x[b * D + a];
-        scene_.domain.min_image(d);
-        const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        if (r2 >= support2) continue;
-        const double w = kernel_.value(std::sqrt(r2));
-        double gd = 0;
-        for (int a = 0; a < D; ++a) gd -= scene_.gravity[a] * d[a];
-        out[b * 2] += (p.p[i] + rho0_i * gd) * w;
-        out[b * 2 + 1] += w;
-      }
+  pair_loop(n, 2, n_fluid, [&](std::size_t i, double* out) {
+    const double rho0_i = scene_.materials[p.group[i]].density;
+    for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it) {
+      const std::uint32_t b = *it;
+      if (b < n_fluid) continue;
+      double d[3];
+      const double r2 = offset(p, i, b, d);
+      if (r2 >= support2) continue;
+      const double w = kernel_.value(std::sqrt(r2));
+      double gd = 0;
+      for (int a = 0; a < D; ++a) gd -= scene_.gravity[a] * d[a];
+      out[b * 2] += (p.p[i] + rho0_i * gd) * w;
+      out[b * 2 + 1] += w;
     }
-#pragma omp barrier
-#pragma omp for schedule(static)
-    for (std::size_t b = n_fluid; b < n; ++b) {
-      const double den = slabs_.sum(b, 1);
-      // Above a free surface the hydrostatic extrapolation goes negative: the wall particle is air.
-      p.p[b] = den > 0 ? std::max(slabs_.sum(b, 0) / den, 0.0) : 0;
-    }
-  }
+  }, n_fluid, n, [&](std::size_t b) {
+    const double den = slabs_.sum(b, 1);
+    // Above a free surface the hydrostatic extrapolation goes negative: the wall particle is air.
+    p.p[b] = den > 0 ? std::max(slabs_.sum(b, 0) / den, 0.0) : 0;
+  });
 }
 
 // v_i += Δt a_i, a_i = −(1/ρ0) L_i Σ_j Ṽ (p_j − p_i) ∇_i W_ij: the gradient of the difference form
@@ -295,49 +247,38 @@ void PressureProjection<D>::accelerate(const SphParticles<D>& p, const NeighborS
   const std::size_t n_fluid = p.fluid;
   const std::uint32_t* list0 = search.begin(0);
   constexpr int W = D + D * D;  // Σ_j (p_j − p_i) ∇_i W_ij, Σ_j (x_j − x_i) ⊗ ∇_i W_ij (both the same seen from j)
-  slabs_.prepare(n_fluid, W);
-#pragma omp parallel
-  {
-    slabs_.clear_own();
-    double* out = slabs_.slab();
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n_fluid; ++i) {
-      for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it) {
-        const std::uint32_t j = *it;
-        const std::size_t e = it - list0;
-        const bool j_fluid = j < n_fluid;
-        // A wall pair takes the Poisson equation's mirror; an air one (above the free surface)
-        // is out of the support.
-        if (!j_fluid && (jump_[e] == kAir || weight_[e] == 0)) continue;
-        const double* g = grad_.data() + e * D;
-        double d[3] = {0, 0, 0};
-        for (int a = 0; a < D; ++a) d[a] = p.x[i * D + a] - p.x[j * D + a];
-        scene_.domain.min_image(d);
-        const double dp = j_fluid ? p.p[j] - p.p[i] : jump_[e];
-        for (int a = 0; a < D; ++a) {
-          out[i * W + a] += dp * g[a];
-          if (j_fluid) out[j * W + a] += dp * g[a];
-          for (int b = 0; b < D; ++b) {
-            out[i * W + D + a * D + b] -= d[a] * g[b];
-            if (j_fluid) out[j * W + D + a * D + b] -= d[a] * g[b];
-          }
+  pair_loop(n_fluid, W, n_fluid, [&](std::size_t i, double* out) {
+    for (const std::uint32_t* it = search.begin(i); it != search.end(i); ++it) {
+      const std::uint32_t j = *it;
+      const std::size_t e = it - list0;
+      const bool j_fluid = j < n_fluid;
+      // A wall pair takes the Poisson equation's mirror; an air one (above the free surface)
+      // is out of the support.
+      if (!j_fluid && (jump_[e] == kAir || weight_[e] == 0)) continue;
+      const double* g = grad_.data() + e * D;
+      double d[3];
+      offset(p, i, j, d);
+      const double dp = j_fluid ? p.p[j] - p.p[i] : jump_[e];
+      for (int a = 0; a < D; ++a) {
+        out[i * W + a] += dp * g[a];
+        if (j_fluid) out[j * W + a] += dp * g[a];
+        for (int b = 0; b < D; ++b) {
+          out[i * W + D + a * D + b] -= d[a] * g[b];
+          if (j_fluid) out[j * W + D + a * D + b] -= d[a] * g[b];
         }
       }
     }
-#pragma omp barrier
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n_fluid; ++i) {
-      double m[D * D], l[D * D];
-      for (int k = 0; k < D * D; ++k) m[k] = volume_ * slabs_.sum(i, D + k);
-      invert_or_identity<D>(m, l);
-      const double scale = dt * volume_ / scene_.materials[p.group[i]].density;
-      for (int a = 0; a < D; ++a) {
-        double grad = 0;
-        for (int b = 0; b < D; ++b) grad += l[a * D + b] * slabs_.sum(i, b);
-        p.v[i * D + a] -= scale * grad;
-      }
+  }, 0, n_fluid, [&](std::size_t i) {
+    double m[D * D], l[D * D];
+    for (int k = 0; k < D * D; ++k) m[k] = volume_ * slabs_.sum(i, D + k);
+    invert_or_identity<D>(m, l);
+    const double scale = dt * volume_ / scene_.materials[p.group[i]].density;
+    for (int a = 0; a < D; ++a) {
+      double grad = 0;
+      for (int b = 0; b < D; ++b) grad += l[a * D + b] * slabs_.sum(i, b);
+      p.v[i * D + a] -= scale * grad;
     }
-  }
+  });
 }
 
 template <int D>
@@ -345,7 +286,8 @@ PressureSolveStats PressureProjection<D>::project(const SphParticles<D>& p, cons
   const std::size_t n_fluid = p.fluid;
   const ImplicitPressureSpec& ps = scene_.sph.implicit_pressure;
   PressureSolveStats st;
-  if (pattern_builds_ != search.builds() || matrix_.rows != n_fluid) build_pattern(p, search);
+  if (!pattern_.current(search, n_fluid, matrix_.rows)) build_pair_pattern(search, n_fluid, matrix_, pattern_);
+  matrix_.diag.resize(n_fluid);
   pair_terms(p, search, dt);
   surface_.resize(n_fluid);
   rhs_.resize(n_fluid);

@@ -17,6 +17,7 @@
 
 #include "core/pair_slabs.hpp"
 #include "methods/sph/kernel.hpp"
+#include "methods/sph/pair_pattern.hpp"
 #include "methods/sph/particles.hpp"
 #include "neighbors/neighbor_search.hpp"
 #include "solvers/linear_solver.hpp"
@@ -42,7 +43,9 @@ class PressureProjection {
   std::size_t bytes() const;
 
  private:
-  void build_pattern(const SphParticles<D>& p, const NeighborSearch& search);
+  template <class Pair, class Fold>
+  void pair_loop(std::size_t rows, int width, std::size_t n_fluid, Pair pair, std::size_t lo, std::size_t hi, Fold fold);
+  double offset(const SphParticles<D>& p, std::size_t i, std::size_t j, double* d) const;
   void pair_terms(const SphParticles<D>& p, const NeighborSearch& search, double dt);
   void assemble(std::size_t n_fluid);
   void wall_pressures(const SphParticles<D>& p, const NeighborSearch& search);
@@ -57,8 +60,7 @@ class PressureProjection {
   std::vector<std::uint8_t> surface_;  // fluid particles at the free surface
   ComponentMatrix<1> matrix_;
   LinearSolver<1> solver_;
-  std::vector<std::uint32_t> pattern_cols_, pattern_entry_;
-  std::size_t pattern_builds_ = 0;
+  PairPattern pattern_;
   PairSlabs slabs_;
 };
 

@@ -569,7 +569,7 @@ StepStats Sph<D>::advance_projected() {
   }
   r.max_accel = std::sqrt(max_acc2), r.max_mu = max_mu;
   r.max_speed = std::max(std::sqrt(max_v2), integrator_.max_wall_speed());
-  StepStats st = integrator_.projected_step_size(r, t, clock_.step, viscous_ && !implicit_);
+  StepStats st = integrator_.step_size(r, t, clock_.step, viscous_ && !implicit_, false);
   const double dt = st.dt;
   if (viscous_) laws_.evaluate(p_, true, dt);  // the laws' state advances once per step
 
