@@ -23,6 +23,5 @@ output: {vtk_interval: 0.5, probe_interval: 0.01}
 probes:
   - {type: hydrostatic, name: hydrostatic, settle: 0.5}
 variants:
-  # The implicit pressure solver (docs/scenes.md): no equation of state, so no sound speed, and no
-  # acoustic mode for an artificial viscosity to damp.
-  implicit: {"sph.pressure": implicit, "sph.sound_speed": ~, "sph.artificial_viscosity": ~}
+  # The implicit pressure solver (docs/scenes.md): the step is no longer the acoustic one.
+  implicit: {"sph.pressure": implicit}

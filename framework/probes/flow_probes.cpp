@@ -212,7 +212,6 @@ class HydrostaticProbe final : public Probe {
     settle_ = a.number("settle");
     g_ = gravity_magnitude(s);
     rho0_ = s.materials[0].density;
-    if (s.sph.pressure == PressureSolver::implicit) incompressible_ = true, free_surface_ = s.sph.implicit_pressure.free_surface;
   }
   std::vector<std::string> columns() const override {
     return {"t", "pressure_error", "density_error", "density_deviation", "surface", "surface_drift"};
@@ -226,7 +225,7 @@ class HydrostaticProbe final : public Probe {
     for (std::size_t i = 0; i < n_fluid; ++i) {
       top = std::max(top, x[i * dim_ + up]);
       bottom = std::min(bottom, x[i * dim_ + up]);
-      if (!free_surface_particle(rho[i])) deviation = std::max(deviation, std::abs(rho[i] / rho0_ - 1));
+      deviation = std::max(deviation, std::abs(rho[i] / rho0_ - 1));
     }
     // The free surface lies half a spacing above the top particles; depth is measured from it.
     const double surface = top + 0.5 * dx_, depth = surface - bottom + 0.5 * dx_;
@@ -234,10 +233,9 @@ class HydrostaticProbe final : public Probe {
     for (std::size_t i = 0; i < n_fluid; ++i) {
       const double p_exact = rho0_ * g_ * (surface - x[i * dim_ + up]);
       sum += (p[i] - p_exact) * (p[i] - p_exact);
-      // The density the equation of state needs for the hydrostatic pressure at this depth (the
-      // implicit solve's target is rho0 everywhere).
-      const double rho_exact = incompressible_ ? rho0_ : eos_.density(p_exact);
-      if (!free_surface_particle(rho[i])) rho_err = std::max(rho_err, std::abs(rho[i] / rho_exact - 1));
+      // The density the equation of state needs for the hydrostatic pressure at this depth.
+      const double rho_exact = eos_.density(p_exact);
+      rho_err = std::max(rho_err, std::abs(rho[i] / rho_exact - 1));
     }
     const double p_err = std::sqrt(sum / n_fluid) / (rho0_ * g_ * depth);
     // Drift from the first sample (kept in the rows, so a resumed run measures from the same start).
@@ -265,22 +263,15 @@ class HydrostaticProbe final : public Probe {
     errors.push_back({{"name", "density_error"},
                       {"norm", "max over particles and time of |rho/rho_hydrostatic - 1|"},
                       {"value", rho_max},
-                      {"reference", incompressible_ ? "rho0, over the particles below the free surface (the implicit solve's rows)"
-                                                    : "Tait density of the hydrostatic pressure at the particle's depth"}});
+                      {"reference", "Tait density of the hydrostatic pressure at the particle's depth"}});
     errors.push_back({{"name", "surface_drift"}, {"norm", "max over time of |z_top(t) - z_top(0)| / dx"}, {"value", drift},
                       {"reference", "initial free surface"}});
   }
 
  private:
-  // Under implicit pressure the density is a kernel sum, short by construction at the free surface
-  // (the particles the solve leaves at p = 0): they are not counted in the density errors.
-  bool free_surface_particle(double rho) const { return incompressible_ && rho / rho0_ < free_surface_; }
-
   int dim_;
   double dx_, settle_ = 0.5, g_ = 9.81, rho0_ = 1000;
   TaitEquationOfState eos_;
-  bool incompressible_ = false;
-  double free_surface_ = 0;
 };
 
 // Velocity across a channel against plane Poiseuille flow: Newtonian start-up (Morris et al.

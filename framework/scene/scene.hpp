@@ -177,15 +177,11 @@ struct ImplicitViscositySpec {
   int max_unconverged_steps = 10;
 };
 
-// Incompressible pressure (sph.pressure: implicit): the pressure Poisson equation of a projection,
-// solved by conjugate gradients with IC(0) to |r| <= tolerance |b|; `density_relaxation` (γ) is
-// the share of a compression corrected per step; fluid particles whose kernel sum is below
-// `free_surface` (of a full support's) are the free surface, where p = 0.
+// Implicit pressure (sph.pressure: implicit): the pressure at the end of the step from the
+// linearised equation of state, one conjugate-gradient solve per step to |r| <= tolerance |b|.
 struct ImplicitPressureSpec {
   double tolerance = 1e-6;
   int max_iterations = 2000;
-  double density_relaxation = 0.1;
-  double free_surface = 0.9;
   int max_unconverged_steps = 10;
 };
 

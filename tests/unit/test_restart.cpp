@@ -97,12 +97,11 @@ TEST(Restart, KilledAndResumedImplicitViscosityEndsBitIdentical) {
                   " --set time.end=5 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q", "front.csv");
 }
 
-// The implicit pressure solve starts from the last step's pressure, which is a restart field under
-// it (and σ_n is the last step's). 50 x 50 particles to t = 2.4 s: 1.4 s of wall time measured.
+// The implicit pressure step (its solve starts from the pressure of the step's density) killed and
+// resumed: 25 x 25 particles to t = 8 s, over a second of wall time.
 TEST(Restart, KilledAndResumedImplicitPressureEndsBitIdentical) {
   kill_and_resume("implicit_pressure", source_path("configs/verification/still_water.yaml"),
-                  " --variant implicit --set sph.spacing=0.01 --set time.end=2.4 --set run.deterministic=true"
-                  " --set output.checkpoint_interval=0.2 -q",
+                  " --variant implicit --set time.end=8 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q",
                   "hydrostatic.csv");
 }
 

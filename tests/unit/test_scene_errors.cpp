@@ -93,9 +93,9 @@ const std::vector<BadScene>& bad_scenes() {
        "{file}:9:3: sph.cfll: unknown key 'cfll' (did you mean 'cfl'?); valid keys: spacing, smoothing_ratio, "
        "sound_speed, artificial_viscosity, density_diffusion, cfl, max_density_error, skin, viscosity, implicit, pressure, "
        "implicit_pressure"},
-      {"implicit_pressure_has_no_sound_speed", "  sound_speed: 20\n", "  sound_speed: 20\n  pressure: implicit\n", {},
-       "{file}:8:16: sph.sound_speed: 'sound_speed' has no meaning with 'pressure: implicit' (the pressure solves for "
-       "constant density; there is no equation of state); remove it, or with a variant set it to ~"},
+      {"implicit_pressure_without_density_diffusion", "  sound_speed: 20\n",
+       "  sound_speed: 20\n  pressure: implicit\n  density_diffusion: 0.1\n", {},
+       "{file}:10:22: sph.density_diffusion: 'density_diffusion' is not available with 'pressure: implicit'"},
       {"implicit_pressure_settings_need_it", "  sound_speed: 20\n", "  sound_speed: 20\n  implicit_pressure: {tolerance: 1e-8}\n", {},
        "{file}:9:22: sph.implicit_pressure: the implicit pressure solver's settings need 'pressure: implicit'"},
       {"duplicate_key", "  sound_speed: 20\n", "  sound_speed: 20\n  spacing: 0.01\n", {},

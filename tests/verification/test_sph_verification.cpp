@@ -49,35 +49,6 @@ TEST(Verification, StillWater2DDensityDiffusionRemovesTheLateScatter) {
   EXPECT_LT(m["max_surface_drift_spacings"].get<double>(), 0.015);
 }
 
-// The implicit pressure solver (the scene's `implicit` variant: a projection, docs/scenes.md) on the
-// same column. Without an equation of state the Tait-based bounds do not apply: the density is the
-// kernel sum, short at the free surface by construction, and the particles below the surface row
-// are counted. The surface particles take p = 0 half a spacing below the free surface, a
-// first-order error of 0.5 dx / H: measured 2.01 % at 25 x 25 and 1.16 % at 50 x 50 particles
-// (bounds 1.3x), falling by at least 1.5x per halving. The densities below the surface row within
-// 3.4 % and 6.5 % (the second row, short of its upper neighbours as the surface row sits a little
-// higher), the surface within 0.06 and 0.12 spacings. The step is set by the force, not by a sound
-// speed: 130 and 184 steps for 2 s, where WCSPH takes 5 700 at 25 x 25.
-TEST(Verification, StillWater2DImplicitPressure) {
-  auto coarse = run_scene("still_water.yaml", "still_water_2d_implicit", "--variant implicit --set output.vtk=false");
-  auto fine = run_scene("still_water.yaml", "still_water_2d_implicit_fine",
-                        "--variant implicit --set output.vtk=false --set sph.spacing=0.01");
-  const auto& c = coarse["metrics"];
-  const auto& f = fine["metrics"];
-  EXPECT_LT(c["pressure_error"].get<double>(), 0.026);
-  EXPECT_LT(f["pressure_error"].get<double>(), 0.0151);
-  EXPECT_GT(c["pressure_error"].get<double>() / f["pressure_error"].get<double>(), 1.5) << "first order in dx";
-  EXPECT_LT(c["max_density_error"].get<double>(), 0.045);
-  EXPECT_LT(f["max_density_error"].get<double>(), 0.085);
-  EXPECT_LT(c["max_surface_drift_spacings"].get<double>(), 0.075);
-  EXPECT_LT(f["max_surface_drift_spacings"].get<double>(), 0.16);
-  EXPECT_LT(coarse["steps"].get<int>(), 170);
-  EXPECT_LT(fine["steps"].get<int>(), 240);
-  EXPECT_EQ(coarse["implicit_pressure"]["unconverged_steps"], 0);
-  EXPECT_EQ(coarse["dt_limiter_steps"]["force"].get<int>() + coarse["dt_limiter_steps"].value("end", 0), coarse["steps"].get<int>())
-      << "at rest, the force (gravity) sets the step";
-}
-
 // The same in 3D, 8 x 8 x 12 particles, 1 s: pressure 1.3 %, density 0.05 %, drift 0.007 spacings.
 TEST(Verification, StillWater3D) {
   auto s = run_scene("still_water_3d.yaml", "still_water_3d");

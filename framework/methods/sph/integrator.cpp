@@ -29,10 +29,16 @@ StepStats PredictorCorrector<D>::step_size(const StepRates& r, double t, std::in
                                            bool acoustic) const {
   StepStats st;
   const double inf = std::numeric_limits<double>::infinity();
-  if (acoustic) st.dt = scene_.sph.cfl * h_ / (c0_ + r.max_vterm), st.limiter = "acoustic";
+  if (acoustic) st.dt = scene_.sph.cfl * (h_ / (c0_ + r.max_vterm)), st.limiter = "acoustic";
   else st.dt = r.max_speed > 0 ? scene_.sph.cfl * h_ / r.max_speed : inf, st.limiter = "velocity";
   const double dt_f = r.max_accel > 0 ? std::sqrt(h_ / r.max_accel) : inf;
   if (scene_.sph.cfl * dt_f < st.dt) st.dt = scene_.sph.cfl * dt_f, st.limiter = "force";
+  // Monaghan's artificial viscosity is an explicit viscosity of about alpha c0 H / 8 (2D) to / 10
+  // (3D) (Monaghan 2005): without the acoustic limit, Morris's viscous bound applies to it.
+  if (!acoustic && scene_.sph.artificial_viscosity > 0) {
+    const double dt_av = h_ / (scene_.sph.artificial_viscosity * c0_);
+    if (dt_av < st.dt) st.dt = dt_av, st.limiter = "artificial_viscosity";
+  }
   if (explicit_viscosity && r.max_mu > 0) {
     const double dt_nu = 0.125 * h_ * h_ * rho0_min_ / r.max_mu;
     if (dt_nu < st.dt) st.dt = dt_nu, st.limiter = "viscous";

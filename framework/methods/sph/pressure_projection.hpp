@@ -1,66 +1,69 @@
-// Implicit pressure (sph.pressure: implicit; experimental, docs/scenes.md): a projection,
-// incompressible SPH after Cummins & Rudman (1999) and Shao & Lo (2003), with the
-// density-invariance correction of Asai et al. (2012) limited to compression. Each step solves the
-// pressure Poisson equation
-//   −∇·(∇p/ρ)_i = ṅ_i(v_adv)/Δt + γ max(n_i − 1, 0)/Δt²,
-// n_i = Ṽ Σ_j W_ij the kernel sum relative to a resting lattice's and ṅ_i = Ṽ Σ_j (v_i − v_j)·∇W_ij
-// its rate at the velocity v_adv of every force but the pressure. The Laplacian is Morris et al.'s
-// (1997) pair form, a symmetric M-matrix over the fluid, solved by the linear-solver component
-// (conjugate gradients, IC(0)) from the last step's pressure. Walls are Neumann boundaries through
-// each pair's mirror (pair_terms()); fluid particles whose kernel sum is below the free-surface
-// fraction are the free surface, p = 0 (Lee et al. 2008). The pressure acceleration is the
-// corrected gradient of accelerate().
+// Implicit pressure (sph.pressure: implicit): the weakly compressible equations with the pressure
+// taken at the end of the step, as implicit compressible SPH does (Gissler et al. 2017). Tait's
+// equation of state is linearised at the step's start, p_k^{n+1} = p_k^n + c_k² (ρ_k^{n+1} − ρ_k^n)
+// with c_k² = dp/dρ, the density follows the continuity equation at the new velocities, and the
+// velocities take the new pressure's acceleration:
+//   ρ^{n+1} = ρ^n + Δt Σ_j m_j (v_k − v_j)^{n+1}·∇W_kj,  v^{n+1} = v_adv + Δt a_p(p^{n+1}),
+// a_p,i = −Σ_j m_j (p_i/ρ_i² + p_j/ρ_j²) ∇W_ij, WCSPH's forms, with v_adv the velocity of every
+// force but the pressure (the step's other parts see the start's pressure, which the solve then
+// replaces: an incremental correction). In π = p/ρ² (ρ at the step's start) this is one symmetric positive
+// definite system, diag(m ρ²/c²) π + Δt² M(−Δρ̇(a_p(π))) = m (p^n/c² + Δt ρ̇(v_adv)): the first term
+// is the fluid's compressibility, the second the acoustic coupling, which the acoustic step of
+// WCSPH resolves explicitly. Conjugate gradients with a Jacobi preconditioner solve it without
+// forming it (two pair passes per iteration), from π^n. Boundary particles are unknowns with rows
+// of their own, as WCSPH's dynamic boundary particles (Crespo et al. 2007) have their own density.
+// Acoustic modes are damped (backward Euler) instead of carried, and the step is the flow's.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
 #include "core/pair_slabs.hpp"
+#include "methods/sph/equation_of_state.hpp"
 #include "methods/sph/kernel.hpp"
-#include "methods/sph/pair_pattern.hpp"
 #include "methods/sph/particles.hpp"
 #include "neighbors/neighbor_search.hpp"
-#include "solvers/linear_solver.hpp"
 
 namespace cf {
 
 struct PressureSolveStats {
   int iterations = 0;
-  std::size_t rows = 0;  // unknowns (fluid particles below the free surface)
+  std::size_t rows = 0;  // unknowns: fluid particles and the boundary particles within their reach
   bool converged = true;
 };
 
 template <int D>
 class PressureProjection {
  public:
-  PressureProjection(const Scene& scene, const CubicSpline& kernel, const std::vector<BoundaryGroup>& groups);
-  // n_i over the fluid at the current positions; p.rho = ρ0 n_i for the output and the density check.
-  void densities(const SphParticles<D>& p, const NeighborSearch& search);
-  // p.v holds the fluid's velocity before the pressure and the boundary particles' velocity over
-  // the step; writes p.p (fluid and walls) and adds Δt a_p to the fluid's velocity. Call
-  // densities() first.
+  PressureProjection(const Scene& scene, const CubicSpline& kernel, const std::vector<BoundaryGroup>& groups,
+                     const std::vector<TaitEquationOfState>& eos);
+  // At the step's start positions: the kernel gradients, and the pressure acceleration of p.p
+  // (the start's, which the pair pass applies).
+  void begin_step(const SphParticles<D>& p, const NeighborSearch& search);
+  // After begin_step(): p.v holds the fluid's velocity with the pressure of ρ^n (p.p) and the boundary particles'
+  // velocity over the step; replaces Δt a_p(p^n) by Δt a_p(p^{n+1}) in the fluid's velocity and
+  // advances every density to ρ^{n+1}.
   PressureSolveStats project(const SphParticles<D>& p, const NeighborSearch& search, double dt);
   std::size_t bytes() const;
 
  private:
   template <class Pair, class Fold>
   void pair_loop(std::size_t rows, int width, std::size_t n_fluid, Pair pair, std::size_t lo, std::size_t hi, Fold fold);
-  double offset(const SphParticles<D>& p, std::size_t i, std::size_t j, double* d) const;
-  void pair_terms(const SphParticles<D>& p, const NeighborSearch& search, double dt);
-  void assemble(std::size_t n_fluid);
-  void wall_pressures(const SphParticles<D>& p, const NeighborSearch& search);
-  void accelerate(const SphParticles<D>& p, const NeighborSearch& search, double dt);
+  void gradients(const SphParticles<D>& p, const NeighborSearch& search);
+  // w = a_p(x) over the fluid (x = π; `clamp`: a wall without adhesion only pushes).
+  void accelerations(const SphParticles<D>& p, const NeighborSearch& search, const double* x, bool clamp);
+  // out_k = Σ_j m_j (u_k − u_j)·∇W_kj for every particle, u = p.v (velocities) or w (fluid only).
+  void rates(const SphParticles<D>& p, const NeighborSearch& search, const double* u, bool walls_move, double* out);
+  void apply(const SphParticles<D>& p, const NeighborSearch& search, double dt, const double* x, double* y);
+  template <class Term>
+  double sum(std::size_t n, Term term);
 
   const Scene& scene_;
   const CubicSpline& kernel_;
   const std::vector<BoundaryGroup>& groups_;
-  double volume_ = 0;  // Ṽ: a particle inside a resting lattice has n = 1
-  double lattice_weight_ = 0;  // Σ_j w_ij ρ̄ over a full lattice: a row's diagonal inside the fluid
-  std::vector<double> n_, grad_, weight_, jump_, rate_, wall_rhs_, wall_diag_, rhs_;
-  std::vector<std::uint8_t> surface_;  // fluid particles at the free surface
-  ComponentMatrix<1> matrix_;
-  LinearSolver<1> solver_;
-  PairPattern pattern_;
+  const std::vector<TaitEquationOfState>& eos_;
+  std::vector<double> grad_, w_, start_acceleration_, w_rate_, rate_, mass_term_, diag_, rhs_, x_, r_, z_, d_, q_, partials_;
+  std::vector<std::uint8_t> active_;
   PairSlabs slabs_;
 };
 

@@ -117,7 +117,6 @@ class Sph final : public Method {
   void restore_counters(const std::map<std::string, std::int64_t>& saved) override { solver_counters_ = saved; }
   void report(nlohmann::json& summary) const override;
   std::vector<std::string> warnings() const override {
-    if (projected_) return {};
     if (auto w = compressibility_warning(model_, p_.x, p_.fluid)) return {*w};
     return {};
   }
@@ -129,9 +128,7 @@ class Sph final : public Method {
   void build_list();
   StepRates evaluate(bool commit, double dt);
   void viscosity(bool commit, double dt);
-  void pressures() {
-    if (!projected_) tait_pressures(eos_, p_.group, p_.rho, p_.p, p_.n);
-  }
+  void pressures() { tait_pressures(eos_, p_.group, p_.rho, p_.p, p_.n); }
   StepStats advance_projected();
   void count_pressure_solve(const PressureSolveStats& solve, double t, double dt, StepStats& st);
   void viscous_solve_done(const ViscousSolveStats& solve, double t, double dt, StepStats& st);
@@ -155,7 +152,7 @@ class Sph final : public Method {
   bool viscous_ = false, needs_normal_stress_ = false;
   bool wall_geometry_ = false;  // boundary particles know their wall's normal and distance
   bool implicit_ = false;       // backward-Euler viscous solve instead of the explicit term
-  bool projected_ = false;      // implicit pressure (a projection) instead of the equation of state
+  bool projected_ = false;      // implicit pressure: the pressure at the step's end, no acoustic limit
   SphParticles<D> p_;
   VelocityGradient<D> velocity_gradient_;
   NormalStress<D> normal_stress_;
@@ -164,7 +161,6 @@ class Sph final : public Method {
   PairPass<D> pair_pass_;
   ImplicitViscosity<D> implicit_viscosity_;
   PressureProjection<D> projection_;
-  std::vector<double> pressure_start_;  // implicit pressure: p at the step's start (a failed step's)
   int unconverged_pressure_steps_ = 0;
   bool pressure_unconverged_before_ = false;
   std::size_t pressure_unconverged_runs_ = 0;
@@ -202,7 +198,7 @@ Sph<D>::Sph(const RunModel& model)
       wall_laws_(model, groups_),
       pair_pass_(scene_, kernel_, groups_),
       implicit_viscosity_(scene_, kernel_, groups_),
-      projection_(scene_, kernel_, groups_),
+      projection_(scene_, kernel_, groups_, eos_),
       integrator_(scene_, groups_, min_reference_density(eos_)) {
   const Scene& scene = scene_;
   for (const auto& m : scene.materials) {
@@ -224,9 +220,7 @@ void Sph<D>::declare(ParticleStore& s) {
   f("position", D, true, true);
   f("velocity", D, true, true);
   f("density", 1, true, true);
-  // The implicit solve starts from the last pressure, and σ_n = max(p, 0) is the last step's: a
-  // resumed run needs it. WCSPH's follows from the density.
-  f("pressure", 1, true, projected_);
+  f("pressure", 1, true, false);
   f("mass", 1, false, true);
   f("group", 1, true, true, FieldType::i32);
   // Predictor–corrector: the state at the start of the step, and the rates.
@@ -302,12 +296,7 @@ void Sph<D>::setup(ParticleStore& store) {
     const TaitEquationOfState& eos = eos_[sd.group];
     p_.m[i] = eos.rho0 * volume;
     p_.rho[i] = eos.rho0;
-    p_.p[i] = 0;
-    if (scene_.regions[sd.region].hydrostatic) {
-      const double p_static = eos.rho0 * g * (along_g(sd.x) - surface[sd.region]);
-      if (projected_) p_.p[i] = p_static;  // the first solve's start
-      else p_.rho[i] = eos.density(p_static);
-    }
+    if (scene_.regions[sd.region].hydrostatic) p_.rho[i] = eos.density(eos.rho0 * g * (along_g(sd.x) - surface[sd.region]));
     if (p_.normal) {
       for (int a = 0; a < D; ++a) p_.normal[i * D + a] = sd.n[a];
       p_.wall_dist[i] = sd.wall_distance;
@@ -336,16 +325,11 @@ void Sph<D>::setup(ParticleStore& store) {
       if (!std::isfinite(column_surface[j])) continue;
       const double depth = along_g({p_.x[j * D], p_.x[j * D + 1], D == 3 ? p_.x[j * D + 2] : 0}) - column_surface[j];
       const TaitEquationOfState& eos = eos_[p_.group[j]];
-      if (depth <= 0) continue;
-      if (projected_) p_.p[j] = eos.rho0 * g * depth;
-      else p_.rho[j] = eos.density(eos.rho0 * g * depth);
+      if (depth > 0) p_.rho[j] = eos.density(eos.rho0 * g * depth);
     }
   }
   check_overlaps();
   prepare_wall_laws();
-  if (projected_) {
-    projection_.densities(p_, search_);
-  }
   pressures();
 }
 
@@ -435,7 +419,6 @@ void Sph<D>::resume(ParticleStore& store) {
   update_fluid_count();
   search_.build(p_.x_build, p_.n, p_.fluid);
   pressures();
-  if (projected_) projection_.densities(p_, search_);
 }
 
 // γ̇, σ_n and μ_app at the current velocities (commit: the laws advance their state by dt).
@@ -478,8 +461,7 @@ StepRates Sph<D>::evaluate(bool commit, double dt) {
 template <int D>
 std::size_t Sph<D>::auxiliary_bytes() const {
   return search_.allocated_bytes() + velocity_gradient_.bytes() + pair_pass_.bytes() + laws_.bytes() + wall_laws_.bytes() +
-         normal_stress_.bytes() + (implicit_ ? implicit_viscosity_.bytes() : 0) + (projected_ ? projection_.bytes() : 0) +
-         pressure_start_.capacity() * sizeof(double);
+         normal_stress_.bytes() + (implicit_ ? implicit_viscosity_.bytes() : 0) + (projected_ ? projection_.bytes() : 0);
 }
 
 template <int D>
@@ -553,12 +535,13 @@ StepStats Sph<D>::advance_projected() {
   const double t = clock_.time;
   integrator_.begin(p_);
   laws_.back_up();
-  pressure_start_.assign(p_.p, p_.p + p_.n);
-  projection_.densities(p_, search_);
   if (viscous_) viscosity(false, 0);
   StepRates r;
-  r.max_vterm = pair_pass_.run(p_, search_, viscous_ && !implicit_, nullptr, false);
+  r.max_vterm = pair_pass_.run(p_, search_, viscous_ && !implicit_);
   if (wall_laws_.any()) wall_laws_.apply(p_, search_, true);
+  // The force limit counts the start's pressure too: without it the L-flow of No.5 (quick) ran to
+  // 246 mm against WCSPH's 122 (117 with it), its steps twice as long.
+  projection_.begin_step(p_, search_);
   double max_acc2 = 0, max_v2 = 0, max_mu = 0;
 #pragma omp parallel for schedule(static) reduction(max : max_acc2, max_v2, max_mu)
   for (std::size_t i = 0; i < p_.fluid; ++i) {
@@ -590,10 +573,8 @@ StepStats Sph<D>::advance_projected() {
   integrator_.advance_positions(p_, dt);
   integrator_.move_boundaries(p_, t, t + dt, p_.x, p_.xn);
   integrator_.wrap_periodic(p_);
-  // The output's density at the new positions, while the list still holds every pair (the next
-  // step computes it again, after a rebuild if there is one).
-  if (!search_.needs_rebuild(p_.x, p_.n)) projection_.densities(p_, search_);
   check(dt);
+  pressures();
   if (implicit_) viscous_solve_done(solve, t, dt, st);
   count_pressure_solve(pressure, t, dt, st);
   clock_.time = t + dt;
@@ -659,11 +640,9 @@ void Sph<D>::report(nlohmann::json& summary) const {
     const ImplicitPressureSpec& ps = scene_.sph.implicit_pressure;
     const double steps = double(c.at("pressure_steps"));
     summary["implicit_pressure"] = {
-        {"method", "projection: pressure Poisson equation, conjugate gradients, IC(0) preconditioner"},
+        {"method", "linearised equation of state at the step's end, matrix-free conjugate gradients, Jacobi preconditioner"},
         {"tolerance", ps.tolerance},
         {"max_iterations", ps.max_iterations},
-        {"density_relaxation", ps.density_relaxation},
-        {"free_surface", ps.free_surface},
         {"max_unconverged_steps", ps.max_unconverged_steps},
         {"steps", c.at("pressure_steps")},
         {"iterations_mean", double(c.at("pressure_iterations")) / steps},
@@ -728,7 +707,6 @@ void Sph<D>::restore_last_good() {
   integrator_.restore(p_);
   laws_.restore();
   pressures();
-  if (projected_ && pressure_start_.size() == p_.n) std::copy(pressure_start_.begin(), pressure_start_.end(), p_.p);
 }
 
 template <int D>
@@ -738,10 +716,7 @@ void Sph<D>::check(double dt) {
     for (int a = 0; a < D; ++a)
       if (!std::isfinite(p_.x[i * D + a]) || !std::isfinite(p_.v[i * D + a])) return true;
     if (!std::isfinite(p_.rho[i])) return true;
-    if (i >= p_.fluid) return false;
-    // Under implicit pressure a free surface is under-dense by construction: only compression counts.
-    const double error = p_.rho[i] / eos_[p_.group[i]].rho0 - 1;
-    return (projected_ ? error > limit : std::abs(error) > limit) || !scene_.domain.inside(p_.x + i * D);
+    return i < p_.fluid && (std::abs(p_.rho[i] / eos_[p_.group[i]].rho0 - 1) > limit || !scene_.domain.inside(p_.x + i * D));
   };
   std::size_t first = p_.n;
 #pragma omp parallel for schedule(static) reduction(min : first)
@@ -757,7 +732,7 @@ void Sph<D>::check(double dt) {
   }
   const double rho0 = eos_[p_.group[i]].rho0;
   if (what.empty() && !std::isfinite(p_.rho[i])) what = "density", value = p_.rho[i];
-  if (what.empty() && (projected_ ? p_.rho[i] / rho0 - 1 > limit : std::abs(p_.rho[i] / rho0 - 1) > limit))
+  if (what.empty() && std::abs(p_.rho[i] / rho0 - 1) > limit)
     what = fmt::format("density error rho/rho0 - 1 (limit {:g})", limit), value = p_.rho[i] / rho0 - 1;
   if (what.empty()) what = "a position outside the domain: coordinate", value = p_.x[i * D + D - 1];
   const bool fluid = i < p_.fluid;
@@ -780,14 +755,11 @@ void Sph<D>::explain(std::ostream& out) const {
   double lo = hmax;
   for (std::size_t i = 0; i < p_.fluid; ++i) lo = std::min(lo, p_.x[i * D + D - 1]);
   const double height = hmax - lo + dx_;
+  out << fmt::format("  sound speed c0 = {:g} m/s; expected density variation g L / c0^2 = {:.3g} (L = {:g} m)\n", c0,
+                     g * height / (c0 * c0), height);
   if (projected_)
-    out << fmt::format("  pressure: implicit (projection; Poisson equation by IC(0) conjugate gradients to {:g}, density "
-                       "relaxation {:g}, free surface below {:g} of a full kernel sum); fluid height {:g} m\n",
-                       scene_.sph.implicit_pressure.tolerance, scene_.sph.implicit_pressure.density_relaxation,
-                       scene_.sph.implicit_pressure.free_surface, height);
-  else
-    out << fmt::format("  sound speed c0 = {:g} m/s; expected density variation g L / c0^2 = {:.3g} (L = {:g} m)\n", c0,
-                       g * height / (c0 * c0), height);
+    out << fmt::format("  pressure: implicit (at the step's end, conjugate gradients to {:g}); no acoustic step limit\n",
+                       scene_.sph.implicit_pressure.tolerance);
   out << fmt::format("  viscous pass: {}; normal stress: {}; wall laws: {}\n", viscous_ ? "yes" : "no (inviscid)",
                      needs_normal_stress_ ? (normal_stress_.any_hydrostatic() ? "yes (hydrostatic where asked)" : "yes, max(p, 0)")
                                           : "no",

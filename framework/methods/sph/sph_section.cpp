@@ -13,40 +13,29 @@ void parse_sph_section(const YamlCursor& top, Scene& s) {
   s.sph.pressure = sph.word("pressure", {"weakly_compressible", "implicit"}, "weakly_compressible") == "implicit"
                        ? PressureSolver::implicit
                        : PressureSolver::weakly_compressible;
-  if (s.sph.pressure == PressureSolver::implicit) {
-    // The pressure is the incompressibility constraint's multiplier, not a function of the density:
-    // there is no sound speed, and no acoustic mode for an artificial viscosity or a density
-    // diffusion to damp.
-    for (const char* key : {"sound_speed", "artificial_viscosity", "density_diffusion"})
-      if (sph.has(key))
-        sph.child(key).fail(fmt::format("'{}' has no meaning with 'pressure: implicit' (the pressure solves for constant "
-                                        "density; there is no equation of state); remove it, or with a variant set it to ~",
-                                        key));
-    s.sph.artificial_viscosity = 0;
-  }
+  // Under implicit pressure the density advances with the new velocities in the solve, which has no
+  // diffusion term.
+  if (s.sph.pressure == PressureSolver::implicit && sph.has("density_diffusion"))
+    sph.child("density_diffusion").fail("'density_diffusion' is not available with 'pressure: implicit'");
   if (sph.has("implicit_pressure")) {
     YamlCursor ip = sph.child("implicit_pressure");
     if (s.sph.pressure != PressureSolver::implicit) ip.fail("the implicit pressure solver's settings need 'pressure: implicit'");
     ip.expect_map();
-    ip.allow_keys({"tolerance", "max_iterations", "density_relaxation", "free_surface", "max_unconverged_steps"});
+    ip.allow_keys({"tolerance", "max_iterations", "max_unconverged_steps"});
     ImplicitPressureSpec& ps = s.sph.implicit_pressure;
     ps.tolerance = ip.quantity("tolerance", "", {0, 1, false, false}, ps.tolerance);
     ps.max_iterations = static_cast<int>(ip.integer("max_iterations", Range::closed(1, 100000), ps.max_iterations));
-    ps.density_relaxation = ip.quantity("density_relaxation", "", Range::closed(0, 1), ps.density_relaxation);
-    ps.free_surface = ip.quantity("free_surface", "", {0, 1, false, false}, ps.free_surface);
     ps.max_unconverged_steps =
         static_cast<int>(ip.integer("max_unconverged_steps", Range::closed(1, 1000000), ps.max_unconverged_steps));
   }
   s.sph.spacing = sph.quantity("spacing", "m", Range::positive());
   s.sph.smoothing_ratio = sph.quantity("smoothing_ratio", "", Range::closed(0.5, 3), 1.3);
+  s.sph.sound_speed = sph.quantity("sound_speed", "m/s", Range::positive());
+  s.sph.artificial_viscosity = sph.quantity("artificial_viscosity", "", Range::closed(0, 1), 0.1);
+  s.sph.density_diffusion = sph.quantity("density_diffusion", "", Range::closed(0, 1), 0.0);
   s.sph.cfl = sph.quantity("cfl", "", {0, 1, false, true}, 0.3);
   s.sph.max_density_error = sph.quantity("max_density_error", "", {0, 1, false, true}, 0.2);
   s.sph.skin = sph.quantity("skin", "", Range::closed(0, 1), 0.25);
-  if (s.sph.pressure == PressureSolver::weakly_compressible) {
-    s.sph.sound_speed = sph.quantity("sound_speed", "m/s", Range::positive());
-    s.sph.artificial_viscosity = sph.quantity("artificial_viscosity", "", Range::closed(0, 1), 0.1);
-    s.sph.density_diffusion = sph.quantity("density_diffusion", "", Range::closed(0, 1), 0.0);
-  }
   s.sph.implicit_viscosity = sph.word("viscosity", {"explicit", "implicit"}, "explicit") == "implicit";
   if (sph.has("implicit")) {
     YamlCursor im = sph.child("implicit");
