@@ -5,7 +5,8 @@
 # second and of time to solution (wall particles counted, as in the scene file), with the fronts.
 #
 # Usage: bench/sph_dambreak.sh [REPEATS=3] [DX list="0.02 0.01"] [THREADS list="1 2"]
-# Env: CFSIM=build/bin/cfsim, PEERS=../shared/bench/peers, OUT=<work folder>
+# Env: CFSIM=build/bin/cfsim, PEERS=../shared/bench/peers, OUT=<work folder>,
+#      CFSIM_ARGS (more cfsim options, e.g. "--set sph.pressure=implicit" for the implicit pressure)
 set -u
 HERE="$(cd "$(dirname "$0")" && pwd)"
 ROOT="$(cd "$HERE/.." && pwd)"
@@ -13,6 +14,7 @@ REPEATS=${1:-3}
 DXS=${2:-"0.02 0.01"}
 THREADS=${3:-"1 2"}
 CFSIM=${CFSIM:-$ROOT/build/bin/cfsim}
+CFSIM_ARGS=${CFSIM_ARGS:-}
 PEERS=${PEERS:-$ROOT/../shared/bench/peers}
 OUT=${OUT:-$(mktemp -d)}
 PY=/usr/bin/python3
@@ -22,7 +24,7 @@ run_cfsim() {  # dx threads rep
   local d="$OUT/cfsim_dx$1_t$2_r$3"
   rm -rf "$d"
   "$CFSIM" run "$ROOT/configs/verification/dam_break.yaml" -o "$d" -q --threads "$2" \
-    --set sph.spacing="$1" --set output.vtk_interval=0 --set output.vtk=false >/dev/null 2>&1 || { echo "cfsim dx=$1 FAILED"; return; }
+    --set sph.spacing="$1" --set output.vtk_interval=0 --set output.vtk=false $CFSIM_ARGS >/dev/null 2>&1 || { echo "cfsim dx=$1 FAILED"; return; }
   $PY - "$d" "$2" "$1" <<'PYEOF'
 import json, sys
 d, t, dx = sys.argv[1:4]

@@ -179,8 +179,10 @@ struct ImplicitViscositySpec {
 
 // Implicit pressure (sph.pressure: implicit): the pressure at the end of the step from the
 // linearised equation of state, one conjugate-gradient solve per step to |r| <= tolerance |b|.
+// 1e-4: the still column's and the dam break's errors and the quick L-flow's front within 1 % of
+// 1e-6's, in 0.4-0.6 times the iterations (docs/scenes.md).
 struct ImplicitPressureSpec {
-  double tolerance = 1e-6;
+  double tolerance = 1e-4;
   int max_iterations = 2000;
   int max_unconverged_steps = 10;
 };
