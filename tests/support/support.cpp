@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <gtest/gtest.h>
+
 namespace cf::test {
 namespace fs = std::filesystem;
 
@@ -48,5 +50,12 @@ void write_text(const std::string& path, const std::string& text) {
 }
 
 nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(read_text(path)); }
+
+double error_named(const nlohmann::json& summary, const std::string& name) {
+  for (const auto& e : summary["errors"])
+    if (e["name"] == name) return e["value"].get<double>();
+  ADD_FAILURE() << "no error named " << name;
+  return 1e300;
+}
 
 }  // namespace cf::test

@@ -22,6 +22,8 @@ Result run_cfsim(const std::string& args);
 Result run_shell(const std::string& command);
 
 nlohmann::json read_json(const std::string& path);
+// The value of the error named `name` in a summary's "errors" (a test failure, and 1e300, if none).
+double error_named(const nlohmann::json& summary, const std::string& name);
 std::string read_text(const std::string& path);
 void write_text(const std::string& path, const std::string& text);
 

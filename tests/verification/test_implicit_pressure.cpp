@@ -22,13 +22,6 @@ nlohmann::json run_implicit(const std::string& scene, const std::string& name, c
   return s;
 }
 
-double error_named(const nlohmann::json& s, const std::string& name) {
-  for (const auto& e : s["errors"])
-    if (e["name"] == name) return e["value"].get<double>();
-  ADD_FAILURE() << "no error named " << name;
-  return 1e9;
-}
-
 // Still water, 25 x 25 particles, 2 s: pressure RMS error 0.96 % of rho0 g H (WCSPH 0.93 %),
 // density within 0.1 % of the hydrostatic Tait density, surface drift 0.003 spacings, in 171 steps
 // (WCSPH 5 670), set by the artificial viscosity's explicit bound H / (alpha c0).

@@ -38,13 +38,6 @@ void expect_acoustic_steps(const nlohmann::json& s) {
   EXPECT_EQ(iv["steps"], s["steps"]);
 }
 
-double error_named(const nlohmann::json& s, const std::string& name) {
-  for (const auto& e : s["errors"])
-    if (e["name"] == name) return e["value"].get<double>();
-  ADD_FAILURE() << "no error " << name;
-  return 1e300;
-}
-
 // Newtonian start-up Poiseuille, 10 particles across: the same 2 % bound as the explicit scheme
 // (1.42 % measured with either), at about half the explicit step count.
 TEST(ImplicitViscosity, PoiseuilleStartUpMatchesTheSeries) {

@@ -132,6 +132,7 @@ class Sph final : public Method {
   StepStats advance_projected();
   void count_pressure_solve(const PressureSolveStats& solve, double t, double dt, StepStats& st);
   void viscous_solve_done(const ViscousSolveStats& solve, double t, double dt, StepStats& st);
+  void finish_step(const ViscousSolveStats& solve, const PressureSolveStats* pressure, double t, double dt, StepStats& st);
   void check(double dt);
   void restore_last_good();
   void check_overlaps() const;
@@ -496,13 +497,22 @@ StepStats Sph<D>::advance(ParticleStore&) {
   integrator_.correct_densities(p_, half);
   integrator_.move_boundaries(p_, t, t + dt, p_.x, p_.xn);
   integrator_.wrap_periodic(p_);
+  finish_step(solve, nullptr, t, dt, st);
+  return st;
+}
+
+// The step's end under either solver: the stability check, the pressures of the new densities,
+// the solves' bookkeeping (a step that stops the run is not counted), the clock.
+template <int D>
+void Sph<D>::finish_step(const ViscousSolveStats& solve, const PressureSolveStats* pressure, double t, double dt,
+                         StepStats& st) {
   check(dt);
   pressures();
   if (implicit_) viscous_solve_done(solve, t, dt, st);
+  if (pressure) count_pressure_solve(*pressure, t, dt, st);
   clock_.time = t + dt;
   clock_.dt = dt;
   ++clock_.step;
-  return st;
 }
 
 // A run of unconverged viscous solves that grows too long stops the run, with the state at the
@@ -573,13 +583,7 @@ StepStats Sph<D>::advance_projected() {
   integrator_.advance_positions(p_, dt);
   integrator_.move_boundaries(p_, t, t + dt, p_.x, p_.xn);
   integrator_.wrap_periodic(p_);
-  check(dt);
-  pressures();
-  if (implicit_) viscous_solve_done(solve, t, dt, st);
-  count_pressure_solve(pressure, t, dt, st);
-  clock_.time = t + dt;
-  clock_.dt = dt;
-  ++clock_.step;
+  finish_step(solve, &pressure, t, dt, st);
   return st;
 }
 
