@@ -30,8 +30,7 @@ const std::vector<std::string>& top_keys() {
 }
 
 // Sets `value` at the dotted key path in the YAML tree (list elements by index, missing map keys
-// created); a null value (`~`) removes a map key, so that a variant can drop a setting that has no
-// meaning in it. `where` locates the assignment in errors.
+// created); `where` locates the assignment in errors.
 void assign_at_path(YAML::Node root, const std::string& path, const YAML::Node& value, const SourceLocation& where) {
   auto fail = [&](const std::string& message) {
     SourceLocation l = where;
@@ -65,7 +64,6 @@ void assign_at_path(YAML::Node root, const std::string& path, const YAML::Node& 
   if (cur.IsScalar())
     fail(fmt::format("'{}' is a single value, it has no key '{}'", fmt::join(parts.begin(), parts.end() - 1, "."), parts.back()));
   if (cur.IsSequence()) cur[index(cur, parts.back())] = value;
-  else if (value.IsNull()) cur.remove(parts.back());
   else cur[parts.back()] = value;
 }
 

@@ -12,12 +12,6 @@ struct CubicSpline {
     const double q = r * inv_h_;
     return q < 1 ? c_inner_ * (2.25 * q - 3) : c_outer_ * (2 - q) * (2 - q) * inv_r;
   }
-  // W(r): α (1 − 1.5 q² + 0.75 q³) for q < 1, 0.25 α (2 − q)³ for q < 2, 0 beyond.
-  double value(double r) const {
-    const double q = r * inv_h_;
-    if (q >= 2) return 0;
-    return q < 1 ? alpha * (1 - 1.5 * q * q + 0.75 * q * q * q) : 0.25 * alpha * (2 - q) * (2 - q) * (2 - q);
-  }
 
  private:
   double inv_h_ = 1, c_inner_ = 1, c_outer_ = 1;

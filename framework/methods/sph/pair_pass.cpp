@@ -7,18 +7,17 @@ namespace cf {
 
 template <int D>
 double PairPass<D>::run(const SphParticles<D>& p, const NeighborSearch& search, bool explicit_viscosity,
-                        const ViscousWeights* weights, bool pressure) {
+                        const ViscousWeights* weights) {
   const bool periodic = scene_.domain.any_periodic();
-  if (periodic && explicit_viscosity) return pass<true, true, false>(p, search, nullptr, pressure);
-  if (explicit_viscosity) return pass<false, true, false>(p, search, nullptr, pressure);
-  if (periodic)
-    return weights ? pass<true, false, true>(p, search, weights, pressure) : pass<true, false, false>(p, search, nullptr, pressure);
-  return weights ? pass<false, false, true>(p, search, weights, pressure) : pass<false, false, false>(p, search, nullptr, pressure);
+  if (periodic && explicit_viscosity) return pass<true, true, false>(p, search, nullptr);
+  if (explicit_viscosity) return pass<false, true, false>(p, search, nullptr);
+  if (periodic) return weights ? pass<true, false, true>(p, search, weights) : pass<true, false, false>(p, search, nullptr);
+  return weights ? pass<false, false, true>(p, search, weights) : pass<false, false, false>(p, search, nullptr);
 }
 
 template <int D>
 template <bool Periodic, bool Viscous, bool Weights>
-double PairPass<D>::pass(const SphParticles<D>& p, const NeighborSearch& search, const ViscousWeights* weights, bool pressure) {
+double PairPass<D>::pass(const SphParticles<D>& p, const NeighborSearch& search, const ViscousWeights* weights) {
   constexpr int W = D + 1;  // acceleration, density rate
   const int nm = p.materials;
   const double h = kernel_.h;
@@ -28,7 +27,7 @@ double PairPass<D>::pass(const SphParticles<D>& p, const NeighborSearch& search,
   // & Colagrossi 2009; the hydrostatic part, rho0 g . x_ji / c0^2, taken out as Fourtakas et al.
   // 2019 do, so that a column at rest is left alone).
   const double delta_h_c0 = scene_.sph.density_diffusion * scene_.sph.sound_speed * h;
-  const double inv_c02 = delta_h_c0 > 0 ? 1 / (scene_.sph.sound_speed * scene_.sph.sound_speed) : 0;
+  const double inv_c02 = 1 / (scene_.sph.sound_speed * scene_.sph.sound_speed);
   const double eta2 = 0.01 * h * h;
   const double support2 = 4 * h * h;
   const Domain& dom = scene_.domain;
@@ -40,7 +39,7 @@ double PairPass<D>::pass(const SphParticles<D>& p, const NeighborSearch& search,
     slabs_.clear_own();
     double* out = slabs_.slab();
 #pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) p.p_rho2[i] = pressure ? p.p[i] / (p.rho[i] * p.rho[i]) : 0;
+    for (std::size_t i = 0; i < n; ++i) p.p_rho2[i] = p.p[i] / (p.rho[i] * p.rho[i]);
     // One contiguous range of rows per thread: a row's neighbours are mostly in the thread's own
     // range (particles are sorted by cell), which measured about 10 % faster on 2 threads than
     // interleaved chunks of 64 rows.

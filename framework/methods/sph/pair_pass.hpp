@@ -21,14 +21,13 @@ class PairPass {
   // Writes p.acc (with gravity) and p.drho; returns H max |v_ij · r_ij| / r_ij² over pairs with a
   // fluid particle, for the time step. With `weights`, also the implicit viscous operator's pair
   // weights at this μ_app (the same pairs, so no second pass over the list).
-  // pressure = false leaves the pressure out (the implicit pressure solve adds it).
   double run(const SphParticles<D>& p, const NeighborSearch& search, bool explicit_viscosity,
-             const ViscousWeights* weights = nullptr, bool pressure = true);
+             const ViscousWeights* weights = nullptr);
   std::size_t bytes() const { return slabs_.bytes(); }
 
  private:
   template <bool Periodic, bool Viscous, bool Weights>
-  double pass(const SphParticles<D>& p, const NeighborSearch& search, const ViscousWeights* weights, bool pressure);
+  double pass(const SphParticles<D>& p, const NeighborSearch& search, const ViscousWeights* weights);
 
   const Scene& scene_;
   const CubicSpline& kernel_;

@@ -19,7 +19,7 @@
 #include "methods/sph/normal_stress.hpp"
 #include "methods/sph/pair_pass.hpp"
 #include "methods/sph/particles.hpp"
-#include "methods/sph/pressure_projection.hpp"
+#include "methods/sph/implicit_pressure.hpp"
 #include "methods/sph/seeding.hpp"
 #include "methods/sph/velocity_gradient.hpp"
 #include "neighbors/neighbor_search.hpp"
@@ -129,7 +129,7 @@ class Sph final : public Method {
   StepRates evaluate(bool commit, double dt);
   void viscosity(bool commit, double dt);
   void pressures() { tait_pressures(eos_, p_.group, p_.rho, p_.p, p_.n); }
-  StepStats advance_projected();
+  StepStats advance_implicit_pressure();
   void count_pressure_solve(const PressureSolveStats& solve, double t, double dt, StepStats& st);
   void viscous_solve_done(const ViscousSolveStats& solve, double t, double dt, StepStats& st);
   void finish_step(const ViscousSolveStats& solve, const PressureSolveStats* pressure, double t, double dt, StepStats& st);
@@ -153,7 +153,7 @@ class Sph final : public Method {
   bool viscous_ = false, needs_normal_stress_ = false;
   bool wall_geometry_ = false;  // boundary particles know their wall's normal and distance
   bool implicit_ = false;       // backward-Euler viscous solve instead of the explicit term
-  bool projected_ = false;      // implicit pressure: the pressure at the step's end, no acoustic limit
+  bool implicit_pressure_ = false;  // the pressure at the step's end, no acoustic limit
   SphParticles<D> p_;
   VelocityGradient<D> velocity_gradient_;
   NormalStress<D> normal_stress_;
@@ -161,7 +161,7 @@ class Sph final : public Method {
   WallLawBatches<D> wall_laws_;
   PairPass<D> pair_pass_;
   ImplicitViscosity<D> implicit_viscosity_;
-  PressureProjection<D> projection_;
+  ImplicitPressure<D> pressure_solver_;
   int unconverged_pressure_steps_ = 0;
   bool pressure_unconverged_before_ = false;
   std::size_t pressure_unconverged_runs_ = 0;
@@ -199,7 +199,7 @@ Sph<D>::Sph(const RunModel& model)
       wall_laws_(model, groups_),
       pair_pass_(scene_, kernel_, groups_),
       implicit_viscosity_(scene_, kernel_, groups_),
-      projection_(scene_, kernel_, groups_, eos_),
+      pressure_solver_(scene_, kernel_, groups_, eos_),
       integrator_(scene_, groups_, min_reference_density(eos_)) {
   const Scene& scene = scene_;
   for (const auto& m : scene.materials) {
@@ -210,7 +210,7 @@ Sph<D>::Sph(const RunModel& model)
   p_.materials = static_cast<int>(scene.materials.size());
   wall_geometry_ = !scene.boundaries.empty() && (viscous_ || wall_laws_.any());
   implicit_ = viscous_ && scene.sph.implicit_viscosity;
-  projected_ = scene.sph.pressure == PressureSolver::implicit;
+  implicit_pressure_ = scene.sph.pressure == PressureSolver::implicit;
 }
 
 template <int D>
@@ -376,7 +376,7 @@ void Sph<D>::prepare_wall_laws() {
   ctx.fluid_density = std::numeric_limits<double>::infinity();
   for (int m = 0; m < nm; ++m) ctx.fluid_density = std::min(ctx.fluid_density, eos_[m].rho0);
   // Implicit pressure has no acoustic limit: the force limit under gravity alone bounds its step.
-  ctx.max_time_step = projected_ ? (g > 0 ? scene_.sph.cfl * std::sqrt(h_ / g) : std::numeric_limits<double>::infinity())
+  ctx.max_time_step = implicit_pressure_ ? (g > 0 ? scene_.sph.cfl * std::sqrt(h_ / g) : std::numeric_limits<double>::infinity())
                                  : scene_.sph.cfl * h_ / scene_.sph.sound_speed;
   if (scene_.time.dt_max > 0) ctx.max_time_step = std::min(ctx.max_time_step, scene_.time.dt_max);
   ctx.explicit_viscosity = viscous_ && !implicit_;
@@ -462,12 +462,12 @@ StepRates Sph<D>::evaluate(bool commit, double dt) {
 template <int D>
 std::size_t Sph<D>::auxiliary_bytes() const {
   return search_.allocated_bytes() + velocity_gradient_.bytes() + pair_pass_.bytes() + laws_.bytes() + wall_laws_.bytes() +
-         normal_stress_.bytes() + (implicit_ ? implicit_viscosity_.bytes() : 0) + (projected_ ? projection_.bytes() : 0);
+         normal_stress_.bytes() + (implicit_ ? implicit_viscosity_.bytes() : 0) + (implicit_pressure_ ? pressure_solver_.bytes() : 0);
 }
 
 template <int D>
 StepStats Sph<D>::advance(ParticleStore&) {
-  if (projected_) return advance_projected();
+  if (implicit_pressure_) return advance_implicit_pressure();
   const double t = clock_.time;
   integrator_.begin(p_);
   laws_.back_up();
@@ -537,11 +537,12 @@ void Sph<D>::viscous_solve_done(const ViscousSolveStats& solve, double t, double
   count_solves(solve, t + dt, st);  // a step that stops the run is not counted, as it is not taken
 }
 
-// Implicit pressure, semi-implicit Euler: the other forces at the step's start give v_adv (with
-// implicit viscosity, through its solve), the projection adds the pressure's Δt f/m, and the fluid
-// moves by Δt v.
+// Implicit pressure, semi-implicit Euler: every force at the step's start, the start's pressure
+// included, gives the velocity (with implicit viscosity, through its solve); the pressure solve
+// replaces the start's pressure by the end's in it and advances the densities; the fluid moves by
+// Δt v.
 template <int D>
-StepStats Sph<D>::advance_projected() {
+StepStats Sph<D>::advance_implicit_pressure() {
   const double t = clock_.time;
   integrator_.begin(p_);
   laws_.back_up();
@@ -551,7 +552,7 @@ StepStats Sph<D>::advance_projected() {
   if (wall_laws_.any()) wall_laws_.apply(p_, search_, true);
   // The force limit counts the start's pressure too: without it the L-flow of No.5 (quick) ran to
   // 246 mm against WCSPH's 122 (117 with it), its steps twice as long.
-  projection_.begin_step(p_, search_);
+  pressure_solver_.begin_step(p_, search_);
   double max_acc2 = 0, max_v2 = 0, max_mu = 0;
 #pragma omp parallel for schedule(static) reduction(max : max_acc2, max_v2, max_mu)
   for (std::size_t i = 0; i < p_.fluid; ++i) {
@@ -579,7 +580,7 @@ StepStats Sph<D>::advance_projected() {
     for (std::size_t q = 0; q < p_.fluid * D; ++q) p_.v[q] = p_.vn[q] + dt * p_.acc[q];
   }
   integrator_.step_velocities(p_, t, t + dt);
-  const PressureSolveStats pressure = projection_.project(p_, search_, dt);
+  const PressureSolveStats pressure = pressure_solver_.project(p_, search_, dt);
   integrator_.advance_positions(p_, dt);
   integrator_.move_boundaries(p_, t, t + dt, p_.x, p_.xn);
   integrator_.wrap_periodic(p_);
@@ -640,7 +641,7 @@ void Sph<D>::count_solves(const ViscousSolveStats& solve, double t_end, StepStat
 template <int D>
 void Sph<D>::report(nlohmann::json& summary) const {
   const auto& c = solver_counters_;
-  if (projected_ && c.count("pressure_steps")) {
+  if (implicit_pressure_ && c.count("pressure_steps")) {
     const ImplicitPressureSpec& ps = scene_.sph.implicit_pressure;
     const double steps = double(c.at("pressure_steps"));
     summary["implicit_pressure"] = {
@@ -761,7 +762,7 @@ void Sph<D>::explain(std::ostream& out) const {
   const double height = hmax - lo + dx_;
   out << fmt::format("  sound speed c0 = {:g} m/s; expected density variation g L / c0^2 = {:.3g} (L = {:g} m)\n", c0,
                      g * height / (c0 * c0), height);
-  if (projected_)
+  if (implicit_pressure_)
     out << fmt::format("  pressure: implicit (at the step's end, conjugate gradients to {:g}); no acoustic step limit\n",
                        scene_.sph.implicit_pressure.tolerance);
   out << fmt::format("  viscous pass: {}; normal stress: {}; wall laws: {}\n", viscous_ ? "yes" : "no (inviscid)",

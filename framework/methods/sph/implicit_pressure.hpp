@@ -33,9 +33,9 @@ struct PressureSolveStats {
 };
 
 template <int D>
-class PressureProjection {
+class ImplicitPressure {
  public:
-  PressureProjection(const Scene& scene, const CubicSpline& kernel, const std::vector<BoundaryGroup>& groups,
+  ImplicitPressure(const Scene& scene, const CubicSpline& kernel, const std::vector<BoundaryGroup>& groups,
                      const std::vector<TaitEquationOfState>& eos);
   // At the step's start positions: the kernel gradients, and the pressure acceleration of p.p
   // (the start's, which the pair pass applies).

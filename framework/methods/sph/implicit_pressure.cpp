@@ -1,4 +1,4 @@
-#include "methods/sph/pressure_projection.hpp"
+#include "methods/sph/implicit_pressure.hpp"
 
 #include <omp.h>
 
@@ -8,12 +8,12 @@
 namespace cf {
 
 template <int D>
-PressureProjection<D>::PressureProjection(const Scene& scene, const CubicSpline& kernel, const std::vector<BoundaryGroup>& groups,
+ImplicitPressure<D>::ImplicitPressure(const Scene& scene, const CubicSpline& kernel, const std::vector<BoundaryGroup>& groups,
                                           const std::vector<TaitEquationOfState>& eos)
     : scene_(scene), kernel_(kernel), groups_(groups), eos_(eos) {}
 
 template <int D>
-std::size_t PressureProjection<D>::bytes() const {
+std::size_t ImplicitPressure<D>::bytes() const {
   std::size_t b = slabs_.bytes() + active_.capacity();
   for (const auto* v : {&grad_, &w_, &start_acceleration_, &w_rate_, &rate_, &mass_term_, &diag_, &rhs_, &x_, &r_, &z_, &d_, &q_, &partials_})
     b += v->capacity() * sizeof(double);
@@ -24,7 +24,7 @@ std::size_t PressureProjection<D>::bytes() const {
 // (rows × width), then fold(k) for k in [lo, hi), which reads the slabs' sums.
 template <int D>
 template <class Pair, class Fold>
-void PressureProjection<D>::pair_loop(std::size_t rows, int width, std::size_t n_fluid, Pair pair, std::size_t lo, std::size_t hi,
+void ImplicitPressure<D>::pair_loop(std::size_t rows, int width, std::size_t n_fluid, Pair pair, std::size_t lo, std::size_t hi,
                                       Fold fold) {
   slabs_.prepare(rows, width);
 #pragma omp parallel
@@ -43,7 +43,7 @@ void PressureProjection<D>::pair_loop(std::size_t rows, int width, std::size_t n
 // (bit-reproducible with a fixed thread count).
 template <int D>
 template <class Term>
-double PressureProjection<D>::sum(std::size_t n, Term term) {
+double ImplicitPressure<D>::sum(std::size_t n, Term term) {
   partials_.assign(omp_get_max_threads(), 0.0);
 #pragma omp parallel
   {
@@ -60,7 +60,7 @@ double PressureProjection<D>::sum(std::size_t n, Term term) {
 // Per list entry ∇_i W_ij (zero beyond the support); per particle the acoustic part of the
 // diagonal, Σ_i m_i |∂a_i/∂π_k|² over the fluid i that π_k accelerates (mass_term_ added later).
 template <int D>
-void PressureProjection<D>::gradients(const SphParticles<D>& p, const NeighborSearch& search) {
+void ImplicitPressure<D>::gradients(const SphParticles<D>& p, const NeighborSearch& search) {
   const std::size_t n = p.n, n_fluid = p.fluid;
   const std::uint32_t* list0 = search.begin(0);
   const double support2 = 4 * kernel_.h * kernel_.h;
@@ -98,7 +98,7 @@ void PressureProjection<D>::gradients(const SphParticles<D>& p, const NeighborSe
 }
 
 template <int D>
-void PressureProjection<D>::accelerations(const SphParticles<D>& p, const NeighborSearch& search, const double* x, bool clamp) {
+void ImplicitPressure<D>::accelerations(const SphParticles<D>& p, const NeighborSearch& search, const double* x, bool clamp) {
   const std::size_t n_fluid = p.fluid;
   const std::uint32_t* list0 = search.begin(0);
   w_.resize(n_fluid * D);
@@ -123,7 +123,7 @@ void PressureProjection<D>::accelerations(const SphParticles<D>& p, const Neighb
 }
 
 template <int D>
-void PressureProjection<D>::rates(const SphParticles<D>& p, const NeighborSearch& search, const double* u, bool walls_move,
+void ImplicitPressure<D>::rates(const SphParticles<D>& p, const NeighborSearch& search, const double* u, bool walls_move,
                                   double* out_rate) {
   const std::size_t n = p.n, n_fluid = p.fluid;
   const std::uint32_t* list0 = search.begin(0);
@@ -143,7 +143,7 @@ void PressureProjection<D>::rates(const SphParticles<D>& p, const NeighborSearch
 
 // y = diag(m ρ²/c²) x − Δt² m ρ̇(a_p(x)) on the solved rows (zero on the others).
 template <int D>
-void PressureProjection<D>::apply(const SphParticles<D>& p, const NeighborSearch& search, double dt, const double* x, double* y) {
+void ImplicitPressure<D>::apply(const SphParticles<D>& p, const NeighborSearch& search, double dt, const double* x, double* y) {
   accelerations(p, search, x, false);
   rates(p, search, w_.data(), false, w_rate_.data());
   const double dt2 = dt * dt;
@@ -152,7 +152,7 @@ void PressureProjection<D>::apply(const SphParticles<D>& p, const NeighborSearch
 }
 
 template <int D>
-void PressureProjection<D>::begin_step(const SphParticles<D>& p, const NeighborSearch& search) {
+void ImplicitPressure<D>::begin_step(const SphParticles<D>& p, const NeighborSearch& search) {
   gradients(p, search);
   x_.resize(p.n);
 #pragma omp parallel for schedule(static)
@@ -162,7 +162,7 @@ void PressureProjection<D>::begin_step(const SphParticles<D>& p, const NeighborS
 }
 
 template <int D>
-PressureSolveStats PressureProjection<D>::project(const SphParticles<D>& p, const NeighborSearch& search, double dt) {
+PressureSolveStats ImplicitPressure<D>::project(const SphParticles<D>& p, const NeighborSearch& search, double dt) {
   const std::size_t n = p.n, n_fluid = p.fluid;
   const ImplicitPressureSpec& ps = scene_.sph.implicit_pressure;
   PressureSolveStats st;
@@ -228,7 +228,7 @@ PressureSolveStats PressureProjection<D>::project(const SphParticles<D>& p, cons
   return st;
 }
 
-template class PressureProjection<2>;
-template class PressureProjection<3>;
+template class ImplicitPressure<2>;
+template class ImplicitPressure<3>;
 
 }  // namespace cf
