@@ -50,3 +50,10 @@ if(slow_sources)
   cfsim_test(slow_tests LABEL slow TIMEOUT 7200 SOURCES ${slow_sources} support/support.cpp)
 endif()
 include(${CMAKE_SOURCE_DIR}/plugins/tests.cmake)
+
+# The Python tools' own tests (tools/tests), with the interpreter the tools name.
+find_program(CFSIM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(CFSIM_PYTHON)
+  add_test(NAME tools.compare COMMAND ${CFSIM_PYTHON} -m unittest discover -s ${CMAKE_SOURCE_DIR}/tools/tests)
+  set_tests_properties(tools.compare PROPERTIES LABELS unit TIMEOUT 120)
+endif()

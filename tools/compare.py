@@ -2,9 +2,11 @@
 """Runs one family of workability-test scenes and compares it with the dissertation's experiments.
 
     /usr/bin/python3 tools/compare.py configs/funnel [--variant quick] [--out out/compare/funnel]
+    /usr/bin/python3 tools/compare.py configs/lflow/convergence.yaml ...   # a family file of its own name
                                       [--jobs 2] [--reuse] [--doc docs/validation.md]
 
-A family folder holds a `compare.yaml` (its schema is at the end of this docstring). Every case is
+A family folder holds a `compare.yaml` (its schema is at the end of this docstring), or the family
+file is named directly (its scenes are relative to its folder). Every case is
 run with `cfsim run` (each seed a run) into OUT/<case>/seed<N>; a run that was cut short and left a
 checkpoint is resumed, one that completed is reused with --reuse, so a long family can span several
 sittings. The tool then writes OUT/report.md (tables: each metric per case as the seeds' mean and
@@ -30,9 +32,21 @@ compare.yaml:
   cases:                              # scene relative to the family folder; set: extra --set values
     - {name: s1_06, scene: series1.yaml, set: {dem.standing_time.time: 6 min}, seeds: [1, 2, 3],
        group: series 1, x: 6}
+  refine: {key: sph.spacing, values: [0.01, 0.005], labels: [10mm, 5mm]}   # optional: every case
+                                      # runs at each value (coarse to fine) as <name>@<label>
+  series_metrics:                     # optional: metrics read from a run's CSV, beside summary.json's
+    - {csv: front.csv, x: t, y: front, scale: 1000, at: [1, 2], at_key: "front_{}s_mm",
+       reach: [100, 200], reach_key: "time_to_{}mm_s"}   # y at x = 1, 2; the first x where y reaches 100, 200
+  convergence:                        # optional, with refine: the two finest values against each other
+    tolerance_pct: 5
+    metrics: [front_1s_mm, time_to_100mm_s, front_distance_mm]
+    end_wall: {metric: front_distance_mm, value: 700, margin: 10, drop: [front_distance_mm, front_stop_time_s]}
+                                      # a run within margin of the wall: those metrics are not judged
   experiments:                        # numbers from the dissertation
     - {case: s1_06, metric: spread_mm, value: 210, source: Table 3.1, tolerance_pct: 5}
     - {case: s2_16, metric: no_flow, value: true, source: ch. 3.4}
+    - {case: s1_06, metric: spread_mm, value_from: {csv: ref.csv, where: {series: 1}, column: spread_mm}}
+                                      # a number kept in a CSV beside the family file
   trends:                             # orderings: the seed means must follow the order, over
     - {name: outflow rate falls with standing time (series 1), metric: mean_outflow_rate_kg_s,
        order: decreasing, cases: [s1_06, s1_26, s1_46], source: ch. 3.4}   # cases of one metric,
@@ -54,8 +68,9 @@ import yaml
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def load_spec(folder):
-    path = os.path.join(folder, "compare.yaml")
+def load_spec(path):
+    if os.path.isdir(path):
+        path = os.path.join(path, "compare.yaml")
     if not os.path.exists(path):
         sys.exit(f"compare: {path} not found (a family folder needs a compare.yaml; see tools/compare.py)")
     with open(path) as f:
@@ -66,6 +81,12 @@ def load_spec(folder):
     names = [c["name"] for c in spec["cases"]]
     if len(set(names)) != len(names):
         sys.exit(f"compare: {path}: case names repeat")
+    for e in spec.get("experiments", []):
+        if "value_from" in e:
+            e["value"] = value_from(e["value_from"], os.path.dirname(path), path)
+    if spec.get("refine"):
+        spec["cases"] = refined_cases(spec, path)
+        names = [c["name"] for c in spec["cases"]]
     for ref in spec.get("experiments", []) + [{"case": c} for t in spec.get("trends", []) for c, _ in trend_items(t)]:
         if ref["case"] not in names:
             sys.exit(f"compare: {path}: unknown case '{ref['case']}' (cases: {', '.join(names)})")
@@ -106,6 +127,154 @@ def run_one(cfsim, folder, case, seed, variant, out, reuse, threads, extra_sets=
     return summary
 
 
+def value_from(ref, folder, path):
+    """A reference number kept in a CSV beside the family file: the row whose columns match `where`."""
+    import csv
+    with open(os.path.join(folder, ref["csv"])) as f:
+        for row in csv.DictReader(f):
+            if all(str(row.get(k)) == str(v) for k, v in ref["where"].items()):
+                return float(row[ref["column"]])
+    sys.exit(f"compare: {path}: no row of {ref['csv']} matches {ref['where']}")
+
+
+def refined_cases(spec, path):
+    """Every case at every value of the refinement key, coarse to fine: <name>@<label>, with the
+    case's own name as `base` and the value's position as `level`. Experiments and trends name the
+    finest level's runs."""
+    r = spec["refine"]
+    values = r["values"]
+    labels = r.get("labels") or [str(v) for v in values]
+    if len(labels) != len(values):
+        sys.exit(f"compare: {path}: refine: {len(values)} values but {len(labels)} labels")
+    out = []
+    for c in spec["cases"]:
+        for level, (v, label) in enumerate(zip(values, labels)):
+            rc = dict(c, name=f"{c['name']}@{label}", base=c["name"], level=level, level_label=label,
+                      set=dict(c.get("set") or {}, **{r["key"]: v}))
+            rc["label"] = f"{c.get('label', c['name'])}, {label}"
+            out.append(rc)
+    finest = labels[-1]
+    for e in spec.get("experiments", []):
+        e["case"] = f"{e['case']}@{finest}"
+    for t in spec.get("trends", []):
+        if "cases" in t:
+            t["cases"] = [f"{c}@{finest}" for c in t["cases"]]
+        else:
+            t["case"] = f"{t['case']}@{finest}"
+    return out
+
+
+def series_metrics(spec, run_dir):
+    """The compare.yaml `series_metrics` of one run: y at given x, and the first x where y reaches a
+    value (linear interpolation between samples; None past the run's end or if never reached). A
+    front that stopped stays where it is, so y past a stopped run's end is its last value."""
+    import numpy as np
+    out = {}
+    summary_path = os.path.join(run_dir, "summary.json")
+    stopped = False
+    if os.path.exists(summary_path):
+        with open(summary_path) as f:
+            stopped = str(json.load(f).get("ended_by", "")).startswith(tuple(f"{p}:" for p in ("front", "spread")))
+    for sm in spec.get("series_metrics", []):
+        path = os.path.join(run_dir, sm["csv"])
+        keys = [sm["at_key"].format(fmt_num(x)) for x in sm.get("at", [])] + \
+               [sm["reach_key"].format(fmt_num(v)) for v in sm.get("reach", [])]
+        if not os.path.exists(path):
+            out.update({k: None for k in keys})
+            continue
+        data = np.genfromtxt(path, delimiter=",", names=True)
+        if data.size < 2:
+            out.update({k: None for k in keys})
+            continue
+        x, y = data[sm["x"]], data[sm["y"]] * sm.get("scale", 1.0)
+        for at in sm.get("at", []):
+            key = sm["at_key"].format(fmt_num(at))
+            out[key] = float(np.interp(at, x, y)) if at <= x[-1] else (float(y[-1]) if stopped else None)
+        for v in sm.get("reach", []):
+            key = sm["reach_key"].format(fmt_num(v))
+            hit = np.nonzero(y >= v)[0]
+            if len(hit) == 0:
+                out[key] = None
+            elif hit[0] == 0:
+                out[key] = float(x[0])
+            else:
+                k = hit[0]
+                out[key] = float(x[k - 1] + (v - y[k - 1]) / (y[k] - y[k - 1]) * (x[k] - x[k - 1]))
+    return out
+
+
+def fmt_num(v):
+    return f"{v:g}"
+
+
+def convergence(spec, cases, table):
+    """Per base case and metric: the value at each level, and |finest / next - 1| against the
+    tolerance. Metrics of a run that ended at the end wall are not judged (a front at the wall has
+    no converged final distance)."""
+    conv = spec.get("convergence") or {}
+    tol = conv.get("tolerance_pct", 5.0)
+    wall = conv.get("end_wall")
+    rows = []
+    bases = []
+    for c in cases:
+        if c.get("base") and c["base"] not in bases:
+            bases.append(c["base"])
+    labels = spec["refine"].get("labels") or [str(v) for v in spec["refine"]["values"]]
+    for b in bases:
+        # Every level of the refinement, run or not (--cases may have left some out): "—" if not.
+        cells = [table.get(f"{b}@{label}", {}) for label in labels]
+        at_wall = False
+        if wall:
+            for cell in cells[-2:]:
+                s = cell.get(wall["metric"])
+                at_wall |= s is not None and s["kind"] == "num" and s["mean"] >= wall["value"] - wall.get("margin", 0)
+        for m in conv.get("metrics", []):
+            vals = []
+            for cell in cells:
+                s = cell.get(m)
+                vals.append(None if s is None or s["kind"] != "num" else s["mean"])
+            # The two finest levels that have a value; the bar is met only by the two finest of all.
+            have = [k for k, v in enumerate(vals) if v is not None]
+            compared = have[-2:] if len(have) >= 2 else []
+            if at_wall and m in wall.get("drop", []):
+                verdict, diff = "end wall", None
+            elif not compared:
+                verdict, diff = "—", None
+            else:
+                fine, next_ = vals[compared[1]], vals[compared[0]]
+                diff = 100.0 * abs(fine / next_ - 1.0) if next_ != 0 else (0.0 if fine == 0 else math.inf)
+                verdict = "yes" if diff <= tol else "**no**"
+                if compared != [len(vals) - 2, len(vals) - 1]:
+                    verdict = "(" + verdict.strip("*") + ", not the finest)"
+            rows.append({"case": b, "metric": m, "values": vals, "labels": labels, "difference_pct": diff, "within": verdict,
+                         "compared": [labels[k] for k in compared]})
+    return {"tolerance_pct": tol, "rows": rows}
+
+
+def convergence_lines(spec, conv):
+    if not conv["rows"]:
+        return []
+    labels = conv["rows"][0]["labels"]
+    label_of = {m["key"]: m["label"] + (f" ({m['unit']})" if m.get("unit") else "") for m in spec["metrics"]}
+    lines = [f"Convergence: each measure at each {spec['refine']['key']}, and the two finest against each other "
+             f"(|finest / next − 1|, bar {conv['tolerance_pct']:g} %; \"end wall\": the front reached the channel's end, "
+             "so its final distance and stop time are not judged):", "",
+             "| case | measure | " + " | ".join(labels) + " | compared | differ | within |",
+             "|---|---|" + "---|" * len(labels) + "---|---|---|"]
+    for r in conv["rows"]:
+        vals = " | ".join("—" if v is None else f"{v:.4g}" for v in r["values"])
+        diff = "—" if r["difference_pct"] is None else f"{r['difference_pct']:.1f} %"
+        lines.append(f"| {r['case']} | {label_of.get(r['metric'], r['metric'])} | {vals} | {' / '.join(r['compared']) or '—'} | "
+                     f"{diff} | {r['within']} |")
+    judged = [r for r in conv["rows"] if r["within"] in ("yes", "**no**")]
+    ok = sum(r["within"] == "yes" for r in judged)
+    coarser = [r for r in conv["rows"] if r["within"].startswith("(")]
+    lines += ["", f"At the two finest spacings: {ok} of {len(judged)} judged measures within {conv['tolerance_pct']:g} %; "
+              f"{len(coarser)} measures compared only at coarser levels (in parentheses), "
+              f"{sum(r['within'] == 'end wall' for r in conv['rows'])} not judged at the end wall.", ""]
+    return lines
+
+
 DERIVED = {}  # key -> (source key, boolean key that makes it 0): compare.yaml metrics with `from`
 
 
@@ -119,6 +288,8 @@ def metric(summary, key):
         return (summary.get("particles") or {}).get("total")
     if key in ("wall_s", "steps", "simulated_time_s", "particle_steps_per_second"):
         return summary.get(key)
+    if key in summary.get("_series", {}):
+        return summary["_series"][key]
     return summary.get("metrics", {}).get(key)
 
 
@@ -172,14 +343,22 @@ def plots(spec, cases, outputs, out_dir):
     import matplotlib.pyplot as plt
     import numpy as np
     files = []
+    figures = []  # (plot spec, its cases, file suffix): one per plot, or per value of its figure_by key
     for k, p in enumerate(spec.get("plots", [])):
+        if p.get("figure_by"):
+            values = list(dict.fromkeys(c.get(p["figure_by"], "") for c in cases))
+            for j, v in enumerate(values):
+                figures.append((dict(p, title_suffix=v), [c for c in cases if c.get(p["figure_by"], "") == v], f"{k}_{j}"))
+        else:
+            figures.append((p, cases, f"{k}"))
+    for p, fig_cases, suffix in figures:
         fig, ax = plt.subplots(figsize=(7.5, 4.6))
-        groups = sorted({c.get(p.get("group_by", "group"), "") for c in cases})
+        groups = sorted({c.get(p.get("group_by", "group"), "") for c in fig_cases})
         colours = {g: plt.cm.tab10(i % 10) for i, g in enumerate(groups)}
-        styles = ["-", "--", ":", "-."]
-        for ci, case in enumerate(cases):
+        styles = [":", "-.", "--", "-"] if spec.get("refine") else ["-", "--", ":", "-."]
+        for ci, case in enumerate(fig_cases):
             g = case.get(p.get("group_by", "group"), "")
-            same = [c for c in cases if c.get(p.get("group_by", "group"), "") == g]
+            same = [c for c in fig_cases if c.get(p.get("group_by", "group"), "") == g]
             style = styles[same.index(case) % len(styles)]
             for si, run_dir in enumerate(outputs[case["name"]]):
                 path = os.path.join(run_dir, p["csv"])
@@ -192,11 +371,12 @@ def plots(spec, cases, outputs, out_dir):
                         alpha=0.85 if si == 0 else 0.45, label=case.get("label", case["name"]) if si == 0 else None)
         ax.set_xlabel(p.get("xlabel", p["x"]))
         ax.set_ylabel(p.get("label", p["y"]))
-        ax.set_title(f"{spec.get('title', spec['family'])}" + (f" ({spec['variant_used']})" if spec.get("variant_used") else ""))
+        ax.set_title(f"{spec.get('title', spec['family'])}" + (f": {p['title_suffix']}" if p.get("title_suffix") else "")
+                     + (f" ({spec['variant_used']})" if spec.get("variant_used") else ""))
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, ncol=2)
         fig.tight_layout()
-        name = f"{spec['family']}_{k}.png"
+        name = f"{spec['family']}_{suffix}.png"
         fig.savefig(os.path.join(out_dir, name), dpi=110)
         plt.close(fig)
         files.append(name)
@@ -267,6 +447,8 @@ def report(spec, cases, table, walls, failures, pngs, command, doc_dir, out_dir)
                 lines.append(f"| {e['case']} | {m['label']} | {e['value']} | {fmt_stat(s, m.get('scale', 1.0))} | "
                              f"{pct:+.1f} %{verdict} | {e.get('source', '')} |")
         lines.append("")
+    if spec.get("convergence_table"):
+        lines += convergence_lines(spec, spec["convergence_table"])
     if spec.get("trends"):
         lines += ["Trends and orderings (margin: the smallest gap between neighbouring seed ranges; positive means "
                   "beyond the seed spread):", "", "| claim | metric | order over | reproduced | margin | beyond seed spread |",
@@ -315,8 +497,9 @@ def main():
     ap.add_argument("--cfsim", default=os.path.join(ROOT, "build", "bin", "cfsim"))
     a = ap.parse_args()
 
-    folder = os.path.abspath(a.family)
-    spec = load_spec(folder)
+    family_path = os.path.abspath(a.family)
+    folder = family_path if os.path.isdir(family_path) else os.path.dirname(family_path)
+    spec = load_spec(family_path)
     for m in spec["metrics"]:
         if "from" in m:
             DERIVED[m["key"]] = (m["from"], m["zero_when"])
@@ -369,13 +552,15 @@ def main():
 
     table, walls, outputs, failures = {}, {}, {}, []
     all_keys = {m["key"] for m in spec["metrics"]} | {e["metric"] for e in spec.get("experiments", [])} \
-        | {m for t in spec.get("trends", []) for _, m in trend_items(t)}
+        | {m for t in spec.get("trends", []) for _, m in trend_items(t)} | set((spec.get("convergence") or {}).get("metrics", []))
     for c in cases:
         summaries = [results[(c["name"], s)][1] for s in c["seeds"]]
         outputs[c["name"]] = [results[(c["name"], s)][0] for s in c["seeds"]]
-        for s, r in zip(c["seeds"], summaries):
+        for s, r, d in zip(c["seeds"], summaries, outputs[c["name"]]):
             if r is None or r.get("status") != "completed":
                 failures.append(f"{c['name']} seed {s}")
+            if r is not None and spec.get("series_metrics"):
+                r["_series"] = series_metrics(spec, d)
         table[c["name"]] = {k: stats([metric(r, k) for r in summaries]) for k in all_keys}
         walls[c["name"]] = [r["wall_s"] for r in summaries if r and "wall_s" in r]
     # Trends and experiments may name cases left out with --cases: keep only what ran.
@@ -383,7 +568,8 @@ def main():
     spec["trends"] = [t for t in spec.get("trends", []) if all(c in table for c, _ in trend_items(t))]
     spec["table"] = table
     pngs = plots(spec, cases, outputs, out_dir)
-    command = "/usr/bin/python3 tools/compare.py " + os.path.relpath(folder, ROOT) + \
+    spec["convergence_table"] = convergence(spec, cases, table) if spec.get("refine") else None
+    command = "/usr/bin/python3 tools/compare.py " + os.path.relpath(family_path, ROOT) + \
         (f" --variant {a.variant}" if a.variant else "") + (f" --cases {a.cases}" if a.cases else "") + \
         (f" --seeds {a.seeds}" if a.seeds else "")
     doc_dir = os.path.dirname(os.path.abspath(a.doc)) if a.doc else out_dir
@@ -400,7 +586,8 @@ def main():
         f.write(body + "\n")
     with open(os.path.join(out_dir, "table.json"), "w") as f:
         json.dump({"family": spec["family"], "variant": variant, "table": table, "wall_s": walls,
-                   "trends": {t["name"]: check_trend(t, table) for t in spec.get("trends", [])}}, f, indent=2)
+                   "trends": {t["name"]: check_trend(t, table) for t in spec.get("trends", [])},
+                   "convergence": spec["convergence_table"]}, f, indent=2)
     print(body)
     print(f"compare: {len(jobs)} runs in {time.time() - t0:.0f} s; report in {out_dir}/report.md")
     return 1 if failures else 0

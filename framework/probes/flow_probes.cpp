@@ -110,7 +110,7 @@ class FrontProbe final : public Probe {
       // The run ends at the sample where the criterion fires, so it can only have fired there.
       const bool stopped = stopped_at(rows_.size());
       metrics[name_ + "_stopped"] = stopped;
-      if (stopped) metrics[name_ + "_stop_time_s"] = rows_.back()[0];
+      if (stopped) metrics[name_ + "_stop_time_s"] = stop_time();
       metrics[name_ + "_final_speed_m_per_s"] = window_speed(rows_.size());
     }
     if (reference_ == Reference::martin_moyce) finish_martin_moyce(metrics, errors);
@@ -186,6 +186,20 @@ class FrontProbe final : public Probe {
     const auto &a = rows_[k - 1], &b = rows_[k];
     const double x0 = a[1] + (t0 - a[0]) / (b[0] - a[0]) * (b[1] - a[1]);
     return (rows_[n - 1][1] - x0) / stop_window_;
+  }
+  // When the front stopped, not when the criterion could first fire (stop_after + stop_window): the
+  // time its speed fell below stop_speed for good (the source's "flow regarded as stopped when the
+  // speed < 0.015 m/s", dissertation 5.4). A window's speed is the mean over it, so it is dated at
+  // the window's centre: the centre of the earliest window from which on every window is slower.
+  // The front may have stopped before stop_after (the gate still lifting).
+  double stop_time() const {
+    std::size_t k = rows_.size() - 1;  // window_speed(k + 1) is the window ending at sample k
+    while (k > 0) {
+      const double v = window_speed(k);
+      if (std::isnan(v) || std::abs(v) >= stop_speed_) break;
+      --k;
+    }
+    return rows_[k][0] - 0.5 * stop_window_;
   }
   // The stop criterion at sample n-1: a whole window sampled after stop_after, its speed below stop_speed.
   bool stopped_at(std::size_t n) const {

@@ -3,9 +3,16 @@
 // the cfsim program.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
+#include "core/particle_store.hpp"
+#include "plugin/registry.hpp"
+#include "probes/probes.hpp"
+#include "scene/run_model.hpp"
 #include "support/support.hpp"
 
 namespace cf::test {
@@ -49,12 +56,14 @@ TEST(FrontStop, EndsTheRunAtTheFirstSampleAWholeWindowAfterStopAfterWithTheSpeed
   const auto& m = s["metrics"];
   ASSERT_TRUE(m["front_stopped"].get<bool>());
   // The criterion is looked at from stop_after + stop_window = 0.07 s on; samples every 0.005 s.
-  const double t_stop = m["front_stop_time_s"].get<double>();
-  EXPECT_GE(t_stop, 0.07 - 1e-12);
-  EXPECT_LT(t_stop, 0.075 + 1e-3);
-  EXPECT_NEAR(s["simulated_time_s"].get<double>(), t_stop, 1e-12) << "the run ends at that sample";
+  const double t_end = s["simulated_time_s"].get<double>();
+  EXPECT_GE(t_end, 0.07 - 1e-12);
+  EXPECT_LT(t_end, 0.075 + 1e-3);
+  // The block was never faster than the threshold: it counts as stopped from the first whole
+  // window on, dated at that window's centre (0.01 s, to the sampling), not at the run's end.
+  EXPECT_NEAR(m["front_stop_time_s"].get<double>(), 0.01, 0.0055);
   // Front = 0.095 + 0.01 t - origin (0.05), in mm; its speed over the window 0.01 m/s.
-  EXPECT_NEAR(m["front_distance_mm"].get<double>(), 45 + 10 * t_stop, 1e-6);
+  EXPECT_NEAR(m["front_distance_mm"].get<double>(), 45 + 10 * t_end, 1e-6);
   EXPECT_NEAR(m["front_final_speed_m_per_s"].get<double>(), 0.01, 1e-9);
   // stdout: a line per print_interval, then where the front stopped.
   EXPECT_NE(r.output.find("t = 0.00 s  front = 45.0 mm  speed = -"), std::string::npos) << r.output;
@@ -77,6 +86,35 @@ TEST(FrontStop, EndsTheRunAtTheFirstSampleAWholeWindowAfterStopAfterWithTheSpeed
   EXPECT_EQ(left.substr(0, left.find('\n')), "t,moving,density");
   EXPECT_NE(left.find("\n0.2,25,"), std::string::npos) << left.substr(left.size() > 200 ? left.size() - 200 : 0);
   EXPECT_NE(right.find("\n0.2,25,"), std::string::npos) << right.substr(right.size() > 200 ? right.size() - 200 : 0);
+}
+
+// The front decelerates uniformly, v(t) = 0.1 (1 - t/2) m/s, and rests from t = 2 s: its speed falls
+// below 0.015 m/s at t = 1.7 s. The criterion (window 0.5 s, looked at from 2.5 s) fires at 3.0 s;
+// the stop time is when the speed fell below the threshold. A window's mean speed of a linear v is
+// v at its centre, so the date is exact to the sampling (0.01 s).
+TEST(FrontStop, TheStopTimeIsWhenTheFrontSpeedFellBelowTheThresholdNotWhenTheCriterionFired) {
+  PluginLoader loader({CFSIM_PLUGIN_DIR});
+  std::string text = with_stop("0.015");
+  text.replace(text.find("stop_window: 0.02, stop_after: 0.05"), 35, "stop_window: 0.5, stop_after: 2.5");
+  const RunModel model(parse_scene_text(text, "front_stop.yaml"), loader);
+  auto probes = make_probes(model);
+  Probe& front = *probes.at(0);
+  ParticleStore store;
+  store.declare({"position", FieldType::f64, 2, true, true, "sph"});
+  store.resize(1);
+  double fired = -1;
+  for (int k = 0; k <= 500 && fired < 0; ++k) {
+    const double t = 0.01 * k, tm = std::min(t, 2.0);
+    store.f64("position")[0] = 0.05 + 0.1 * (tm - tm * tm / 4);
+    front.sample(store, 1, t);
+    if (!front.stop_reason().empty()) fired = t;
+  }
+  EXPECT_NEAR(fired, 3.0, 1e-9);
+  nlohmann::json metrics = nlohmann::json::object(), errors = nlohmann::json::array();
+  front.finish(metrics, errors);
+  EXPECT_EQ(metrics["front_stopped"], true);
+  EXPECT_NEAR(metrics["front_stop_time_s"].get<double>(), 1.7, 0.011);
+  EXPECT_NEAR(metrics["front_distance_mm"].get<double>(), 100.0, 1e-9);
 }
 
 TEST(FrontStop, BadCriterionValuesAreInputErrors) {

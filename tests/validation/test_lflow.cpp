@@ -29,9 +29,13 @@ Case run_quick(const std::string& config) {
   c.metrics = s["metrics"];
   c.distance_mm = c.metrics["front_distance_mm"].get<double>();
   c.stopped = c.metrics["front_stopped"].get<bool>();
-  if (c.stopped) c.stop_time_s = c.metrics["front_stop_time_s"].get<double>();
-  // The gate is up at 2.5 s and the criterion needs a whole 0.5 s window after it.
-  if (c.stopped) EXPECT_GE(c.stop_time_s, 3.0 - 1e-9) << config;
+  if (c.stopped) {
+    c.stop_time_s = c.metrics["front_stop_time_s"].get<double>();
+    // The gate is up at 2.5 s and the criterion needs a whole 0.5 s window after it; the front
+    // stopped before the criterion fired.
+    EXPECT_GE(s["simulated_time_s"].get<double>(), 3.0 - 1e-9) << config;
+    EXPECT_LE(c.stop_time_s, s["simulated_time_s"].get<double>() - 0.25 + 1e-9) << config;
+  }
   return c;
 }
 

@@ -1,8 +1,11 @@
 // murata_slip — Murata's visco-plastic slip resistance at a wall (dissertation §5.2.5, 5-13):
 //     τ_s = η_s |u_s| + τ_sy      (slip, wall shear stress above τ_sy)
 //     u_s = 0                     (stick, below τ_sy)
-// u_s: the fluid's slip velocity relative to the wall, tangential; η_s in Pa·s/m (Table 5.1 prints
-// Pa·s). The stick branch is regularised (Bercovier–Engelman, as the `bingham` law):
+// u_s: the fluid's slip velocity relative to the wall, tangential. η_s is a stress per velocity
+// (Pa·s/m): either given as such (`slip_viscosity`), or as a slip layer's plastic viscosity over its
+// thickness, η_s = η_layer / δ (`layer_viscosity` in Pa·s, `layer_thickness`; Table 5.1 prints η_s in
+// Pa·s and calls it a plastic viscosity, which the layer reading takes literally; README). The two
+// add. The stick branch is regularised (Bercovier–Engelman, as the `bingham` law):
 //     τ_s(u) = η_s u + τ_sy u / sqrt(u² + ε²),   ε = stick_velocity,
 // continuous and monotone, ≈ Murata's law for u ≫ ε, a creep u ≈ ε τ/sqrt(τ_sy² − τ²) below τ_sy.
 //
@@ -25,6 +28,7 @@
 //
 // YAML:   boundaries: {channel: {law: murata_slip, preset: mortar_no6}}
 //         boundaries: {plates: {law: murata_slip, yield_stress: 1.5, slip_viscosity: 40}}
+//         boundaries: {plates: {law: murata_slip, yield_stress: 1.5, layer_viscosity: 40, layer_thickness: 1 mm}}
 // A murata_slip wall is free slip in the viscous sums (PluginInfo::replaces_wall_viscosity).
 #include <algorithm>
 #include <cmath>
@@ -110,21 +114,31 @@ CF_PLUGIN_ENTRY(registrar) {
   info.version = "1.0";
   info.summary = "Murata's visco-plastic wall slip resistance (dissertation 5-13), per wall";
   info.formula =
-      "tau_s = eta_s |u_s| + tau_sy on slip (stick below tau_sy), regularised tau_s = eta_s u + tau_sy u / sqrt(u^2 + eps^2); "
+      "tau_s = eta_s |u_s| + tau_sy on slip (stick below tau_sy), regularised tau_s = eta_s u + tau_sy u / sqrt(u^2 + eps^2), "
+      "eta_s = slip_viscosity + layer_viscosity / layer_thickness; "
       "traction times dx^(d-1) on the fluid particles within dx of the wall surface (weight 1 to 0.75 dx, 0 from 1.25 dx), "
       "against their tangential velocity; u_s = v_t - max(s, dx/4) tau / mu_app, the velocity at the wall";
   info.params = {cf::ParamSpec::number("yield_stress", "Pa", "tau_sy, slip yield stress").at_least(0),
-                 cf::ParamSpec::number("slip_viscosity", "Pa.s/m", "eta_s, slip viscosity (stress per slip velocity)").at_least(0),
+                 cf::ParamSpec::number("slip_viscosity", "Pa.s/m", "eta_s, slip viscosity (stress per slip velocity)").defaults_to(0).at_least(0),
+                 cf::ParamSpec::number("layer_viscosity", "Pa.s", "plastic viscosity of a slip layer: adds layer_viscosity / layer_thickness to eta_s")
+                     .defaults_to(0)
+                     .at_least(0),
+                 cf::ParamSpec::number("layer_thickness", "m", "thickness of that slip layer").defaults_to(0.002).above(0),
                  cf::ParamSpec::number("stick_velocity", "m/s", "eps, creep velocity scale of the regularised stick branch").defaults_to(1e-6).above(0)};
-  // Table 5.1 (η_s printed as Pa·s, read as Pa·s/m).
+  // Table 5.1, its η_s read two ways (README): as a stress per velocity (Pa·s/m; the default), and
+  // as printed, a slip layer's plastic viscosity in Pa·s over layer_thickness (default 2 mm) (`_layer`).
   info.presets = {
-      {"mortar_no5", "Table 5.1, mortar No.5 (W/C 0.40)", {{"yield_stress", 2.0}, {"slip_viscosity", 100}}},
-      {"mortar_no6", "Table 5.1, mortar No.6 (W/C 0.45)", {{"yield_stress", 1.0}, {"slip_viscosity", 40}}},
-      {"mortar_no7", "Table 5.1, mortar No.7 (W/C 0.55)", {{"yield_stress", 0.2}, {"slip_viscosity", 5}}},
+      {"mortar_no5", "Table 5.1, mortar No.5 (W/C 0.40), eta_s read as Pa.s/m", {{"yield_stress", 2.0}, {"slip_viscosity", 100}}},
+      {"mortar_no6", "Table 5.1, mortar No.6 (W/C 0.45), eta_s read as Pa.s/m", {{"yield_stress", 1.0}, {"slip_viscosity", 40}}},
+      {"mortar_no7", "Table 5.1, mortar No.7 (W/C 0.55), eta_s read as Pa.s/m", {{"yield_stress", 0.2}, {"slip_viscosity", 5}}},
+      {"mortar_no5_layer", "Table 5.1, mortar No.5, eta_s as the slip layer's viscosity (Pa.s)", {{"yield_stress", 2.0}, {"layer_viscosity", 100}}},
+      {"mortar_no6_layer", "Table 5.1, mortar No.6, eta_s as the slip layer's viscosity (Pa.s)", {{"yield_stress", 1.0}, {"layer_viscosity", 40}}},
+      {"mortar_no7_layer", "Table 5.1, mortar No.7, eta_s as the slip layer's viscosity (Pa.s)", {{"yield_stress", 0.2}, {"layer_viscosity", 5}}},
   };
   info.replaces_wall_viscosity = true;
   info.make_boundary = [](const cf::ParamValues& p) {
-    return std::make_unique<MurataSlip>(p["yield_stress"], p["slip_viscosity"], p["stick_velocity"]);
+    return std::make_unique<MurataSlip>(p["yield_stress"], p["slip_viscosity"] + p["layer_viscosity"] / p["layer_thickness"],
+                                        p["stick_velocity"]);
   };
   registrar.add(std::move(info));
 }

@@ -21,7 +21,8 @@ constexpr double kDx = 0.004, kRho = 2100, kDt = 1e-4;
 std::unique_ptr<cf::BoundaryLaw> make(double tau_sy, double eta_s, double eps = 1e-6, int dim = 2, bool explicit_viscosity = true,
                                       bool implicit_traction = false) {
   auto law = plugin().info.make_boundary(
-      cf::ParamValues({{"yield_stress", tau_sy}, {"slip_viscosity", eta_s}, {"stick_velocity", eps}}));
+      cf::ParamValues({{"yield_stress", tau_sy}, {"slip_viscosity", eta_s}, {"layer_viscosity", 0}, {"layer_thickness", 0.002},
+                       {"stick_velocity", eps}}));
   cf::BoundaryContext ctx;
   ctx.dim = dim;
   ctx.spacing = kDx;
@@ -88,25 +89,55 @@ TEST(MurataSlipPlugin, SchemaPresetsAndKind) {
   EXPECT_EQ(info.kind, cf::PluginKind::boundary);
   EXPECT_TRUE(info.replaces_wall_viscosity);
   const auto find = param_lookup(info);
-  ASSERT_EQ(info.params.size(), 3u);
+  ASSERT_EQ(info.params.size(), 5u);
   EXPECT_EQ(find("yield_stress").unit, "Pa");
-  EXPECT_EQ(find("slip_viscosity").unit, "Pa.s/m");  // a stress per velocity (Table 5.1 prints Pa.s)
+  EXPECT_EQ(find("slip_viscosity").unit, "Pa.s/m");  // a stress per velocity
+  EXPECT_EQ(find("layer_viscosity").unit, "Pa.s");   // Table 5.1's unit, over the layer's thickness
+  EXPECT_EQ(find("layer_thickness").unit, "m");
   EXPECT_EQ(find("stick_velocity").unit, "m/s");
   EXPECT_TRUE(find("yield_stress").required());
-  EXPECT_TRUE(find("slip_viscosity").required());
+  EXPECT_EQ(find("slip_viscosity").default_value, 0);
+  EXPECT_EQ(find("layer_viscosity").default_value, 0);
+  EXPECT_EQ(find("layer_thickness").default_value, 0.002);
+  EXPECT_FALSE(find("layer_thickness").min_inclusive);
   EXPECT_EQ(find("stick_velocity").default_value, 1e-6);
   EXPECT_FALSE(find("stick_velocity").min_inclusive);
   EXPECT_EQ(make(1, 1)->input(), cf::BoundaryInput::particles);
   EXPECT_DOUBLE_EQ(make(1, 1)->range(), 1.25 * kDx);
-  // Table 5.1: tau_sy (Pa), eta_s (Pa.s/m) of mortars No.5-7.
+  // Table 5.1: tau_sy (Pa), eta_s of mortars No.5-7, read as a stress per velocity (Pa.s/m) and as
+  // the slip layer's viscosity (Pa.s, `_layer`).
   const std::map<std::string, std::pair<double, double>> table = {
       {"mortar_no5", {2.0, 100}}, {"mortar_no6", {1.0, 40}}, {"mortar_no7", {0.2, 5}}};
-  ASSERT_EQ(info.presets.size(), 3u);
+  ASSERT_EQ(info.presets.size(), 6u);
   for (const auto& pr : info.presets) {
-    ASSERT_TRUE(table.count(pr.name)) << pr.name;
-    EXPECT_EQ(pr.values.at("yield_stress"), table.at(pr.name).first) << pr.name;
-    EXPECT_EQ(pr.values.at("slip_viscosity"), table.at(pr.name).second) << pr.name;
+    const bool per_velocity = !pr.name.ends_with("_layer");
+    const std::string mortar = per_velocity ? pr.name : pr.name.substr(0, pr.name.size() - 6);
+    ASSERT_TRUE(table.count(mortar)) << pr.name;
+    EXPECT_EQ(pr.values.at("yield_stress"), table.at(mortar).first) << pr.name;
+    EXPECT_EQ(pr.values.at(per_velocity ? "slip_viscosity" : "layer_viscosity"), table.at(mortar).second) << pr.name;
+    EXPECT_EQ(pr.values.count(per_velocity ? "layer_viscosity" : "slip_viscosity"), 0u) << pr.name;
   }
+}
+
+// The layer reading is the per-velocity law with eta_s = layer_viscosity / layer_thickness, and the
+// two add.
+TEST(MurataSlipPlugin, SlipLayerViscosityOverItsThicknessIsAStressPerVelocity) {
+  auto layer = [](double eta_direct, double eta_layer, double thickness) {
+    auto law = plugin().info.make_boundary(cf::ParamValues({{"yield_stress", 1.0}, {"slip_viscosity", eta_direct},
+                                                            {"layer_viscosity", eta_layer}, {"layer_thickness", thickness},
+                                                            {"stick_velocity", 1e-6}}));
+    cf::BoundaryContext ctx;
+    ctx.dim = 2, ctx.spacing = kDx, ctx.smoothing_length = 1.3 * kDx, ctx.gravity = 9.81, ctx.fluid_height = 0.25;
+    ctx.fluid_density = kRho, ctx.max_time_step = kDt, ctx.explicit_viscosity = true;
+    law->prepare(ctx);
+    return law;
+  };
+  Particle p;
+  p.v = {0.05, 0};
+  // 40 Pa.s over 2 mm: 20 000 Pa.s/m; at 0.05 m/s, 1000 Pa + tau_sy.
+  EXPECT_NEAR(stress_of(accel1(*layer(0, 40, 0.002), p)), 1000 + 1, 1e-6);
+  EXPECT_NEAR(stress_of(accel1(*layer(0, 40, 0.002), p)), stress_of(accel1(*make(1.0, 20000), p)), 1e-9);
+  EXPECT_NEAR(stress_of(accel1(*layer(100, 40, 0.001), p)), stress_of(accel1(*make(1.0, 40100), p)), 1e-9);
 }
 
 // Inviscid fluid: the slip velocity is the particle's tangential velocity.
@@ -281,6 +312,11 @@ TEST(MurataSlipPlugin, SceneDefaultsToFreeSlipAndRejectsNoSlip) {
   EXPECT_FALSE(s.no_slip(0)) << "a murata_slip wall is free slip in the viscous sums";
   EXPECT_DOUBLE_EQ(s.boundary_law(0)->values["yield_stress"], 1.0);
   EXPECT_DOUBLE_EQ(s.boundary_law(0)->values["slip_viscosity"], 40);
+  EXPECT_DOUBLE_EQ(s.boundary_law(0)->values["layer_viscosity"], 0);
+  const auto layer = resolve("{law: murata_slip, preset: mortar_no6_layer, layer_thickness: 1 mm}");
+  EXPECT_DOUBLE_EQ(layer.boundary_law(0)->values["layer_viscosity"], 40);
+  EXPECT_DOUBLE_EQ(layer.boundary_law(0)->values["layer_thickness"], 0.001);
+  EXPECT_DOUBLE_EQ(layer.boundary_law(0)->values["slip_viscosity"], 0);
   EXPECT_FALSE(resolve("{law: murata_slip, viscous: free_slip, yield_stress: 2, slip_viscosity: 100}").no_slip(0));
   EXPECT_DOUBLE_EQ(resolve("{law: murata_slip, preset: mortar_no5, yield_stress: 3}").boundary_law(0)->values["yield_stress"], 3);
   try {
@@ -291,7 +327,8 @@ TEST(MurataSlipPlugin, SceneDefaultsToFreeSlipAndRejectsNoSlip) {
               "murata_test.yaml:9:37: boundaries.tank.viscous: boundary 'tank': its law 'murata_slip' is the wall's tangential "
               "traction and replaces the no-slip viscous coupling; write 'viscous: free_slip' or leave 'viscous' out");
   }
-  EXPECT_THROW(resolve("{law: murata_slip, yield_stress: 2}"), cf::InputError);  // slip_viscosity missing
+  EXPECT_THROW(resolve("{law: murata_slip}"), cf::InputError);  // yield_stress missing
+  EXPECT_THROW(resolve("{law: murata_slip, preset: mortar_no5_layer, layer_thickness: 0}"), cf::InputError);
   EXPECT_THROW(resolve("{law: murata_slip, preset: mortar_no8}"), cf::InputError);
   EXPECT_THROW(resolve("{law: murata_slip, preset: mortar_no5, stick_velocity: 0}"), cf::InputError);
   EXPECT_THROW(resolve("{law: murata_slip, preset: mortar_no5, slip_viscosity: -1}"), cf::InputError);
