@@ -62,7 +62,7 @@ def scene(series, model, a, dim=2):
         wall = "{viscous: free_slip}"
     else:
         wall = "{viscous: no_slip}"
-    gate = wall[:-1] + f", motion: [{{until: {fmt(a.gate_time)}, velocity: {vec(*z(0, a.gate_speed))}}}]}}"
+    gate = wall[:-1] + f", adhesion: false, motion: [{{until: {fmt(a.gate_time)}, velocity: {vec(*z(0, a.gate_speed))}}}]}}"
     name = f"lflow_series{series}_{model}" + ("_3d" if three else "")
     lines = []
     w = lines.append
@@ -77,6 +77,8 @@ def scene(series, model, a, dim=2):
     w("#   No channel roof: the mortar stays far below channel_height once it has left the opening.")
     w("#   The gate slides up through the front wall's rows (both are boundary particles; where they overlap")
     w("#   during the lift, above the opening, the wall is counted twice by the fluid next to it).")
+    w("#   The gate pushes only (adhesion: false): the WCSPH tension where the mortar parts from the rising")
+    w("#   gate is not felt, so the gate no longer drags mortar up with it (docs/lflow_results.md).")
     w(f"# Mortar density {m['density']} kg/m^3: the sum of the Table 3.1 masses per m^3 (dissertation 3.2).")
     if model == "bingham_slip":
         w(f"# Bingham tau0 = {m['tau0']} Pa, eta_b = {m['eta_b']} Pa.s (Table 5.1). The source gives no regularisation;")

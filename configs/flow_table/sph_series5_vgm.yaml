@@ -1,26 +1,21 @@
 # Flow-table test (JIS R 5201 mortar flow, no jolting; dissertation 3.3) in 3D SPH:
-# mortar No.5 (W/C 0.40, Table 3.1 spread 168 mm) with the vgm law (Table 5.1 preset) on a table with
-# Murata's slip resistance (Table 5.1, No.5); the cone (moving boundary particles, free slip) is lifted
-# vertically and clears the mortar within 3 s.
+# mortar No.5 (W/C 0.4, Table 3.1 spread 168 mm) with the vgm law (Table 5.1 preset),
+# on a table with Murata's slip resistance (Table 5.1, No.5); the cone (moving boundary particles, free
+# slip) is lifted vertically and clears the mortar within 3 s.
+# Written by tools/flow_table_sph_scenes.py; change a value there, not here.
 # GEOMETRY RECONSTRUCTED (from JIS R 5201; the source's Fig. 3.3 is missing): truncated cone, inner diameter
 # 100 mm at the table (z = 0), 70 mm at the top, 60 mm high (0.344 L), centred at x = y = 0. The cone
 # wall is three spacings thick, from z = 0 to z = 60 mm (regions.1: the cone of 50 mm + 3 dx at the base
 # less the mortar's cone). It rises at 30 mm/s for 3 s (90 mm): its rim clears the mortar's top (60 mm)
-# after 2 s. Every dimension is a value below: cone base_radius 0.05, top_radius 0.035, height 0.06
-# (regions.0 and regions.1.minus), the shell's outer radii (regions.1), the lift (boundaries.cone.motion).
-# The table (the source's is 500 mm across) is only as large as the spread needs: a square of
-# 2 x 0.15 m (boundary particles cost); a mortar particle that left it would stop the run (domain).
+# after 2 s. The table (the source's is 500 mm across) is a square of 2 x 0.15 m: a mortar particle that
+# left it would stop the run (domain).
 # Spread: the spread probe (as in the DEM scenes: the mean of 4 diameters through the centre over
 # the mortar particles on the table, in a band of one spacing either side; quick: band and gap
-# 10 and 20 mm), which ends the run when the radius changes by less than
-# 5 mm/s over 0.5 s, looked at after the cone has cleared (t >= 3 s); four front probes along +x,
-# -x, +y, -y record the edge against time.
+# 10 and 20 mm), which ends the run when the radius changes by less than 5 mm/s over 0.5 s, looked
+# at after the cone has cleared (t >= 3 s); four front probes along +x, -x, +y, -y record the edge.
 # c0 = 16 m/s as in the L-flow scenes (g L / c0^2 = 0.2 %).
 # The cone is a wall without adhesion (`adhesion: false`): where the mortar would part from it, the
-# WCSPH tension is not felt across the pair, so the lifted cone no longer carries mortar up with it
-# (before, it did). Quick variant (dx = 10 mm, 2026-12-15): the mortar's top falls from 55 to 42 mm
-# while the cone rises, but the vgm mortar hardly spreads: the spread probe stops it at 102.5 mm
-# (against 168 mm) at 4.35 s, creeping at about 1 mm/s (tools/compare.py configs/flow_table). Not run to its end at full size: about 5e4 steps of 15848 particles.
+# WCSPH tension is not felt across the pair, so the lifted cone does not carry mortar up with it.
 name: flow_table_sph_series5_vgm
 description: flow table, mortar No.5, vgm, SPH 3D, cone lifted in 3 s
 method: sph
@@ -56,7 +51,7 @@ probes:
   - {type: field_means, name: vgm_means, fields: [tau_f_star, eta_t], min_speed: 0.005}
   - {type: motion, name: motion}
 variants:
-  # dx = 10 mm (344 mortar particles); the cone wall kept three spacings thick (30 mm).
+  # dx = 10 mm; the cone wall kept three spacings thick.
   quick: {"sph.spacing": 0.01, "regions.1.cone.base_radius": 0.08, "regions.1.cone.top_radius": 0.065,
           "domain.min": [-0.2, -0.2, -0.05], "domain.max": [0.2, 0.2, 0.2], "output.vtk_interval": 0.5,
           "probes.0.gap": 0.02, "probes.0.band": 0.01}

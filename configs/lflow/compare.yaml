@@ -9,16 +9,19 @@ title: L-flow, SPH (2D)
 variant: quick
 notes: |
   Final front distance from the gate's inner face; the run ends when the front has moved slower than
-  0.015 m/s over 0.5 s once the gate is up (2.5 s). τ_f* means are over the moving mortar (speed >
-  0.015 m/s), first and last sample.
+  0.015 m/s over 0.5 s once the gate is up (2.5 s), or at the end wall (700 mm). τ_f* and η_t
+  means are over the moving mortar (speed > 0.015 m/s); η_t at the first and the last sample.
 metrics:
   - {key: front_distance_mm, label: final distance, unit: mm}
   - {key: front_stop_time_s, label: stop time, unit: s}
   - {key: front_stopped, label: stopped, unit: ""}
-  - {key: vgm_means_tau_f_star_first, label: "mean τ_f* first", unit: Pa}
-  - {key: vgm_means_tau_f_star_last, label: "mean τ_f* last", unit: Pa}
+  - {key: tau_f_star_1s, label: "mean τ_f* at 1 s", unit: Pa}
+  - {key: tau_f_star_5s, label: "mean τ_f* at 5 s", unit: Pa}
   - {key: vgm_means_eta_t_first, label: "mean η_t first", unit: Pa·s}
   - {key: vgm_means_eta_t_last, label: "mean η_t last", unit: Pa·s}
+series_metrics:
+  # τ_f* over the moving mortar at fixed times (the probe's "first" sample is the column's top, σ_n = 0).
+  - {csv: vgm_means.csv, x: t, y: tau_f_star, at: [1, 5], at_key: "tau_f_star_{}s"}
 plots:
   - {csv: front.csv, x: t, y: front, scale: 1000, label: front distance from the gate (mm), xlabel: t (s), group_by: model}
 cases:
@@ -54,8 +57,10 @@ trends:
   - {name: "No.6: no-slip walls hold the mortar back against slip", metric: front_distance_mm, order: increasing,
      cases: [no6_vgm_no_slip, no6_vgm_slip], source: "ch. 5.4"}
   - {name: "τ_f* falls with flow time (No.5)", case: no5_vgm_slip, order: decreasing,
-     metrics: [vgm_means_tau_f_star_first, vgm_means_tau_f_star_last], source: "ch. 5.4"}
+     metrics: [tau_f_star_1s, tau_f_star_5s], source: "ch. 5.4"}
+  - {name: "τ_f* falls with flow time (No.6)", case: no6_vgm_slip, order: decreasing,
+     metrics: [tau_f_star_1s, tau_f_star_5s], source: "ch. 5.4"}
   - {name: "τ_f* falls with flow time (No.7)", case: no7_vgm_slip, order: decreasing,
-     metrics: [vgm_means_tau_f_star_first, vgm_means_tau_f_star_last], source: "ch. 5.4"}
+     metrics: [tau_f_star_1s, tau_f_star_5s], source: "ch. 5.4"}
   - {name: "mean η_t falls for No.5", case: no5_vgm_slip, order: decreasing,
      metrics: [vgm_means_eta_t_first, vgm_means_eta_t_last], source: "ch. 5.4 (η/cos θ changes by 4 %)"}

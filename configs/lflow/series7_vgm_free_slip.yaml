@@ -8,6 +8,8 @@
 #   No channel roof: the mortar stays far below channel_height once it has left the opening.
 #   The gate slides up through the front wall's rows (both are boundary particles; where they overlap
 #   during the lift, above the opening, the wall is counted twice by the fluid next to it).
+#   The gate pushes only (adhesion: false): the WCSPH tension where the mortar parts from the rising
+#   gate is not felt, so the gate no longer drags mortar up with it (docs/lflow_results.md).
 # Mortar density 2084 kg/m^3: the sum of the Table 3.1 masses per m^3 (dissertation 3.2).
 # VGM (Table 5.1 preset mortar_no7), sigma_n = max(p, 0), the source's stress branch rule.
 # Resolution: dx = 0.00322581 m gives 31 x 77 = 2387 mortar particles in 2D (the source: 2376, dissertation 5.4).
@@ -29,7 +31,7 @@ materials:
   mortar: {law: vgm, density: 2084, preset: mortar_no7}
 boundaries:
   box: {viscous: free_slip}
-  gate: {viscous: free_slip, motion: [{until: 2.5, velocity: [0, 0.1]}]}
+  gate: {viscous: free_slip, adhesion: false, motion: [{until: 2.5, velocity: [0, 0.1]}]}
 regions:
   - {name: mortar, material: mortar, box: {min: [0, 0], max: [0.1, 0.25]}, offset: [0.5, 0.5], pressure: hydrostatic}
   - {name: back_wall_and_floor, boundary: box, walls: {min: [0, 0], max: [0.8, 0.3], sides: [x-, y-]}, offset: [0.5, 0.5]}
