@@ -1,8 +1,7 @@
 # The L-flow's convergence in the particle spacing (issue: converged SPH workability results), for
 # tools/compare.py: the twelve cases of compare.yaml (mortars No.5-7; vgm and regularized Bingham
 # with Murata's slip resistance, vgm with free-slip and with no-slip walls), each at 10, 5, 3.2 (the
-# source's resolution, dissertation 5.4) and 1.6 mm, the full scenes (time.end 30 s); the Bingham
-# cases with the implicit-pressure solver (notes below). Measures: the
+# source's resolution, dissertation 5.4) and 1.6 mm, the full scenes (time.end 30 s). Measures: the
 # front at fixed times, the time to reach 100, 200 and 300 mm, the stop time and the final distance;
 # the two finest spacings must agree within 5 %. A front that reaches the end wall (700 mm) has no
 # converged final distance or stop time: those are not judged for it.
@@ -13,11 +12,9 @@ family: lflow_convergence
 title: L-flow convergence in the spacing, SPH (2D)
 variant: ""
 notes: |
-  Solvers: the regularized Bingham cases run the implicit-pressure solver (sph.pressure: implicit,
-  its own step); on quick No.6 it gives 213.7 mm against weakly compressible SPH's 224.9 (-5 %) in a
-  seventh of the steps. The vgm cases run weakly compressible SPH: under the implicit solver their
-  answer depends on the step, and with the shipped gate (no adhesion) quick No.5 goes unstable
-  (docs/lflow_results.md, "Why the vgm L-flow is fragile"; docs/scenes.md, "Implicit pressure").
+  Solver: weakly compressible SPH throughout. The implicit-pressure solver would make the fine
+  levels affordable, but with the shipped gate (no adhesion) it goes unstable (quick No.5 vgm at
+  0.41 s; Bingham No.5 at 5 mm at 1.1 s, at 3.2 mm at 0.05 s: docs/scenes.md, "Implicit pressure").
   Front: the farthest mortar particle beyond the gate's inner face. Stop time: when the front's speed
   (over 0.5 s) fell below 0.015 m/s for good. Times to reach a distance are interpolated between
   probe samples (every 0.05 s).
@@ -48,12 +45,9 @@ cases:
   - {name: no5_vgm_slip, scene: series5_vgm_slip.yaml, label: "No.5 vgm + slip", model: vgm + slip}
   - {name: no6_vgm_slip, scene: series6_vgm_slip.yaml, label: "No.6 vgm + slip", model: vgm + slip}
   - {name: no7_vgm_slip, scene: series7_vgm_slip.yaml, label: "No.7 vgm + slip", model: vgm + slip}
-  - {name: no5_bingham_slip, scene: series5_bingham_slip.yaml, label: "No.5 Bingham + slip", model: Bingham + slip,
-     set: {sph.pressure: implicit}}
-  - {name: no6_bingham_slip, scene: series6_bingham_slip.yaml, label: "No.6 Bingham + slip", model: Bingham + slip,
-     set: {sph.pressure: implicit}}
-  - {name: no7_bingham_slip, scene: series7_bingham_slip.yaml, label: "No.7 Bingham + slip", model: Bingham + slip,
-     set: {sph.pressure: implicit}}
+  - {name: no5_bingham_slip, scene: series5_bingham_slip.yaml, label: "No.5 Bingham + slip", model: Bingham + slip}
+  - {name: no6_bingham_slip, scene: series6_bingham_slip.yaml, label: "No.6 Bingham + slip", model: Bingham + slip}
+  - {name: no7_bingham_slip, scene: series7_bingham_slip.yaml, label: "No.7 Bingham + slip", model: Bingham + slip}
   - {name: no5_vgm_free_slip, scene: series5_vgm_free_slip.yaml, label: "No.5 vgm, free slip", model: vgm free slip}
   - {name: no6_vgm_free_slip, scene: series6_vgm_free_slip.yaml, label: "No.6 vgm, free slip", model: vgm free slip}
   - {name: no7_vgm_free_slip, scene: series7_vgm_free_slip.yaml, label: "No.7 vgm, free slip", model: vgm free slip}
