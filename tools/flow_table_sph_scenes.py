@@ -13,11 +13,14 @@ import argparse
 import math
 import os
 
-# Table 5.1 and the Table 3.1 masses per m^3 (density) and spreads of the dissertation.
+from lflow_scenes import MORTARS as LFLOW_MORTARS
+
+# The L-flow's mortars (W/C, density, Bingham's tau0 and eta_b), with Table 3.1's spreads and the
+# vgm presets' C_w1, phi and theta_f (Table 5.1) for the failure stress at the cone's base.
 MORTARS = {
-    5: dict(wc=0.40, density=2198, tau0=1254, eta_b=833, spread=168, c_w1=400, phi=0.157, theta_f=0.284),
-    6: dict(wc=0.45, density=2158, tau0=379, eta_b=560, spread=205, c_w1=150, phi=0.054, theta_f=0.121),
-    7: dict(wc=0.55, density=2084, tau0=111, eta_b=457, spread=208, c_w1=90, phi=0.030, theta_f=0.062),
+    5: dict(LFLOW_MORTARS[5], spread=168, c_w1=400, phi=0.157, theta_f=0.284),
+    6: dict(LFLOW_MORTARS[6], spread=205, c_w1=150, phi=0.054, theta_f=0.121),
+    7: dict(LFLOW_MORTARS[7], spread=208, c_w1=90, phi=0.030, theta_f=0.062),
 }
 # JIS R 5201 cone (the source's Fig. 3.3 is missing): 100 mm across at the table, 70 mm at the top, 60 mm high.
 BASE_R, TOP_R, HEIGHT = 0.05, 0.035, 0.06
