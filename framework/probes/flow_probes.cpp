@@ -98,7 +98,8 @@ class FrontProbe final : public Probe {
     const auto& r = rows_.back();
     if (stop_speed_ <= 0) return fmt::format("{}: {:.1f} mm at t = {:.4g} s", name_, r[1] * 1e3, r[0]);
     if (stopped_at(rows_.size()))
-      return fmt::format("{} stopped at {:.1f} mm, t = {:.4g} s (speed below {:g} m/s over {:g} s)", name_, r[1] * 1e3, r[0], stop_speed_, stop_window_);
+      return fmt::format("{} stopped at {:.1f} mm, t = {:.4g} s (speed below {:g} m/s over {:g} s; seen at {:.4g} s)", name_,
+                         r[1] * 1e3, stop_time(), stop_speed_, stop_window_, r[0]);
     const double v = window_speed(rows_.size());
     return fmt::format("{} did not stop by t = {:.4g} s: {:.1f} mm, speed {} (criterion: below {:g} m/s over {:g} s, after {:g} s)", name_,
                        r[0], r[1] * 1e3, std::isnan(v) ? std::string("-") : fmt::format("{:.3f} m/s", v), stop_speed_, stop_window_, stop_after_);
