@@ -47,9 +47,10 @@ double csv_at(const std::string& path, const std::string& column, double t) {
   return value;
 }
 
-Case run_quick(const std::string& config, const std::string& extra = "") {
+// Each test runs its cases in folders of its own (`test`): tests that share a scene run in parallel.
+Case run_quick(const std::string& test, const std::string& config, const std::string& extra = "") {
   const std::string name = config.substr(0, config.find('.'));
-  const std::string dir = scratch_dir("lflow_" + name);
+  const std::string dir = scratch_dir("lflow_" + test + "_" + name);
   Result r = run_cfsim("run " + source_path("configs/lflow/" + config) + " --variant quick -o " + dir + " -q --threads 1" + extra);
   EXPECT_EQ(r.exit_code, 0) << config << "\n" << r.output;
   const auto s = read_json(dir + "/summary.json");
@@ -78,8 +79,8 @@ Case run_quick(const std::string& config, const std::string& extra = "") {
 // Figs. 5.6-5.8): from 1 s to 5 s it falls in all three, by a factor of 2.5 to 3.
 TEST(LFlowQuick, VgmSlipFrontDistanceGrowsWithWcNo5StopsAndTauFStarFalls) {
   std::map<int, Case> c;
-  c[5] = run_quick("series5_vgm_slip.yaml");
-  for (int series : {6, 7}) c[series] = run_quick("series" + std::to_string(series) + "_vgm_slip.yaml", " --set time.end=10");
+  c[5] = run_quick("vgm", "series5_vgm_slip.yaml");
+  for (int series : {6, 7}) c[series] = run_quick("vgm", "series" + std::to_string(series) + "_vgm_slip.yaml", " --set time.end=10");
   EXPECT_TRUE(c[5].stopped) << c[5].distance_mm << " mm";
   EXPECT_LT(c[5].distance_mm, 250) << "No.5 stops well short of the end wall";
   EXPECT_GT(c[5].distance_mm, 20) << "the mortar leaves the chamber: the front passes the gate";
@@ -97,7 +98,7 @@ TEST(LFlowQuick, VgmSlipFrontDistanceGrowsWithWcNo5StopsAndTauFStarFalls) {
 TEST(LFlowQuick, BinghamSlipFrontDistanceGrowsFromNo5ToNo7AndEveryFlowStops) {
   std::map<int, Case> c;
   for (int series : {5, 6, 7}) {
-    c[series] = run_quick("series" + std::to_string(series) + "_bingham_slip.yaml");
+    c[series] = run_quick("bingham", "series" + std::to_string(series) + "_bingham_slip.yaml");
     EXPECT_TRUE(c[series].stopped) << "series " << series << ": " << c[series].distance_mm << " mm";
     EXPECT_LT(c[series].distance_mm, 600) << "series " << series << " stops well short of the end wall";
   }
@@ -109,9 +110,9 @@ TEST(LFlowQuick, BinghamSlipFrontDistanceGrowsFromNo5ToNo7AndEveryFlowStops) {
 // (Table 5.1 read per velocity, the default) is close to free slip (series 5, which stops in the
 // channel; series 6 reaches the end wall with either).
 TEST(LFlowQuick, NoSlipWallsHoldTheMortarBackSlipResistanceIsNearFreeSlip) {
-  const Case no_slip = run_quick("series5_vgm_no_slip.yaml");
-  const Case slip = run_quick("series5_vgm_slip.yaml");
-  const Case free_slip = run_quick("series5_vgm_free_slip.yaml");
+  const Case no_slip = run_quick("walls", "series5_vgm_no_slip.yaml");
+  const Case slip = run_quick("walls", "series5_vgm_slip.yaml");
+  const Case free_slip = run_quick("walls", "series5_vgm_free_slip.yaml");
   EXPECT_TRUE(no_slip.stopped);
   EXPECT_LT(no_slip.distance_mm, 0.5 * slip.distance_mm);
   // Table 5.1's slip resistance read per velocity (No.5: tau_sy = 2 Pa, eta_s = 100 Pa.s/m) is a
