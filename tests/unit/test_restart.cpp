@@ -98,10 +98,10 @@ TEST(Restart, KilledAndResumedImplicitViscosityEndsBitIdentical) {
 }
 
 // The implicit pressure step (its solve starts from the pressure of the step's density) killed and
-// resumed: 25 x 25 particles to t = 8 s, over a second of wall time.
+// resumed: 25 x 25 particles to t = 20 s, a few seconds of wall time (at 8 s an idle machine took 0.95 s).
 TEST(Restart, KilledAndResumedImplicitPressureEndsBitIdentical) {
   kill_and_resume("implicit_pressure", source_path("configs/verification/still_water.yaml"),
-                  " --variant implicit --set time.end=8 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q",
+                  " --variant implicit --set time.end=20 --set run.deterministic=true --set output.checkpoint_interval=0.2 -q",
                   "hydrostatic.csv");
 }
 
