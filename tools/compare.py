@@ -174,7 +174,9 @@ def series_metrics(spec, run_dir):
     stopped = False
     if os.path.exists(summary_path):
         with open(summary_path) as f:
-            stopped = str(json.load(f).get("ended_by", "")).startswith(tuple(f"{p}:" for p in ("front", "spread")))
+            summary = json.load(f)
+        # Ended by a probe's stop criterion (ended_by names the probe, whatever it is called).
+        stopped = summary.get("status") == "completed" and summary.get("ended_by", "time.end") != "time.end"
     for sm in spec.get("series_metrics", []):
         path = os.path.join(run_dir, sm["csv"])
         keys = [sm["at_key"].format(fmt_num(x)) for x in sm.get("at", [])] + \
