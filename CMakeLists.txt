@@ -9,6 +9,18 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra)
+# The instruction set (docs/benchmarks.md): the default build runs on any x86-64 and its vectors
+# hold two doubles (SSE2). CFSIM_NATIVE=ON builds for this machine's CPU (AVX2 and FMA where it has
+# them). Its results differ in the last bits from the portable build's (a fused multiply-add rounds
+# once), so state hashes agree only between builds of the same setting on the same CPU family.
+# Plugins built either way load into either engine: the ABI pins Eigen's alignment (below).
+option(CFSIM_NATIVE "Build for this machine's CPU (-march=native)" OFF)
+if(CFSIM_NATIVE)
+  add_compile_options(-march=native)
+  set(CFSIM_INSTRUCTION_SET "native (-march=native)")
+else()
+  set(CFSIM_INSTRUCTION_SET "portable (x86-64)")
+endif()
 
 include(GNUInstallDirs)
 # Build tree mirrors the installed layout: bin/cfsim finds ../lib/cfsim/plugins in both.
@@ -43,10 +55,12 @@ include(cmake/cfsimPlugin.cmake)
 # configure time.
 add_custom_target(cfsim_version ALL
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}
+          "-DCFSIM_INSTRUCTION_SET=${CFSIM_INSTRUCTION_SET}"
           -DINPUT=${CMAKE_SOURCE_DIR}/framework/app/version.hpp.in -DOUTPUT=${CMAKE_BINARY_DIR}/generated/version.hpp
           -P ${CMAKE_SOURCE_DIR}/cmake/git_revision.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/version.hpp
-  COMMENT "git revision")
+  COMMENT "git revision"
+  VERBATIM)
 
 add_subdirectory(framework)
 add_subdirectory(plugins)

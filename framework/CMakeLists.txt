@@ -7,7 +7,7 @@ add_library(cfcore STATIC
   methods/sph/sph.cpp methods/sph/kernel.cpp methods/sph/seeding.cpp methods/sph/velocity_gradient.cpp
   methods/sph/pair_pass.cpp methods/sph/law_batches.cpp methods/sph/normal_stress.cpp methods/sph/integrator.cpp
   methods/sph/implicit_viscosity.cpp methods/sph/implicit_pressure.cpp methods/sph/pair_pattern.cpp solvers/linear_solver.cpp
-  methods/dem/dem.cpp methods/dem/dem_setup.cpp methods/dem/dem_section.cpp methods/sph/sph_section.cpp methods/registry.cpp
+  methods/dem/dem.cpp methods/dem/dem_lists.cpp methods/dem/contact_store.cpp methods/dem/dem_setup.cpp methods/dem/dem_section.cpp methods/sph/sph_section.cpp methods/registry.cpp
   probes/analytic.cpp probes/probes.cpp probes/flow_probes.cpp probes/workability_probes.cpp probes/dem_probes.cpp
   io/atomic_file.cpp io/vtk_writer.cpp io/checkpoint.cpp
   app/simulation.cpp app/wait_policy.cpp)

@@ -39,7 +39,6 @@ settle:
   strike_off: 0.06                 # struck off level with the cone's rim
 dem:
   safety_factor: 0.5               # of sqrt(m_min/k_max): 0.25 of the Verlet limit 2 sqrt(m/k)
-  max_contacts: 16
   walls:
     table: {plane: {point: [0, 0, 0], normal: [0, 0, 1]}, law: linear_rolling, rolling_friction: 0.1, normal_stiffness: 2.0e6,
             shear_stiffness: 2.0e6, friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}
@@ -109,11 +108,12 @@ variants:
     regions.1.jitter: 0.1 mm
     regions.1.cylinder: {base: [0, 0, 0.0605], axis: [0, 0, 1], height: 0.3, radius: 0.0304}
     dem.contacts.0.stiffness_radius: 4 mm
-    # The rolling resistance calibrated at this size (docs/calibration_dem.md): 0.088, against 0.1 at full size.
-    materials.mortar.rolling_friction: 0.088
-    dem.walls.table.rolling_friction: 0.088
-    dem.walls.cone.rolling_friction: 0.088
-    dem.walls.fence.rolling_friction: 0.088
-    dem.walls.collar.rolling_friction: 0.088
+    # The rolling resistance calibrated at this size (docs/calibration_dem.md): 0.028 since bonds stay
+    # until they break (0.088 when a bond was dropped as its pair left the neighbour list).
+    materials.mortar.rolling_friction: 0.028
+    dem.walls.table.rolling_friction: 0.028
+    dem.walls.cone.rolling_friction: 0.028
+    dem.walls.fence.rolling_friction: 0.028
+    dem.walls.collar.rolling_friction: 0.028
     probes.0.gap: 0.02
     output.vtk: false

@@ -19,7 +19,6 @@ dimension: 3
 domain: {min: [-0.06, -0.06, 0.09], max: [0.06, 0.06, 0.26]}
 gravity: [0, 0, -12.25]
 dem:
-  max_contacts: 16
   skin: 2 mm               # neighbour search margin: fewer rebuilds while the bed falls (2.4x faster than the 0.4 mm default here)
   walls:
     tube: {cylinder: {base: [0, 0, 0.100], axis: [0, 0, 1], height: 0.020, radius: 0.010, open: true},

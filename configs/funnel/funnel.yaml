@@ -27,11 +27,8 @@ dimension: 3
 domain: {min: [-0.1, -0.1, 0.0], max: [0.1, 0.1, 0.2]}
 gravity: [0, 0, -12.25]
 dem:
-  # Contact slots per particle. A bond keeps its slot until it breaks (0.1 m of opening: sigma_c / k_n
-  # of Table 4.2), so a grain that falls through the outlet still bonded to several others and
-  # lands in the heap below needs more than 16 (the full series 1 at 26 min overflowed 16 at
-  # t = 2.7 s). The quick variant keeps 16: its family never overflowed them.
-  max_contacts: 32
+  # A bond holds until it breaks (0.1 m of opening: sigma_c / k_n of Table 4.2), also when its grains
+  # have moved beyond the neighbour list: a grain that falls through the outlet may stay bonded.
   skin: 2 mm               # neighbour search margin: fewer rebuilds while the bed falls (2.4x faster than the 0.4 mm default here)
   walls:
     tube: {cylinder: {base: [0, 0, 0.100], axis: [0, 0, 1], height: 0.020, radius: 0.010, open: true},
@@ -75,7 +72,7 @@ probes:
 # hardly depends on the fill height (Beverloo), but the flow lasts a fraction as long, so the flow
 # times and masses of quick are not the experiment's.
 variants:
-  quick: {regions.0.minus.0.box.min.2: 0.150, dem.max_contacts: 16}
+  quick: {regions.0.minus.0.box.min.2: 0.150}
 time: {end: 40}
 output: {vtk: false, probe_interval: 0.02}
 run: {seed: 1}

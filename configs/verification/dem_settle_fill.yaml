@@ -17,7 +17,6 @@ settle:
   strike_off: 0.02
 dem:
   safety_factor: 0.5
-  max_contacts: 16
   walls:
     floor: {plane: {point: [0, 0, 0], normal: [0, 0, 1]}, law: linear, normal_stiffness: 2.0e6, shear_stiffness: 2.0e6,
             friction: 0.4, normal_damping: 0.3, shear_damping: 0.1}

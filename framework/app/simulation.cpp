@@ -221,6 +221,7 @@ class Runner {
     for (const auto& pr : p_.probes) st.probe_rows.push_back(pr->rows());
     st.vtk_entries = vtk_.entries();
     st.method_state = p_.method->saved_state();
+    st.method_arrays = p_.method->saved_arrays();
     write_checkpoint(opts_.out_dir, p_.store, st);
     write_csvs();
     logger().debug("checkpoint at step {} (t = {:.6g} s) in {}", st.clock.step, st.clock.time, opts_.out_dir);
@@ -251,6 +252,7 @@ class Runner {
     // What ended the run: a probe's criterion, or the end time (time.end) or step limit.
     j["ended_by"] = status != "completed" ? status : !ended_by_.empty() ? ended_by_ : c.time >= s.time.end ? "time.end" : "time.max_steps";
     j["git_revision"] = kGitRevision;
+    j["instruction_set"] = kInstructionSet;
     j["cfsim_version"] = kVersion;
     nlohmann::json plugins = nlohmann::json::array();
     for (const auto& rp : p_.loader->loaded())
@@ -272,7 +274,7 @@ class Runner {
     p_.method->report(j);
     j["deterministic"] = s.deterministic;
     j["seed"] = s.seed;
-    j["state_hash"] = fmt::format("{:016x}", state_hash(p_.store));
+    j["state_hash"] = fmt::format("{:016x}", state_hash(p_.store, p_.method->saved_arrays()));
     nlohmann::json params = nlohmann::json::array();
     for (const auto& v : p_.model->values()) params.push_back({{"key", v.path}, {"value", v.value}, {"unit", v.unit}, {"source", v.source}});
     j["parameters"] = params;
@@ -314,6 +316,7 @@ int continue_run(AssembledRun& p, const RunOptions& opts, const std::string& dir
   }
   p.method->clock() = st.clock;
   p.method->restore_state(st.method_state);
+  p.method->restore_arrays(st.method_arrays);
   p.method->restore_counters(st.method_counters);
   p.method->resume(p.store);
   Runner runner(p, opts);

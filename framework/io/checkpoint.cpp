@@ -14,7 +14,7 @@
 namespace cf {
 namespace {
 
-constexpr char kMagic[8] = {'C', 'F', 'S', 'I', 'M', 'C', 'K', '3'};  // 3: solver counters
+constexpr char kMagic[8] = {'C', 'F', 'S', 'I', 'M', 'C', 'K', '4'};  // 4: method arrays
 
 class Writer {
  public:
@@ -96,6 +96,8 @@ void write_checkpoint(const std::string& dir, const ParticleStore& store, const 
   for (const auto& [t, f] : st.vtk_entries) w.put(t), w.str(f);
   w.put<std::uint64_t>(st.method_state.size());
   for (const auto& [k, v] : st.method_state) w.str(k), w.put(v);
+  w.put<std::uint64_t>(st.method_arrays.size());
+  for (const auto& [k, v] : st.method_arrays) w.str(k), w.str(v);
   // The new checkpoint is complete on disk before the current one becomes the previous one: a kill
   // at any moment leaves at least one whole checkpoint.
   const std::string path = dir + "/checkpoint.bin", fresh = dir + "/checkpoint.new.bin";
@@ -159,15 +161,22 @@ void read_checkpoint(const std::string& dir, ParticleStore& store, RunState& st)
     std::string name = r.str();
     st.method_state[name] = r.get<double>();
   }
+  st.method_arrays.clear();
+  for (auto k = r.get<std::uint64_t>(); k > 0; --k) {
+    std::string name = r.str();
+    st.method_arrays[name] = r.str();
+  }
 }
 
-std::uint64_t state_hash(const ParticleStore& store) {
+std::uint64_t state_hash(const ParticleStore& store, const std::map<std::string, std::string>& method_arrays) {
   std::uint64_t h = 1469598103934665603ull;
   for (const auto& d : store.fields()) {
     if (!d.restart) continue;
     const auto* p = static_cast<const unsigned char*>(store.raw(d.name));
     for (std::size_t k = 0, n = field_bytes(d, store.size()); k < n; ++k) h = (h ^ p[k]) * 1099511628211ull;
   }
+  for (const auto& [name, bytes] : method_arrays)
+    for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
   return h;
 }
 

@@ -24,13 +24,15 @@ struct RunState {
   std::vector<std::vector<std::vector<double>>> probe_rows;
   std::vector<std::pair<double, std::string>> vtk_entries;
   std::map<std::string, double> method_state;  // the method's own figures (Method::saved_state)
+  std::map<std::string, std::string> method_arrays;  // Method::saved_arrays
 };
 
 void write_checkpoint(const std::string& dir, const ParticleStore& store, const RunState& state);
 // Reads DIR/checkpoint.bin into a store whose fields are already declared (same scene).
 void read_checkpoint(const std::string& dir, ParticleStore& store, RunState& state);
 
-// FNV-1a over every restart field, in store order: equal hashes mean bit-identical states.
-std::uint64_t state_hash(const ParticleStore& store);
+// FNV-1a over every restart field, in store order, then over the method's arrays in name order:
+// equal hashes mean bit-identical states.
+std::uint64_t state_hash(const ParticleStore& store, const std::map<std::string, std::string>& method_arrays = {});
 
 }  // namespace cf

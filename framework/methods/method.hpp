@@ -47,6 +47,10 @@ class Method {
   virtual void restore_state(const std::map<std::string, double>& /*saved*/) {}
   // Figures of set-up stages that a checkpoint carries (they are reported in every later summary).
   virtual std::map<std::string, double> saved_state() const { return {}; }
+  // State outside the particle store that a checkpoint carries (DEM contacts), as named byte
+  // arrays; restore_arrays() receives them before resume(). They are part of the state hash.
+  virtual std::map<std::string, std::string> saved_arrays() const { return {}; }
+  virtual void restore_arrays(const std::map<std::string, std::string>& /*saved*/) {}
   virtual MethodClock& clock() = 0;
   virtual void explain(std::ostream& out) const = 0;
   virtual std::size_t auxiliary_bytes() const = 0;  // neighbour lists and other non-field memory

@@ -141,7 +141,6 @@ struct DemSpec {
   double skin = 0;             // neighbour skin, m; 0: a tenth of the largest diameter
   double damping = 0;          // Cundall's local damping coefficient (0: none)
   bool per_pair = false;       // combine: per_pair (every pair given) or series_min
-  int max_contacts = 0;        // contact slots per particle; 0: 12 (3D) or 6 (2D)
   std::vector<WallSpec> walls;
   std::vector<ContactPairSpec> contacts;
   std::vector<ClumpSpec> clumps;

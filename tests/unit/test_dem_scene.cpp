@@ -104,6 +104,12 @@ TEST(DemScene, DifferentValuesOfAnUncombinedParameterNeedThePair) {
             "not combined: give the pair under dem.contacts");
 }
 
+TEST(DemScene, RemovedMaxContactsKeyIsRejectedWithWhy) {
+  const std::string msg = error_of(edit("  walls:\n", "  max_contacts: 16\n  walls:\n"));
+  EXPECT_NE(msg.find("dem.yaml:7:3: dem.max_contacts: dem.max_contacts is no longer a setting"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("remove the key"), std::string::npos) << msg;
+}
+
 TEST(DemScene, SphSectionInADemSceneIsRejected) {
   EXPECT_EQ(error_of(edit("dem:\n", "sph: {spacing: 1}\ndem:\n")),
             "dem.yaml:6:6: sph: the sph section belongs to method: sph; this scene is method: dem");
@@ -148,8 +154,11 @@ TEST(DemScene, ExplainShowsNoSphFieldsAndOnlyTheNamedContactPlugin) {
   const std::string fields = r.output.substr(from, to - from);
   for (const char* absent : {" density ", " pressure ", " shear_rate ", " mu_app ", " acceleration ", "[sph]"})
     EXPECT_EQ(fields.find(absent), std::string::npos) << absent << " in\n" << fields;
-  for (const char* present : {" angular_velocity ", " radius ", " contact.partner ", " linear.shear_spring "})
+  for (const char* present : {" angular_velocity ", " radius "})
     EXPECT_NE(fields.find(present), std::string::npos) << present << " not in\n" << fields;
+  // The linear law's shear springs are kept beside the neighbour list, not per particle.
+  EXPECT_EQ(fields.find("shear_spring"), std::string::npos) << fields;
+  EXPECT_NE(r.output.find("contact state beside the lists"), std::string::npos) << r.output;
 }
 
 TEST(DemScene, ContactHistorySurvivesNeighbourRebuildsAndReorders) {
@@ -160,11 +169,14 @@ TEST(DemScene, ContactHistorySurvivesNeighbourRebuildsAndReorders) {
     a->method->begin_step(a->store), a->method->advance(a->store);
     b->method->begin_step(b->store), b->method->advance(b->store);
   }
-  // Reverse b's particle order by hand: every contact now sits with its higher-index particle,
-  // and resume() must move it back to its owner with its history.
+  // Reverse b's particle order by hand, as a checkpoint resumed into another order would be: every
+  // contact is now seen from its other particle, and resume() must give each listed pair its
+  // history (odd fields negated) from the saved contacts.
+  const auto contacts = b->method->saved_arrays();
   std::vector<std::size_t> order(b->store.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = order.size() - 1 - i;
   b->store.reorder(order);
+  b->method->restore_arrays(contacts);
   b->method->resume(b->store);
   for (int s = 0; s < 50; ++s) {
     a->method->begin_step(a->store), a->method->advance(a->store);

@@ -2,8 +2,8 @@
 // (r 2-4 mm, about 1 600 particles), filled by the settle stage, the cone lifted, run until the
 // spread probe says the spreading has stopped. What a bed this coarse can honestly be held to: the
 // cone is filled and struck off, the flow starts and stops within the run, and the spread is within
-// 10 % of the experiment's 210 mm. The variant's rolling resistance was calibrated on it (mu_r = 0.088
-// gave 209 mm, docs/calibration_dem.md), so this pins the calibration rather than validating it
+// 10 % of the experiment's 210 mm. The variant's rolling resistance was calibrated on it (mu_r = 0.028
+// gave 216, 200 and 205 mm for seeds 1-3, docs/calibration_dem.md), so this pins the calibration rather than validating it
 // independently; 10 % allows for the grain-scale scatter of a 1 600-particle bed across platforms.
 // The acceptance figure (5 %) is the full variant's (tests/slow/test_flow_table_dem_full.cpp).
 #include <gtest/gtest.h>

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <set>
@@ -72,17 +73,20 @@ struct Bed {
     return std::sqrt(d2);
   }
   bool near(std::size_t i, std::size_t j) const { return distance(i, j) <= 2 * kRadius + kGap; }
-  // The bonded pairs (store indices), each once.
+  // The bonded pairs (store indices), each once: the method's contact records (owner and partner
+  // ids, flags with bit 2 for a bond), as its checkpoints hold them.
   std::vector<std::pair<std::size_t, std::size_t>> bonded_pairs() const {
-    const int K = static_cast<int>(store.decl("contact.partner").components);
-    const std::int32_t* partner = store.i32("contact.partner");
-    const std::uint8_t* bonded = store.u8("contact.bonded");
+    const auto arrays = method->saved_arrays();
+    const std::string &owner = arrays.at("contacts.owner"), &partner = arrays.at("contacts.partner");
+    const std::string& flags = arrays.at("contacts.flags");
     std::map<std::int64_t, std::size_t> index;
     for (std::size_t i = 0; i < n; ++i) index[store.ids()[i]] = i;
     std::vector<std::pair<std::size_t, std::size_t>> pairs;
-    for (std::size_t i = 0; i < n; ++i)
-      for (int s = 0; s < K; ++s)
-        if (partner[i * K + s] >= 0 && bonded[i * K + s]) pairs.emplace_back(i, index.at(partner[i * K + s]));
+    for (std::size_t k = 0; k < flags.size(); ++k) {
+      std::int64_t o = 0, p = 0;
+      std::memcpy(&o, owner.data() + 8 * k, 8), std::memcpy(&p, partner.data() + 8 * k, 8);
+      if (p >= 0 && (flags[k] & 2)) pairs.emplace_back(index.at(o), index.at(p));
+    }
     return pairs;
   }
   // Persistent particle id → its clump (−1: free).

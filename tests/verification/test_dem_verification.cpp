@@ -307,6 +307,33 @@ TEST(DemVerification, BondInTensionBreaksAtItsStrength) {
   }
 }
 
+// A soft bond pulled open far beyond the neighbour list (dem_bond_far.yaml: it breaks at 10 mm of
+// opening, fifty times the skin) is held by its law alone: before the break the pair's opening is
+// the spring's, (u0 / ω) sin(ω t), with the bond intact; after it the pair separates at 0.5 u0, as
+// the energy the bond took says. A bond dropped when the pair left the list would have let it go at
+// about u0 (ratio 1) once the opening passed the skin.
+TEST(DemVerification, BondPulledFarBeyondTheListHoldsUntilItsStrength) {
+  const double omega = 866.0254037844386, u0 = 10, t_break = 1.2091995761561451e-3;
+  const auto before = run_scene("dem_bond_far.yaml", "bond_far_before", set("time.end", 0.8 * t_break));
+  EXPECT_EQ(before["metrics"]["bonds_intact"].get<double>(), 1) << "the bond still holds at 0.8 t_b";
+  const double opening = u0 / omega * std::sin(omega * 0.8 * t_break);  // 8.58 mm
+  EXPECT_NEAR(before["metrics"]["bond_final_gap_m"].get<double>(), opening, 0.01 * opening);
+  EXPECT_GT(before["metrics"]["bond_final_gap_m"].get<double>(), 40 * 0.2e-3) << "far beyond the 0.2 mm skin";
+  // After the break: first order in the step, C / (steps to the break) with C from the measured
+  // 0.453 plus a margin (larger than dem_bond.yaml's: the ratio is steeper in the opening at the
+  // break here), falling as the step shrinks.
+  double prev = 1;
+  for (double n : {200.0, 400.0}) {
+    const auto s = run_scene("dem_bond_far.yaml", "bond_far", set("time.dt_max", t_break / n));
+    const double err = error(s, "bond_speed_ratio");
+    std::printf("bond far: %.0f steps to the break: speed ratio %.6f (0.5)\n", n, s["metrics"]["bond_speed_ratio"].get<double>());
+    EXPECT_LT(err, 0.55 / n) << n << " steps to the break";
+    EXPECT_LT(err, 0.7 * prev) << "the error must fall as the step shrinks";
+    EXPECT_EQ(s["metrics"]["bonds_intact"].get<double>(), 0) << "the bond broke";
+    prev = err;
+  }
+}
+
 // The same bond sheared (dem_bond_shear.yaml), twisted (dem_bond_twist.yaml) and bent
 // (dem_bond_bending.yaml; between discs, PFC2D's rectangular section, dem_bond_bending_2d.yaml): each breaks at its strength (τ_c on the shear force, τ_c on the twisting
 // moment, σ_c on the bending moment), and the pair keeps the relative motion the scene derives from

@@ -2,133 +2,21 @@
 
 namespace cf::dem_method {
 
-template <int D>
-void Dem<D>::wall_state(int w, double t, Vec3& shift, Vec3& vel) const {
-  const VelocityProgram& prog = scene_.dem.walls[w].motion;
-  if (settling_) {  // held at the start: the prescribed motions begin with the run proper
-    shift = prog.empty() ? Vec3{0, 0, 0} : prog.displacement(0), vel = {0, 0, 0};
-    return;
-  }
-  shift = prog.empty() ? Vec3{0, 0, 0} : prog.displacement(t);
-  vel = prog.empty() ? Vec3{0, 0, 0} : prog.at(t);
-}
-
-// Distance from the centre x to wall w (positive on the particles' side) and, when the particle
-// can touch it, the unit normal from the centre towards the wall.
-template <int D>
-double Dem<D>::wall_distance(int w, const Vec3& shift, const double* x, double* normal) const {
-  const WallSpec& ws = scene_.dem.walls[w];
-  Vec3 p{0, 0, 0};
-  for (int a = 0; a < D; ++a) p[a] = x[a] - shift[a];
-  if (const HalfSpace& h = half_spaces_[w]; h.flat) {
-    const double sd = (p[0] - h.point[0]) * h.normal[0] + (p[1] - h.point[1]) * h.normal[1] + (p[2] - h.point[2]) * h.normal[2];
-    const double dist = ws.inside ? -sd : sd;
-    if (normal && dist < r_max_)
-      for (int a = 0; a < D; ++a) normal[a] = ws.inside ? h.normal[a] : -h.normal[a];
-    return dist;
-  }
-  const double sd = ws.shape->signed_distance(p);
-  const double dist = ws.inside ? -sd : sd;
-  if (normal && dist < r_max_) {
-    Vec3 on, nrm;
-    ws.shape->closest_point(p, on, nrm);
-    for (int a = 0; a < D; ++a) normal[a] = ws.inside ? nrm[a] : -nrm[a];
-  }
-  return dist;
-}
-
-template <int D>
-void Dem<D>::near_walls(const std::vector<Vec3>& shift) {
-  near_.assign(n_ * wall_words_, 0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n_; ++i)
-    for (int w = 0; w < nw_; ++w)
-      if (wall_distance(w, shift[w], x_build_ + i * D, nullptr) < r_[i] + skin_)
-        near_[i * wall_words_ + w / 64] |= std::uint64_t{1} << (w % 64);
-  wall_shift_built_ = shift;
-  near_valid_ = true;
-}
-
-// After a reorder every contact goes back to the slots of its lower-index particle.
-template <int D>
-void Dem<D>::migrate_slots() {
-  std::vector<std::uint32_t> index_of(n_);
-  for (std::size_t i = 0; i < n_; ++i) index_of[id_[i]] = static_cast<std::uint32_t>(i);
-  for (std::size_t i = 0; i < n_; ++i)
-    for (int s = 0; s < K_; ++s) {
-      const std::int32_t p = partner_[i * K_ + s];
-      if (p < 0) continue;
-      const std::size_t j = index_of[p];
-      if (j > i) continue;
-      int t = 0;
-      while (t < K_ && partner_[j * K_ + t] != kEmpty) ++t;
-      if (t == K_) {
-        overflow_ = true;
-        partner_[i * K_ + s] = kEmpty;
-        continue;
-      }
-      partner_[j * K_ + t] = static_cast<std::int32_t>(id_[i]);
-      if (bonded_) bonded_[j * K_ + t] = bonded_[i * K_ + s];
-      // The contact is now seen from the other particle: i and j swap.
-      for (auto& sf : fields_)
-        for (int c = 0; c < sf.comps; ++c) {
-          const double v = sf.data[(i * K_ + s) * sf.comps + c];
-          sf.data[(j * K_ + t) * sf.comps + c] = sf.odd ? -v : v;
-        }
-      partner_[i * K_ + s] = kEmpty;
-    }
-}
-
-template <int D>
-void Dem<D>::index_entries() {
-  entry_slot_.assign(search_.pair_count(), -1);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n_; ++i) {
-    const std::int32_t* part = partner_ + i * K_;
-    const std::uint32_t* list = search_.begin(i);
-    std::int8_t* hints = entry_slot_.data() + search_.first(i);
-    for (std::size_t e = 0, count = search_.end(i) - list; e < count; ++e)
-      for (int s = 0; s < K_; ++s)
-        if (part[s] == static_cast<std::int32_t>(id_[list[e]])) hints[e] = static_cast<std::int8_t>(s);
-  }
-}
-
-template <int D>
-bool Dem<D>::begin_step(ParticleStore& store) {
-  if (!search_.needs_rebuild(x_, n_)) return false;
-  // The sort and the reorder of every field (serial, into fresh zeroed buffers) cost about as much
-  // as the list build; a particle moves at most skin/2 between rebuilds, so the cell order holds
-  // for a few.
-  if (++builds_since_sort_ >= kSortEvery) {
-    builds_since_sort_ = 0;
-    auto order = search_.sorted_order(x_, n_);
-    store.reorder(order);
-    bind(store);
-    refresh_index();
-    migrate_slots();
-  }
-  std::copy(x_, x_ + n_ * D, x_build_);
-  search_.build(x_build_, n_);
-  near_valid_ = false;
-  index_entries();
-  return true;
-}
-
 // Contact forces and torques of the current positions into the slabs. With bond_pass, creates the
-// bonds of the start instead: every pair within its law's bond gap gets a bonded slot.
+// bonds of the start instead: every pair within its law's bond gap gets a bonded contact.
 template <int D>
 void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
   slabs_.prepare(n_, W);
   wshift_.resize(nw_), wvel_.resize(nw_), wactive_.resize(nw_);
   for (int w = 0; w < nw_; ++w) wall_state(w, t, wshift_[w], wvel_[w]);
-  // A wall past its active_until touches nothing; its contacts end (their slots are freed below).
+  // A wall past its active_until touches nothing; its contacts end.
   for (int w = 0; w < nw_; ++w) wactive_[w] = t < scene_.dem.walls[w].active_until && wall_on_[w];
   for (int w = 0; w < nw_ && near_valid_; ++w) {
     double moved2 = 0;
     for (int a = 0; a < D; ++a) moved2 += (wshift_[w][a] - wall_shift_built_[w][a]) * (wshift_[w][a] - wall_shift_built_[w][a]);
     near_valid_ = moved2 <= 0.0625 * skin_ * skin_;
   }
-  if (!near_valid_) near_walls(wshift_);
+  if (!near_valid_) near_walls(wshift_, nullptr);
   const std::size_t blocks = (n_ + kBlock - 1) / kBlock;
   // Batch buffers kept from step to step, sized once.
   if (tbuf_.size() != static_cast<std::size_t>(omp_get_max_threads())) {
@@ -143,152 +31,144 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
     }
   }
   const bool periodic = scene_.domain.any_periodic();
-  bool overflow = false;
-#pragma omp parallel reduction(|| : overflow)
+  std::uint8_t* pair_flags = contacts_.flags.data();
+  std::uint8_t* wall_flags = walls_.flags.data();
+#pragma omp parallel
   {
     slabs_.clear_own();
     double* slab = slabs_.slab();
     std::vector<Buffer>& buf = tbuf_[omp_get_thread_num()];
+    auto push = [&](int pi, ContactTable& table, std::size_t slot, std::uint32_t i, std::uint32_t j, bool fresh, const double* nrm,
+                    double delta, const double* ai, const double* aj, const double* vrel, const double* wrel, double meff,
+                    double reff, double rmin) {
+      Buffer& b = buf[pi];
+      const PairType& pt = pairs_[pi];
+      if (b.table != &table && b.n > 0) flush(b, pt, slab, dt);
+      b.table = &table;
+      const std::size_t k = b.n;
+      double *bn = b.normal.data() + k * D, *bv = b.rv.data() + k * D, *bai = b.ai.data() + k * D, *baj = b.aj.data() + k * D;
+      double* bw = b.rw.data() + k * S;
+      for (int a = 0; a < D; ++a) bn[a] = nrm[a], bv[a] = vrel[a], bai[a] = ai[a], baj[a] = aj[a];
+      for (int a = 0; a < S; ++a) bw[a] = wrel[a];
+      b.overlap[k] = delta, b.meff[k] = meff, b.reff[k] = reff, b.rmin[k] = rmin;
+      // Plain loops, unrolled for the usual vector state: a library copy of a few doubles costs
+      // more than the copy.
+      for (std::size_t f = 0; f < pt.fields.size(); ++f) {
+        const int comps = fields_[pt.fields[f]].comps;
+        const double* from = table.state[pt.fields[f]].data() + slot * comps;
+        double* to = b.state_ptr[f] + k * comps;
+        if (comps == D)
+          for (int c = 0; c < D; ++c) to[c] = from[c];
+        else
+          for (int c = 0; c < comps; ++c) to[c] = from[c];
+      }
+      b.i[k] = i, b.j[k] = j, b.slot[k] = slot;
+      // The byte stores last: they may alias everything, and would make the stores above reload.
+      b.fresh[k] = fresh, b.bonded[k] = (table.flags[slot] & kBonded) != 0;
+      if (++b.n == Buffer::kCap) flush(b, pt, slab, dt);
+    };
+    // ω × a (3D), or ω a⊥ (2D).
+    auto spin_velocity = [](const double* w, const double* a, double* out) {
+      if constexpr (D == 3) {
+        out[0] = w[1] * a[2] - w[2] * a[1], out[1] = w[2] * a[0] - w[0] * a[2], out[2] = w[0] * a[1] - w[1] * a[0];
+      } else {
+        out[0] = -w[0] * a[1], out[1] = w[0] * a[0];
+      }
+    };
+    // The contact of particles i and j (in contact or bonded) to the batch of its pair type.
+    auto push_pair = [&](int pi, ContactTable& table, std::size_t slot, std::size_t i, std::size_t j, const double* d, double d2,
+                         bool fresh) {
+      const double ri = r_[i], rsum = ri + r_[j];
+      const double dist = std::sqrt(d2), inv = 1 / dist;
+      double n[D], ai[D], aj[D], vrel[D], wrel[S], vi[D], vj[D];
+      const double delta = rsum - dist, li = ri - 0.5 * delta, lj = r_[j] - 0.5 * delta;
+      for (int a = 0; a < D; ++a) n[a] = d[a] * inv, ai[a] = li * n[a], aj[a] = -lj * n[a];
+      spin_velocity(w_ + i * S, ai, vi);
+      spin_velocity(w_ + j * S, aj, vj);
+      for (int a = 0; a < D; ++a) vrel[a] = v_[i * D + a] + vi[a] - v_[j * D + a] - vj[a];
+      for (int a = 0; a < S; ++a) wrel[a] = w_[i * S + a] - w_[j * S + a];
+      const double mi = body_mass(i), mj = body_mass(j);
+      push(pi, table, slot, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), fresh, n, delta, ai, aj, vrel, wrel,
+           mi * mj / (mi + mj), ri * r_[j] / rsum, std::min(ri, r_[j]));
+    };
+    auto separation = [&](std::size_t i, std::size_t j, double* d) {
+      for (int a = 0; a < D; ++a) d[a] = x_[j * D + a] - x_[i * D + a];
+      if (periodic) scene_.domain.min_image(d);
+      double d2 = 0;
+      for (int a = 0; a < D; ++a) d2 += d[a] * d[a];
+      return d2;
+    };
 #pragma omp for schedule(static)
     for (std::size_t blk = 0; blk < blocks; ++blk) {
       const std::size_t s0 = blk * kBlock, s1 = std::min(n_, s0 + kBlock);
       for (std::size_t i = s0; i < s1; ++i) {
-        // The contact state of a particle a few ahead, asked for now: its slots are a few scattered
-        // cache lines that the hardware prefetcher does not foresee, and waiting for them was the
-        // largest single stall of this loop. Two lines hold its first four slots of a vector field.
-        if (i + kAhead < n_ && partner_[(i + kAhead) * K_] != kEmpty)
-          for (const auto& sf : fields_) {
-            const double* row = sf.data + (i + kAhead) * K_ * sf.comps;
-            __builtin_prefetch(row), __builtin_prefetch(row + std::min(8, K_ * sf.comps - 1));
-          }
-        std::int32_t* part = partner_ + i * K_;
-        std::uint32_t seen = 0;
         const double ri = r_[i];
-        const double* xi = x_ + i * D;
-        // A new contact with partner `code` in the first free slot (its state zero); -1 when none is free.
-        auto new_slot = [&](std::int32_t code) {
-          int s = 0;
-          while (s < K_ && part[s] != kEmpty) ++s;
-          if (s == K_) {
-            overflow = true;
-            return -1;
-          }
-          part[s] = code;
-          const std::size_t g = i * K_ + s;
-          if (bonded_) bonded_[g] = bond_pass;
-          for (auto& sf : fields_) std::fill_n(sf.data + g * sf.comps, sf.comps, 0.0);
-          return s;
-        };
-        auto push = [&](int pi, int s, std::uint32_t j, bool fresh, const double* nrm, double delta, const double* ai,
-                        const double* aj, const double* vrel, const double* wrel, double meff, double reff, double rmin) {
-          Buffer& b = buf[pi];
-          const std::size_t g = i * K_ + s, k = b.n;
-          double *bn = b.normal.data() + k * D, *bv = b.rv.data() + k * D, *bai = b.ai.data() + k * D, *baj = b.aj.data() + k * D;
-          double* bw = b.rw.data() + k * S;
-          for (int a = 0; a < D; ++a) bn[a] = nrm[a], bv[a] = vrel[a], bai[a] = ai[a], baj[a] = aj[a];
-          for (int a = 0; a < S; ++a) bw[a] = wrel[a];
-          b.overlap[k] = delta, b.meff[k] = meff, b.reff[k] = reff, b.rmin[k] = rmin;
-          const PairType& pt = pairs_[pi];
-          // Plain loops, unrolled for the usual vector state: a library copy of a few doubles
-          // costs more than the copy.
-          for (std::size_t f = 0; f < pt.fields.size(); ++f) {
-            const int comps = fields_[pt.fields[f]].comps;
-            const double* from = fields_[pt.fields[f]].data + g * comps;
-            double* to = b.state_ptr[f] + k * comps;
-            if (comps == D)
-              for (int c = 0; c < D; ++c) to[c] = from[c];
-            else
-              for (int c = 0; c < comps; ++c) to[c] = from[c];
-          }
-          b.i[k] = static_cast<std::uint32_t>(i), b.j[k] = j, b.slot[k] = g;
-          // The byte stores last: they may alias everything, and would make the stores above reload.
-          b.fresh[k] = fresh, b.bonded[k] = bonded_ ? bonded_[g] : 0;
-          seen |= 1u << s;
-          if (++b.n == Buffer::kCap) flush(b, pt, slab, dt);
-        };
-        // ω × a (3D), or ω a⊥ (2D).
-        auto spin_velocity = [](const double* w, const double* a, double* out) {
-          if constexpr (D == 3) {
-            out[0] = w[1] * a[2] - w[2] * a[1], out[1] = w[2] * a[0] - w[0] * a[2], out[2] = w[0] * a[1] - w[1] * a[0];
-          } else {
-            out[0] = -w[0] * a[1], out[1] = w[0] * a[0];
-          }
-        };
         const std::uint32_t* list = search_.begin(i);
-        std::int8_t* hints = entry_slot_.data() + search_.first(i);
+        const std::size_t e0 = search_.first(i);
+        std::uint8_t* flags = pair_flags + e0;
         for (std::size_t e = 0, count = search_.end(i) - list; e < count; ++e) {
           const std::uint32_t j = list[e];
           double d[3] = {0, 0, 0};
-          for (int a = 0; a < D; ++a) d[a] = x_[j * D + a] - xi[a];
-          if (periodic) scene_.domain.min_image(d);
-          double d2 = 0;
-          for (int a = 0; a < D; ++a) d2 += d[a] * d[a];
+          const double d2 = separation(i, j, d);
           const double rsum = ri + r_[j];
-          // Most listed pairs do not touch; without bonds nothing else can make them a contact.
-          if (!bonds_ && d2 >= rsum * rsum) continue;
-          if (clump_ && clump_[i] >= 0 && clump_[i] == clump_[j]) continue;  // rigid: no internal contact
-          const int pi = pair_index(mat_[i], mat_[j], false);
-          const PairType& pt = pairs_[pi];
-          if (bond_pass && !pt.bonds) continue;
-          // A clumped particle meets the others through the linear contact only (dissertation Fig. 4.2 a),
-          // unless the standing time's bonds are placed across clumps.
-          if (bond_pass && clump_ && !bonds_across_clumps_ && (clump_[i] >= 0 || clump_[j] >= 0)) continue;
-          // bond_placement: flocculated — only two flocculated particles bond (Fig. 4.2 b).
-          if (bond_pass && !flocculated_.empty() && !(flocculated_[id_[i]] && flocculated_[id_[j]])) continue;
-          const double reach = bond_pass ? rsum + pt.bond_gap : rsum;
-          const std::int32_t code = static_cast<std::int32_t>(id_[j]);
-          int s = hints[e] >= 0 && part[hints[e]] == code ? hints[e] : -1;
-          bool fresh = false;
-          if (d2 < reach * reach) {
-            if (s < 0) {
-              if ((s = new_slot(code)) < 0) continue;
-              hints[e] = static_cast<std::int8_t>(s), fresh = true;
-            }
-          } else if (s < 0 || !bonded_ || !bonded_[i * K_ + s]) {
-            continue;  // apart and not bonded
-          }
-          if (bond_pass) {
-            seen |= 1u << s;
+          const std::uint8_t fl = flags[e];
+          // Most listed pairs do not touch; only a bond makes them a contact.
+          if (!bond_pass && !(fl & kBonded) && d2 >= rsum * rsum) {
+            if (fl) flags[e] = 0;
             continue;
           }
-          const double dist = std::sqrt(d2), inv = 1 / dist;
-          double n[D], ai[D], aj[D], vrel[D], wrel[S], vi[D], vj[D];
-          const double delta = rsum - dist, li = ri - 0.5 * delta, lj = r_[j] - 0.5 * delta;
-          for (int a = 0; a < D; ++a) n[a] = d[a] * inv, ai[a] = li * n[a], aj[a] = -lj * n[a];
-          spin_velocity(w_ + i * S, ai, vi);
-          spin_velocity(w_ + j * S, aj, vj);
-          for (int a = 0; a < D; ++a) vrel[a] = v_[i * D + a] + vi[a] - v_[j * D + a] - vj[a];
-          for (int a = 0; a < S; ++a) wrel[a] = w_[i * S + a] - w_[j * S + a];
-          const double mi = body_mass(i), mj = body_mass(j);
-          push(pi, s, j, fresh, n, delta, ai, aj, vrel, wrel, mi * mj / (mi + mj), ri * r_[j] / rsum, std::min(ri, r_[j]));
+          if (clump_ && clump_[i] >= 0 && clump_[i] == clump_[j]) continue;  // rigid: no internal contact
+          const int pi = pair_index(mat_[i], mat_[j], false);
+          if (bond_pass) {
+            const PairType& pt = pairs_[pi];
+            // A clumped particle meets the others through the linear contact only (dissertation
+            // Fig. 4.2 a), unless the standing time's bonds are placed across clumps;
+            // bond_placement: flocculated — only two flocculated particles bond (Fig. 4.2 b).
+            const double reach = rsum + pt.bond_gap;
+            if (pt.bonds && d2 < reach * reach && !(clump_ && !bonds_across_clumps_ && (clump_[i] >= 0 || clump_[j] >= 0)) &&
+                (flocculated_.empty() || (flocculated_[id_[i]] && flocculated_[id_[j]])))
+              contacts_.activate(e0 + e, kActive | kBonded);
+            continue;
+          }
+          const bool fresh = !(fl & kActive);
+          if (fresh) contacts_.activate(e0 + e, kActive);
+          push_pair(pi, contacts_, e0 + e, i, j, d, d2, fresh);
         }
-        if (!bond_pass)
-          for (int word = 0; word < wall_words_; ++word)
-            for (std::uint64_t bits = near_[i * wall_words_ + word]; bits; bits &= bits - 1) {
-              const int w = 64 * word + std::countr_zero(bits);
-              if (!wactive_[w]) continue;
-              double n[D] = {};
-              const double dist = wall_distance(w, wshift_[w], xi, n);
-              if (dist >= ri) continue;
-              const std::int32_t code = wall_partner(w);
-              int s = 0;
-              while (s < K_ && part[s] != code) ++s;
-              const bool fresh = s == K_;
-              if (fresh && (s = new_slot(code)) < 0) continue;
-              double ai[D], aj[D], vrel[D], vi[D];
-              for (int a = 0; a < D; ++a) ai[a] = dist * n[a], aj[a] = 0;
-              spin_velocity(w_ + i * S, ai, vi);
-              for (int a = 0; a < D; ++a) vrel[a] = v_[i * D + a] + vi[a] - wvel_[w][a];
-              push(pair_index(mat_[i], w, true), s, kWall, fresh, n, ri - dist, ai, aj, vrel, w_ + i * S, body_mass(i), ri, ri);
-            }
-        // A slot whose contact ended this step is freed: its history goes with it.
-        for (int s = 0; s < K_; ++s)
-          if (part[s] != kEmpty && !(seen >> s & 1u)) part[s] = kEmpty;
+        if (bond_pass) continue;
+        const double* xi = x_ + i * D;
+        for (std::uint32_t k = wall_first_[i]; k < wall_first_[i + 1]; ++k) {
+          const int w = wall_of_[k];
+          double n[D] = {};
+          const double dist = wactive_[w] ? wall_distance(w, wshift_[w], xi, n) : ri;
+          if (dist >= ri) {
+            if (wall_flags[k]) wall_flags[k] = 0;
+            continue;
+          }
+          const bool fresh = !(wall_flags[k] & kActive);
+          if (fresh) walls_.activate(k, kActive);
+          double ai[D], aj[D], vrel[D], vi[D];
+          for (int a = 0; a < D; ++a) ai[a] = dist * n[a], aj[a] = 0;
+          spin_velocity(w_ + i * S, ai, vi);
+          for (int a = 0; a < D; ++a) vrel[a] = v_[i * D + a] + vi[a] - wvel_[w][a];
+          push(pair_index(mat_[i], w, true), walls_, k, static_cast<std::uint32_t>(i), kWall, fresh, n, ri - dist, ai, aj, vrel,
+               w_ + i * S, body_mass(i), ri, ri);
+        }
+      }
+      for (std::size_t p = 0; p < pairs_.size(); ++p) flush(buf[p], pairs_[p], slab, dt);
+    }
+    // Bonded pairs beyond the list: held by their bond alone until their law breaks it.
+    if (!bond_pass) {
+#pragma omp for schedule(static)
+      for (std::size_t k = 0; k < far_ids_.size(); ++k) {
+        if (!(far_.flags[k] & kBonded)) continue;
+        const std::size_t i = index_of_[far_ids_[k][0]], j = index_of_[far_ids_[k][1]];
+        double d[3] = {0, 0, 0};
+        const double d2 = separation(i, j, d);
+        push_pair(pair_index(mat_[i], mat_[j], false), far_, k, i, j, d, d2, false);
       }
       for (std::size_t p = 0; p < pairs_.size(); ++p) flush(buf[p], pairs_[p], slab, dt);
     }
   }
-  overflow_ = overflow_ || overflow;
 }
 
 template <int D>
@@ -314,7 +194,7 @@ void Dem<D>::flush(Buffer& b, const PairType& pt, double* slab, double dt) const
   for (std::size_t f = 0; f < pt.fields.size(); ++f) {
     const int comps = fields_[pt.fields[f]].comps;
     const double* from = b.state[f].data();
-    double* to = fields_[pt.fields[f]].data;
+    double* to = b.table->state[pt.fields[f]].data();
     if (comps == D)
       for (std::size_t k = 0; k < n; ++k)
         for (int c = 0; c < D; ++c) to[slot[k] * D + c] = from[k * D + c];
@@ -322,8 +202,8 @@ void Dem<D>::flush(Buffer& b, const PairType& pt, double* slab, double dt) const
       for (std::size_t k = 0; k < n; ++k)
         for (int c = 0; c < comps; ++c) to[slot[k] * comps + c] = from[k * comps + c];
   }
-  if (bonded_)
-    for (std::size_t k = 0; k < n; ++k) bonded_[slot[k]] = b.bonded[k];
+  std::uint8_t* flags = b.table->flags.data();
+  for (std::size_t k = 0; k < n; ++k) flags[slot[k]] = kActive | (b.bonded[k] ? kBonded : 0);
   const std::uint32_t *bi = b.i.data(), *bj = b.j.data();
   const double *force = b.force.data(), *ti = b.ti.data(), *tj = b.tj.data();
   for (std::size_t k = 0; k < n; ++k) {
@@ -391,10 +271,6 @@ StepStats Dem<D>::advance(ParticleStore&) {
     place_members(b);
   }
   contact_forces(t + dt, dt, false);
-  if (overflow_) {
-    overflow_ = false;
-    fail(fmt::format("a particle has more than dem.max_contacts = {} contacts; raise dem.max_contacts", K_), n_, dt);
-  }
   // First particle whose new state is not finite or has left the domain.
   std::size_t first = n_;
   const double alpha = settling_ ? scene_.settle.damping : scene_.dem.damping;
@@ -467,26 +343,14 @@ void Dem<D>::fail(const std::string& what, std::size_t i, double dt) {
 }
 
 // The step's members for both dimensions (the class itself is instantiated in dem_setup.cpp).
-template void Dem<2>::wall_state(int, double, Vec3&, Vec3&) const;
-template double Dem<2>::wall_distance(int, const Vec3&, const double*, double*) const;
-template void Dem<2>::near_walls(const std::vector<Vec3>&);
-template void Dem<2>::migrate_slots();
-template void Dem<2>::index_entries();
-template bool Dem<2>::begin_step(ParticleStore&);
-template void Dem<2>::contact_forces(double, double, bool);
-template void Dem<2>::flush(Buffer&, const PairType&, double*, double) const;
-template StepStats Dem<2>::advance(ParticleStore&);
-template void Dem<2>::fail(const std::string&, std::size_t, double);
-template void Dem<3>::wall_state(int, double, Vec3&, Vec3&) const;
-template double Dem<3>::wall_distance(int, const Vec3&, const double*, double*) const;
-template void Dem<3>::near_walls(const std::vector<Vec3>&);
-template void Dem<3>::migrate_slots();
-template void Dem<3>::index_entries();
-template bool Dem<3>::begin_step(ParticleStore&);
-template void Dem<3>::contact_forces(double, double, bool);
-template void Dem<3>::flush(Buffer&, const PairType&, double*, double) const;
-template StepStats Dem<3>::advance(ParticleStore&);
-template void Dem<3>::fail(const std::string&, std::size_t, double);
+#define CF_DEM_STEP(D)                                                     \
+  template void Dem<D>::contact_forces(double, double, bool);              \
+  template void Dem<D>::flush(Buffer&, const PairType&, double*, double) const; \
+  template StepStats Dem<D>::advance(ParticleStore&);                      \
+  template void Dem<D>::fail(const std::string&, std::size_t, double);
+CF_DEM_STEP(2)
+CF_DEM_STEP(3)
+#undef CF_DEM_STEP
 
 }  // namespace cf::dem_method
 

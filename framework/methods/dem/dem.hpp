@@ -2,10 +2,9 @@
 // rotation by velocity Verlet, contacts from the shared neighbour search, walls from the shared
 // geometry, contact forces from the scene's contact plugins called on batches of one pair type.
 //
-// Contact state lives in the particle store: each particle has `max_contacts` slots holding the
-// persistent id of a partner (a particle of higher index, or a wall) and the laws' per-contact
-// state, so it is reordered with the particles and checkpointed with them. A contact's slots are
-// owned by its lower-index particle; after a reorder they move to the new owner.
+// Contact state lives beside the lists that find the contacts (contact_store.hpp): an entry per
+// listed pair, per particle and wall it may touch, and per bonded pair that has left the list,
+// carried across rebuilds by the particles' persistent ids and saved with the checkpoints.
 #pragma once
 
 #include <array>

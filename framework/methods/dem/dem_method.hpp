@@ -13,6 +13,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <memory>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -23,6 +24,7 @@
 #include "methods/dem/bond_placement.hpp"
 #include "methods/dem/clump_seeding.hpp"
 #include "methods/dem/contact_graph.hpp"
+#include "methods/dem/contact_store.hpp"
 #include "methods/make_method.hpp"
 #include "neighbors/neighbor_search.hpp"
 #include "plugin/registry.hpp"
@@ -30,11 +32,8 @@
 namespace cf::dem_method {
 
 constexpr std::size_t kBlock = 32;  // particles per block; a block's contacts make the batches (in L1)
-constexpr std::size_t kAhead = 4;                // particles ahead whose contact state is prefetched
-constexpr int kSortEvery = 8;                    // neighbour rebuilds per particle sort
-constexpr std::int32_t kEmpty = -1;              // a free contact slot
-constexpr std::uint32_t kWall = UINT32_MAX;      // batch partner index of a wall contact
-inline std::int32_t wall_partner(int w) { return -2 - w; }  // slot partner code of wall w
+constexpr int kSortEvery = 8;       // neighbour rebuilds per particle sort
+constexpr std::uint32_t kWall = UINT32_MAX;  // batch partner index of a wall contact
 
 inline std::uint64_t splitmix64(std::uint64_t& state) {
   std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
@@ -43,14 +42,6 @@ inline std::uint64_t splitmix64(std::uint64_t& state) {
   return z ^ (z >> 31);
 }
 inline double uniform01(std::uint64_t& state) { return static_cast<double>(splitmix64(state) >> 11) * 0x1.0p-53; }
-
-// One per-contact state array of a law, held per particle slot in the store.
-struct StateField {
-  std::string name;  // in the store
-  int comps = 1;     // per contact
-  bool odd = false;  // a vector or angular quantity of i relative to j: negated when i and j swap
-  double* data = nullptr;
-};
 
 struct LawUse {
   ContactLaw* law = nullptr;
@@ -68,9 +59,11 @@ struct PairType {
 };
 
 // The contacts of one pair type gathered from a block of particles, handed to its laws when full.
+// `slot` is each contact's entry in `table`, whose state the laws' results go back to.
 struct Buffer {
   static constexpr std::size_t kCap = 4 * kBlock;
   std::size_t n = 0;
+  ContactTable* table = nullptr;
   std::vector<double> normal, overlap, rv, rw, ai, aj, meff, reff, rmin, force, ti, tj;
   std::vector<std::uint8_t> fresh, bonded;
   std::vector<std::uint32_t> i, j;
@@ -140,11 +133,14 @@ class Dem final : public Method {
   void explain(std::ostream& out) const override;
   std::string placement_words() const;  // which pairs the standing time bonded, for --explain
   std::size_t auxiliary_bytes() const override {
-    std::size_t b = search_.allocated_bytes() + slabs_.bytes() + 8 * near_.capacity() + entry_slot_.capacity();
+    std::size_t b = search_.allocated_bytes() + slabs_.bytes() + contacts_.bytes() + 4 * wall_first_.capacity() +
+                    2 * wall_of_.capacity() + walls_.bytes() + far_.bytes() + 16 * far_ids_.capacity();
     for (const auto& tb : tbuf_)
       for (const auto& buf : tb) b += buf.bytes();
     return b;
   }
+  std::map<std::string, std::string> saved_arrays() const override { return records(true, true).arrays(); }
+  void restore_arrays(const std::map<std::string, std::string>& saved) override;
   std::size_t material_particle_count() const override { return n_; }
   std::map<std::string, std::size_t> particle_counts() const override { return {{"grains", n_}}; }
   std::map<std::string, double> metrics() const override;
@@ -153,12 +149,14 @@ class Dem final : public Method {
  private:
   void declare(ParticleStore& store);
   void bind(ParticleStore& store);
-  void migrate_slots();
-  void index_entries();
+  ContactRecords records(bool pairs, bool walls) const;
+  void place_pair_records(ContactRecords& rec);
+  void build_list(ContactRecords& rec);
+  void clear_contacts();
   void contact_forces(double t, double dt, bool bond_pass);
   void flush(Buffer& b, const PairType& pt, double* slab, double dt) const;
   void wall_state(int w, double t, Vec3& shift, Vec3& vel) const;
-  void near_walls(const std::vector<Vec3>& shift);
+  void near_walls(const std::vector<Vec3>& shift, ContactRecords* rec);
   double wall_distance(int w, const Vec3& shift, const double* x, double* normal) const;
   int pair_index(int mi, int other, bool wall) const { return pair_of_[mi * (nm_ + nw_) + (wall ? nm_ + other : other)]; }
   double inertia_factor() const { return D == 3 ? 0.4 : 0.5; }  // I = c m r²: solid sphere, disc
@@ -185,7 +183,7 @@ class Dem final : public Method {
   NeighborSearch search_;
   PairSlabs slabs_;
   MethodClock clock_;
-  int nm_ = 0, nw_ = 0, K_ = 0;
+  int nm_ = 0, nw_ = 0;
   std::size_t n_ = 0;
   double r_max_ = 0, skin_ = 0, dt_ = 0, dt_crit_ = 0;
   std::string limiter_;
@@ -193,22 +191,23 @@ class Dem final : public Method {
   std::vector<PairType> pairs_;
   std::vector<int> pair_of_;
   std::vector<StateField> fields_;
-  bool overflow_ = false;
   int builds_since_sort_ = 0;  // checkpointed: a resumed run sorts at the same rebuilds
   std::vector<std::vector<Buffer>> tbuf_;  // per thread, per pair type
-  // The walls each particle may touch until the next rebuild: bit w of word w / 64 of its row when
-  // wall w is within r + skin of the particle's build position, the wall where it stood at
-  // wall_shift_built_. A particle moves at most skin/2 (plus one step's drift) before the list is
-  // rebuilt, and a wall at most skin/4 before these rows are (the distances are 1-Lipschitz), so no
-  // contact is missed. Found again after each rebuild; they change no result, only the work.
-  int wall_words_ = 0;
-  std::vector<std::uint64_t> near_;
+  // Contact state (contact_store.hpp): contacts_ has an entry per pair of the half list (entry
+  // search_.first(i) + e for the e-th partner of i); walls_ one per particle and wall it may touch,
+  // wall_first_ and wall_of_ their list; far_ one per bonded pair beyond the list, far_ids_ its
+  // owner's and partner's ids.
+  ContactTable contacts_, walls_, far_;
+  std::vector<std::array<std::int64_t, 2>> far_ids_;
+  std::unique_ptr<ContactRecords> resumed_;  // the checkpoint's contacts, placed by resume()
+  // The walls each particle may touch until the next rebuild: wall w is listed for a particle when
+  // it is within r + skin of its build position, the wall where it stood at wall_shift_built_. A
+  // particle moves at most skin/2 (plus one step's drift) before the list is rebuilt, and a wall at
+  // most skin/4 before these rows are (the distances are 1-Lipschitz), so no contact is missed.
+  std::vector<std::uint32_t> wall_first_;
+  std::vector<std::uint16_t> wall_of_;
   std::vector<Vec3> wall_shift_built_;
   bool near_valid_ = false;
-  // The slot of each listed pair's contact as last seen (−1: none), so that a step finds a pair's
-  // history without searching the slots; a hint, checked against the slot's partner before use
-  // (a slot freed since then may hold another partner). Found again after each rebuild.
-  std::vector<std::int8_t> entry_slot_;
   // Walls that are half-spaces: their point and the solid's unit outward normal, taken once.
   struct HalfSpace {
     bool flat = false;
@@ -241,8 +240,7 @@ class Dem final : public Method {
   std::map<std::string, double> settle_figures_;
 
   double *x_, *v_, *w_, *r_, *m_, *f_, *t_, *x_build_;
-  std::int32_t *mat_, *partner_;
-  std::uint8_t* bonded_ = nullptr;
+  std::int32_t* mat_;
   std::int64_t* id_;
 };
 

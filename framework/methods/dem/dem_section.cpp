@@ -223,12 +223,14 @@ void parse_standing_time(const YamlCursor& st, Scene& s) {
 void parse_dem_section(const YamlCursor& top, Scene& s) {
   const int dim = s.domain.dim;
   const YamlCursor d = top.child("dem");
-  d.allow_keys({"safety_factor", "skin", "damping", "combine", "max_contacts", "walls", "contacts", "clumps", "standing_time"});
+  if (d.has("max_contacts"))
+    throw InputError(d.key_loc("max_contacts"), "dem.max_contacts is no longer a setting: contacts are kept beside the neighbour "
+                                                "list, with no limit per particle; remove the key");
+  d.allow_keys({"safety_factor", "skin", "damping", "combine", "walls", "contacts", "clumps", "standing_time"});
   s.dem.safety_factor = d.quantity("safety_factor", "", {0, 1, false, true}, 0.2);
   s.dem.skin = d.quantity("skin", "m", Range::non_negative(), 0.0);
   s.dem.damping = d.quantity("damping", "", {0, 1, true, false}, 0.0);
   s.dem.per_pair = d.word("combine", {"series_min", "per_pair"}, "series_min") == "per_pair";
-  s.dem.max_contacts = static_cast<int>(d.integer("max_contacts", Range::closed(1, 32), 0));
   std::vector<std::string> names;
   for (const auto& m : s.materials) names.push_back(m.name);
   if (d.has("walls")) {

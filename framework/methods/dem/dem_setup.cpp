@@ -11,10 +11,8 @@ Dem<D>::Dem(const RunModel& model)
               scene_.dem.skin > 0 ? scene_.dem.skin : 0.2 * max_radius<D>(scene_), NeighborSearch::Pairs::half),
       nm_(static_cast<int>(scene_.materials.size())),
       nw_(static_cast<int>(scene_.dem.walls.size())),
-      K_(scene_.dem.max_contacts > 0 ? scene_.dem.max_contacts : (D == 3 ? 12 : 6)),
       r_max_(max_radius<D>(scene_)),
-      skin_(search_.radius() - 2 * r_max_),
-      wall_words_((nw_ + 63) / 64) {
+      skin_(search_.radius() - 2 * r_max_) {
   pair_of_.assign(nm_ * (nm_ + nw_), -1);
   double gap = 0;
   const Scene& scene = scene_;
@@ -35,7 +33,7 @@ Dem<D>::Dem(const RunModel& model)
         if (fields_[k].name == name) idx = static_cast<int>(k);
       if (idx < 0) {
         const int c = fs.components == FieldSpec::kVector ? D : fs.components == FieldSpec::kSpin ? S : fs.components;
-        fields_.push_back({name, c, fs.components == FieldSpec::kVector || fs.components == FieldSpec::kSpin, nullptr});
+        fields_.push_back({name, c, fs.components == FieldSpec::kVector || fs.components == FieldSpec::kSpin});
         idx = static_cast<int>(fields_.size()) - 1;
       }
       use.fields.push_back(idx);
@@ -55,6 +53,7 @@ Dem<D>::Dem(const RunModel& model)
     if (!dp.wall) pair_of_[b * (nm_ + nw_) + a] = idx;
   }
   if (gap > 0) search_ = NeighborSearch(scene.domain, 2 * r_max_ + gap, search_.radius() - 2 * r_max_, NeighborSearch::Pairs::half);
+  for (ContactTable* t : {&contacts_, &walls_, &far_}) t->layout(fields_);
   half_spaces_.resize(nw_);
   for (int w = 0; w < nw_; ++w)
     half_spaces_[w].flat = scene.dem.walls[w].shape->half_space(half_spaces_[w].point, half_spaces_[w].normal);
@@ -75,9 +74,6 @@ void Dem<D>::declare(ParticleStore& s) {
   f("force", D, false, true);
   f("torque", S, false, true);
   f("position_at_build", D, false, true);
-  f("contact.partner", K_, false, true, FieldType::i32);
-  if (bonds_) f("contact.bonded", K_, false, true, FieldType::u8);
-  for (const auto& sf : fields_) s.declare({sf.name, FieldType::f64, sf.comps * K_, false, true, sf.name.substr(0, sf.name.find('.'))});
   if (has_clumps()) {
     f("clump", 1, true, true, FieldType::i32);
     f("clump.offset", D, false, true);     // the member's offset in the clump's principal frame
@@ -92,9 +88,7 @@ template <int D>
 void Dem<D>::bind(ParticleStore& s) {
   x_ = s.f64("position"), v_ = s.f64("velocity"), w_ = s.f64("angular_velocity"), r_ = s.f64("radius");
   m_ = s.f64("mass"), f_ = s.f64("force"), t_ = s.f64("torque"), x_build_ = s.f64("position_at_build");
-  mat_ = s.i32("group"), partner_ = s.i32("contact.partner"), id_ = s.ids();
-  if (bonds_) bonded_ = s.u8("contact.bonded");
-  for (auto& sf : fields_) sf.data = s.f64(sf.name);
+  mat_ = s.i32("group"), id_ = s.ids();
   if (has_clumps()) {
     clump_ = s.i32("clump"), offset_ = s.f64("clump.offset"), orient_ = s.f64("clump.orientation");
     body_ = s.f64("clump.body");
@@ -314,7 +308,6 @@ void Dem<D>::setup(ParticleStore& store) {
     // Discs are cylinders of unit thickness (1 m), as in PFC's 2D codes.
     m_[i] = D == 3 ? rho * 4.0 / 3.0 * M_PI * sd.r * sd.r * sd.r : rho * M_PI * sd.r * sd.r;
     mat_[i] = sd.mat;
-    std::fill_n(partner_ + i * K_, K_, kEmpty);
   }
   const bool settle = scene_.settle.given && !skip_stages_;
   set_stage(settle);
@@ -366,8 +359,7 @@ void Dem<D>::setup(ParticleStore& store) {
   }
   if (bonds_) contact_forces(0, 0, true);
   flocculated_ = {};  // read by that bond pass alone
-  if (bonded_)
-    for (std::size_t g = 0; g < n_ * K_; ++g) bonds_placed_ += partner_[g] != kEmpty && bonded_[g];
+  bonds_placed_ = contacts_.count(kActive | kBonded);
   start_forces();
 }
 
@@ -377,11 +369,10 @@ void Dem<D>::sort_and_build(ParticleStore& store) {
   store.reorder(order);
   bind(store);
   builds_since_sort_ = 0;
-  std::copy(x_, x_ + n_ * D, x_build_);
-  search_.build(x_build_, n_);
-  near_valid_ = false;
   refresh_index();
-  index_entries();
+  std::copy(x_, x_ + n_ * D, x_build_);
+  ContactRecords none(fields_);  // called with no contacts: at the start, and after the settle stage
+  build_list(none);
 }
 
 // The forces of the current positions, which the first step of velocity Verlet starts from.
@@ -460,8 +451,8 @@ void Dem<D>::settle_stage(ParticleStore& store) {
     id_[i] = static_cast<std::int64_t>(i);
     std::fill_n(v_ + i * D, D, 0.0);
     std::fill_n(w_ + i * S, S, 0.0);
-    std::fill_n(partner_ + i * K_, K_, kEmpty);
   }
+  clear_contacts();
   settle_figures_ = {{"settle.particles", static_cast<double>(n_)},
                      {"settle.particles_before_strike_off", static_cast<double>(before)},
                      {"settle.removed", static_cast<double>(before - n_)},
@@ -517,10 +508,15 @@ void Dem<D>::resume(ParticleStore& store) {
   n_ = store.size();
   bind(store);
   refresh_index();
-  migrate_slots();  // a no-op for a store in the order it was saved in
-  search_.build(x_build_, n_);
-  near_valid_ = false;
-  index_entries();
+  ContactRecords rec = resumed_ ? std::move(*resumed_) : ContactRecords(fields_);
+  resumed_.reset();
+  for (std::size_t k = 0; k < rec.size(); ++k)
+    if (rec.owner(k) < 0 || rec.owner(k) >= static_cast<std::int64_t>(n_) || rec.partner(k) >= static_cast<std::int64_t>(n_) ||
+        rec.partner(k) < wall_code(nw_ - 1) || rec.partner(k) == -1)
+      throw std::runtime_error(fmt::format("the checkpoint's contact {} joins particle {} to partner {}, which this scene "
+                                           "does not have",
+                                           k, rec.owner(k), rec.partner(k)));
+  build_list(rec);
   // The clumps' state as their members carry it.
   // After a settle stage the clumps were made from the settled bed, which this set-up skipped: their
   // members are the checkpoint's clump field.
@@ -553,17 +549,15 @@ void Dem<D>::resume(ParticleStore& store) {
 template <int D>
 std::map<std::string, double> Dem<D>::metrics() const {
   double ke = 0, ke_rot = 0, zmax = -std::numeric_limits<double>::infinity(), zsum = 0;
-  std::size_t pp = 0, intact = 0;
+  // contacts_per_particle: twice the particle-particle contacts over the particles (walls not counted).
+  const std::size_t pp = contacts_.count(kActive) + far_.count(kActive);
+  const std::size_t intact = contacts_.count(kActive | kBonded) + far_.count(kActive | kBonded);
   const double c = inertia_factor();
   for (std::size_t i = 0; i < n_; ++i) {
     for (int a = 0; a < D; ++a) ke += 0.5 * m_[i] * v_[i * D + a] * v_[i * D + a];
     for (int a = 0; a < S; ++a) ke_rot += 0.5 * c * m_[i] * r_[i] * r_[i] * w_[i * S + a] * w_[i * S + a];
     zmax = std::max(zmax, x_[i * D + D - 1]);
     zsum += x_[i * D + D - 1];
-    for (int s = 0; s < K_; ++s) {
-      pp += partner_[i * K_ + s] >= 0;
-      intact += bonded_ && partner_[i * K_ + s] >= 0 && bonded_[i * K_ + s];
-    }
   }
   std::map<std::string, double> m = {{"kinetic_energy_J", ke},
           {"rotational_energy_J", ke_rot},
@@ -573,7 +567,7 @@ std::map<std::string, double> Dem<D>::metrics() const {
           {"time_step_s", dt_},
           {"critical_time_step_s", dt_crit_}};
   for (const auto& [k, v] : settle_figures_) m[k] = v;
-  if (bonded_) m["bonds_intact"] = static_cast<double>(intact);  // at the end: placed minus broken
+  if (bonds_) m["bonds_intact"] = static_cast<double>(intact);  // at the end: placed minus broken
   if (!scene_.dem.standing_time.given) return m;
   m["standing_time.clumped_fraction"] = standing_.clumped_fraction;
   m["standing_time.flocculated_fraction"] = standing_.flocculated_fraction;
@@ -615,9 +609,10 @@ std::string Dem<D>::placement_words() const {
 template <int D>
 void Dem<D>::explain(std::ostream& out) const {
   out << fmt::format("method: dem, {}D {}, {} particles, {} walls\n", D, D == 3 ? "spheres" : "discs (unit thickness)", n_, nw_);
-  out << fmt::format("  time step {:.4g} s ({}; critical {:.4g} s, safety factor {:g}), neighbour skin {:g} m, {} contact "
-                     "slots per particle\n",
-                     dt_, limiter_, dt_crit_, scene_.dem.safety_factor, search_.radius() - 2 * r_max_, K_);
+  out << fmt::format("  time step {:.4g} s ({}; critical {:.4g} s, safety factor {:g}), neighbour skin {:g} m; contact state "
+                     "beside the lists: {} listed pairs, {} particle-wall entries\n",
+                     dt_, limiter_, dt_crit_, scene_.dem.safety_factor, search_.radius() - 2 * r_max_, contacts_.size(),
+                     walls_.size());
   for (const auto& pt : pairs_) {
     out << fmt::format("  contact {} ({}): ", pt.label, pt.kind == ContactPair::particle_wall ? "particle-wall" : "particle-particle");
     std::string laws;
