@@ -62,9 +62,10 @@ rss = float(re.search(r'Maximum resident set size \(kbytes\): (\d+)', tv).group(
 cpu = sum(float(re.search(k + r': (\S+)', tv).group(1)) for k in ('User time \\(seconds\\)', 'System time \\(seconds\\)'))
 ps = s['particles']['total'] * s['steps']
 print('cfsim cores=%s N=%d steps=%d wall_s=%.2f loop_s=%.2f psteps_per_s=%.4g cpu_s=%.2f psteps_per_cpu_s=%.4g '
-      'bytes_per_particle=%d peak_rss_mb=%.1f ke=%.4g zmax=%.4g zave=%.4g contacts_per_particle=%.3f'
+      'bytes_per_particle=%d total_bytes_per_particle=%.0f peak_rss_mb=%.1f ke=%.4g zmax=%.4g zave=%.4g contacts_per_particle=%.3f build=%s/%s'
       % (t, s['particles']['total'], s['steps'], wall, s['wall_s'], ps / wall, cpu, ps / cpu,
-         s['bytes_per_particle'], rss, m['kinetic_energy_J'], m['max_height_m'], m['mean_height_m'], m['contacts_per_particle']))
+         s['bytes_per_particle'], s['total_bytes_per_particle'], rss, m['kinetic_energy_J'], m['max_height_m'], m['mean_height_m'],
+         m['contacts_per_particle'], s['git_revision'], s['instruction_set'].split()[0]))
 PYEOF
 }
 

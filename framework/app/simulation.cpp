@@ -94,8 +94,11 @@ void explain(const AssembledRun& p, std::ostream& out) {
     out << fmt::format("  {:<24} {:>3} x {:<3} {:>3} B  {}{}  [{}]\n", d.name, d.components, to_string(d.type),
                        d.components * element_size(d.type), d.output ? "vtk " : "", d.restart ? "restart" : "", d.owner);
   out << fmt::format("bytes per particle: {}\n", p.store.bytes_per_particle());
-  out << fmt::format("particle store: {} allocated; neighbour lists: {}\n", human_bytes(double(p.store.allocated_bytes())),
-                     human_bytes(double(p.method->auxiliary_bytes())));
+  const double held = double(p.store.allocated_bytes() + p.method->auxiliary_bytes());
+  out << fmt::format("particle store: {} allocated; neighbour lists, per-thread sums and contact state: {}; in all {:.0f} B "
+                     "per particle at the start\n",
+                     human_bytes(double(p.store.allocated_bytes())), human_bytes(double(p.method->auxiliary_bytes())),
+                     p.store.size() ? held / double(p.store.size()) : 0.0);
   out << "resolved values (SI):\n";
   for (const auto& v : p.model->values()) out << fmt::format("  {:<40} = {:<12g} {:<8} [{}]\n", v.path, v.value, v.unit, v.source);
 }
@@ -268,6 +271,10 @@ class Runner {
     j["openmp_wait_policy"] = openmp_wait_policy();
     j["particle_steps_per_second"] = wall_s > 0 ? double(n) * double(c.step) / wall_s : 0.0;
     j["bytes_per_particle"] = p_.store.bytes_per_particle();
+    // Everything the run holds per particle at its end: the store as allocated, the neighbour lists,
+    // the per-thread sums and the method's other state (DEM contacts).
+    j["total_bytes_per_particle"] =
+        n > 0 ? double(p_.store.allocated_bytes() + p_.method->auxiliary_bytes()) / double(n) : 0.0;
     j["dt_min_s"] = stats_.dt_max > 0 ? stats_.dt_min : 0.0;
     j["dt_max_s"] = stats_.dt_max;
     j["dt_limiter_steps"] = stats_.limiter_steps;
