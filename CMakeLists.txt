@@ -9,6 +9,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra)
+add_compile_options(-fno-math-errno -fno-trapping-math)  # see cfsim_plugin_api below
 # The instruction set (docs/benchmarks.md): the default build runs on any x86-64 and its vectors
 # hold two doubles (SSE2). CFSIM_NATIVE=ON builds for this machine's CPU (AVX2 and FMA where it has
 # them). Its results differ in the last bits from the portable build's (a fused multiply-add rounds
@@ -47,6 +48,10 @@ target_include_directories(cfsim_plugin_api INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/cfsim>)
 target_compile_features(cfsim_plugin_api INTERFACE cxx_std_20)
 target_compile_definitions(cfsim_plugin_api INTERFACE EIGEN_MAX_ALIGN_BYTES=16)
+# Loops with square roots and selects (the contact laws) vectorise only when sqrt need not set errno
+# and a select may evaluate both sides: no cfsim code reads errno or traps floating-point exceptions.
+# Plugins get the same through cfsim::plugin_api.
+target_compile_options(cfsim_plugin_api INTERFACE -fno-math-errno -fno-trapping-math)
 set_target_properties(cfsim_plugin_api PROPERTIES EXPORT_NAME plugin_api)
 
 include(cmake/cfsimPlugin.cmake)
@@ -75,7 +80,7 @@ include(CMakePackageConfigHelpers)
 install(TARGETS cfsim_plugin_api EXPORT cfsimTargets)
 install(EXPORT cfsimTargets NAMESPACE cfsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cfsim)
 install(FILES framework/plugin/plugin_api.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cfsim/plugin)
-install(FILES framework/testing/conformance.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cfsim/testing)
+install(FILES framework/testing/conformance.hpp framework/testing/plugin_loading.hpp framework/testing/contact_conformance.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cfsim/testing)
 configure_package_config_file(cmake/cfsimConfig.cmake.in ${CMAKE_BINARY_DIR}/cfsimConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cfsim)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/cfsimConfigVersion.cmake COMPATIBILITY SameMinorVersion)

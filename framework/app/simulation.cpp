@@ -95,10 +95,11 @@ void explain(const AssembledRun& p, std::ostream& out) {
                        d.components * element_size(d.type), d.output ? "vtk " : "", d.restart ? "restart" : "", d.owner);
   out << fmt::format("bytes per particle: {}\n", p.store.bytes_per_particle());
   const double held = double(p.store.allocated_bytes() + p.method->auxiliary_bytes());
-  out << fmt::format("particle store: {} allocated; neighbour lists, per-thread sums and contact state: {}; in all {:.0f} B "
-                     "per particle at the start\n",
-                     human_bytes(double(p.store.allocated_bytes())), human_bytes(double(p.method->auxiliary_bytes())),
-                     p.store.size() ? held / double(p.store.size()) : 0.0);
+  std::string parts;
+  for (const auto& [part, bytes] : p.method->memory_parts()) parts += fmt::format(", {} {}", part, human_bytes(double(bytes)));
+  out << fmt::format("particle store: {} allocated{}; in all {:.0f} B per particle at the start (summary.json gives them at "
+                     "the end)\n",
+                     human_bytes(double(p.store.allocated_bytes())), parts, p.store.size() ? held / double(p.store.size()) : 0.0);
   out << "resolved values (SI):\n";
   for (const auto& v : p.model->values()) out << fmt::format("  {:<40} = {:<12g} {:<8} [{}]\n", v.path, v.value, v.unit, v.source);
 }
@@ -275,6 +276,9 @@ class Runner {
     // the per-thread sums and the method's other state (DEM contacts).
     j["total_bytes_per_particle"] =
         n > 0 ? double(p_.store.allocated_bytes() + p_.method->auxiliary_bytes()) / double(n) : 0.0;
+    nlohmann::json parts = {{"particle store", n > 0 ? double(p_.store.allocated_bytes()) / double(n) : 0.0}};
+    for (const auto& [part, bytes] : p_.method->memory_parts()) parts[part] = n > 0 ? double(bytes) / double(n) : 0.0;
+    j["bytes_per_particle_by_part"] = parts;
     j["dt_min_s"] = stats_.dt_max > 0 ? stats_.dt_min : 0.0;
     j["dt_max_s"] = stats_.dt_max;
     j["dt_limiter_steps"] = stats_.limiter_steps;

@@ -99,6 +99,8 @@ void ParticleStore::reorder(const std::vector<std::size_t>& order) {
     std::vector<unsigned char> tmp(data_[f].size());  // exact size keeps allocated_bytes() exact
     const unsigned char* src = data_[f].data();
     unsigned char* dst = tmp.data();
+    // In parallel: a sort moves every field of every particle.
+#pragma omp parallel for schedule(static)
     for (size_t k = 0; k < n_; ++k) std::memcpy(dst + k * stride, src + order[k] * stride, stride);
     data_[f].swap(tmp);
   }

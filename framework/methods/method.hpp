@@ -53,7 +53,13 @@ class Method {
   virtual void restore_arrays(const std::map<std::string, std::string>& /*saved*/) {}
   virtual MethodClock& clock() = 0;
   virtual void explain(std::ostream& out) const = 0;
-  virtual std::size_t auxiliary_bytes() const = 0;  // neighbour lists and other non-field memory
+  // Memory held outside the particle store (neighbour lists, per-thread sums, contact state), by part.
+  virtual std::map<std::string, std::size_t> memory_parts() const = 0;
+  std::size_t auxiliary_bytes() const {
+    std::size_t b = 0;
+    for (const auto& [part, bytes] : memory_parts()) b += bytes;
+    return b;
+  }
   // The particles of the scene's materials (SPH fluid, DEM grains), stored first; those after them
   // are walls' particles (SPH boundary particles).
   virtual std::size_t material_particle_count() const = 0;

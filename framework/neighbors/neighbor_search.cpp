@@ -71,10 +71,17 @@ std::vector<std::size_t> NeighborSearch::sorted_order(const double* x, std::size
   setup_grid(x, n);
   const std::int64_t ncells = static_cast<std::int64_t>(ncell_[0]) * ncell_[1] * ncell_[2];
   std::vector<std::int64_t> key(n);
-  for (std::size_t i = 0; i < n; ++i) key[i] = (group ? group[i] : 0) * ncells + cell_of(x + i * domain_.dim);
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  std::int64_t keys = ncells;
+#pragma omp parallel for schedule(static) reduction(max : keys)
+  for (std::size_t i = 0; i < n; ++i) {
+    key[i] = (group ? group[i] : 0) * ncells + cell_of(x + i * domain_.dim);
+    keys = std::max(keys, key[i] + 1);
+  }
+  // A counting sort by key: stable, as the comparison sort it replaces, and linear in n.
+  std::vector<std::size_t> start(static_cast<std::size_t>(keys) + 1, 0), order(n);
+  for (std::size_t i = 0; i < n; ++i) ++start[key[i] + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  for (std::size_t i = 0; i < n; ++i) order[start[key[i]]++] = i;
   return order;
 }
 
@@ -153,8 +160,13 @@ void NeighborSearch::build(const double* x, std::size_t n, std::size_t passive_f
       neighbors_.resize(offsets_[n]);
     }
     std::copy(mine.begin(), mine.end(), neighbors_.begin() + offsets_[lo]);
+    // Released: kept, they would hold a second copy of the list between builds.
+    std::vector<std::uint32_t>().swap(mine);
   }
   x_at_build_.assign(x, x + n * domain_.dim);
+  // The cells serve the build alone: released, as the per-thread lists.
+  std::vector<std::uint32_t>().swap(cell_start_);
+  std::vector<std::uint32_t>().swap(cell_items_);
   ++builds_;
 }
 

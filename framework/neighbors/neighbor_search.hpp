@@ -36,6 +36,8 @@ class NeighborSearch {
   std::size_t pair_count() const { return neighbors_.size(); }
   std::size_t builds() const { return builds_; }
   double radius() const { return cutoff_ + skin_; }
+  // The positions the list was built from (n × dim, in the order of that build).
+  const double* positions_at_build() const { return x_at_build_.data(); }
   const Domain& domain() const { return domain_; }
   std::size_t allocated_bytes() const;
 
@@ -52,11 +54,11 @@ class NeighborSearch {
   std::array<int, 3> ncell_{1, 1, 1};
   std::array<double, 3> origin_{0, 0, 0};
   std::array<double, 3> cell_size_{1, 1, 1};
-  std::vector<std::uint32_t> cell_start_;  // CSR of particles by cell
+  std::vector<std::uint32_t> cell_start_;  // CSR of particles by cell, during a build
   std::vector<std::uint32_t> cell_items_;
   std::vector<std::uint32_t> offsets_;
   std::vector<std::uint32_t> neighbors_;
-  std::vector<std::vector<std::uint32_t>> local_;  // per-thread lists during a build
+  std::vector<std::vector<std::uint32_t>> local_;  // per-thread lists during a build, released after it
   std::vector<double> x_at_build_;
   std::size_t builds_ = 0;
 };

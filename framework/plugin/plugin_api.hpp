@@ -27,7 +27,10 @@ namespace cf {
 //    gained fluid_density, max_time_step, explicit_viscosity and implicit_traction; PluginInfo gained
 //    replaces_wall_viscosity and contact_role; the contact part redesigned (ContactBatch with
 //    arms, spin, bonds and accumulated outputs; ContactLaw::stiffness(); ParamSpec::combine).
-inline constexpr int kPluginAbiVersion = 3;
+// 4: ContactBatch is a structure of arrays: every array with components holds them one after
+//    another (component c of contact k at [c * stride + k]), with the new member `stride`, so that
+//    a law's loop over contacts vectorises; the per-contact state arrays likewise.
+inline constexpr int kPluginAbiVersion = 4;
 
 enum class PluginKind { constitutive, contact, boundary };
 
@@ -231,13 +234,16 @@ class BoundaryLaw {
 //
 // Geometry: i is a particle, j a particle or a wall. In 3D vectors have 3 components and angular
 // quantities (`spin`) 3; in 2D (discs in the x–y plane) vectors have 2 and angular quantities 1
-// (about z). Arrays are interleaved per contact (x0 y0 z0 x1 ...).
+// (about z). Arrays are structures of arrays: component c of contact k is at [c * stride + k]
+// (x0 x1 ... then y0 y1 ...), so that a loop over k with the components unrolled vectorises; the
+// state arrays of FieldSpec with several components alike.
 enum class ContactPair : std::uint8_t { particle_particle = 0, particle_wall = 1 };
 
 struct ContactBatch {
   int dim = 3;
   int spin = 3;                         // components of angular quantities: 3 (3D) or 1 (2D)
   std::size_t n = 0;
+  std::size_t stride = 0;               // between the components of an array, ≥ n
   ContactPair pair = ContactPair::particle_particle;
   double dt = 0;                        // step the state advances by
   const double* normal = nullptr;       // unit normal from the centre of i towards j (the wall), dim
@@ -254,6 +260,7 @@ struct ContactBatch {
   std::uint8_t* bonded = nullptr;       // in/out: 1 while the contact carries a bond; a law sets 0 to
                                         // break it, irreversibly (the engine never bonds it again)
   double* const* state = nullptr;       // the law's per-contact FieldSpec arrays, declaration order
+                                        // (component c of contact k at [c * stride + k])
   // Outputs, accumulated (+=) over the laws of the pair type; the engine zeroes them first.
   double* force = nullptr;              // on i, dim; j (a particle) receives −force at the contact point
   double* torque_i = nullptr;           // on i about its centre, spin: a_i × force plus any couple

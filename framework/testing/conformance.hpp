@@ -56,6 +56,7 @@
 #include <vector>
 
 #include "plugin/plugin_api.hpp"
+#include "testing/plugin_loading.hpp"
 
 #ifndef CFSIM_CONFORMANCE_ENGINE
 #if __has_include("scene/scene.hpp") && __has_include("methods/sph/sph.hpp") && __has_include("plugin/registry.hpp")
@@ -116,55 +117,6 @@ struct LoadedLaw {
   bool ok() const { return error.empty(); }
 };
 
-namespace detail {
-
-class CollectingRegistrar final : public Registrar {
- public:
-  void add(PluginInfo info) override { infos.push_back(std::move(info)); }
-  std::vector<PluginInfo> infos;
-};
-
-inline std::vector<std::string> search_dirs(const LawCase& c) {
-  std::vector<std::string> dirs = c.dirs;
-  if (const char* env = std::getenv("CFSIM_PLUGIN_PATH")) {
-    std::stringstream ss(env);
-    for (std::string d; std::getline(ss, d, ':');)
-      if (!d.empty()) dirs.push_back(d);
-  }
-#ifdef CFSIM_PLUGIN_DIR
-  dirs.push_back(CFSIM_PLUGIN_DIR);
-#endif
-  return dirs;
-}
-
-// Loads the library once per process (the handle stays open: the factories live in it).
-inline std::string load_library(const std::string& path, std::vector<PluginInfo>& out) {
-  static std::map<std::string, std::vector<PluginInfo>> cache;
-  if (auto it = cache.find(path); it != cache.end()) {
-    out = it->second;
-    return {};
-  }
-  void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-  if (!h) return "cannot load " + path + ": " + dlerror();
-  auto abi = reinterpret_cast<int (*)()>(dlsym(h, "cf_plugin_abi_version"));
-  auto reg = reinterpret_cast<void (*)(Registrar&)>(dlsym(h, "cf_register_plugins"));
-  if (!abi || !reg) return path + " lacks cf_plugin_abi_version() or cf_register_plugins(): not a cfsim plugin";
-  if (abi() != kPluginAbiVersion)
-    return path + " was built for plugin ABI " + std::to_string(abi()) + ", this kit has " + std::to_string(kPluginAbiVersion);
-  CollectingRegistrar r;
-  reg(r);
-  cache[path] = r.infos;
-  out = std::move(r.infos);
-  return {};
-}
-
-inline bool in_range(const ParamSpec& p, double v) {
-  if (p.min_inclusive ? v < p.min : v <= p.min) return false;
-  if (p.max_inclusive ? v > p.max : v >= p.max) return false;
-  return !std::isnan(v);
-}
-
-}  // namespace detail
 
 // Loads and builds the law of a case, resolving its parameters the way a scene does.
 inline LoadedLaw load(const LawCase& c) {
@@ -178,7 +130,7 @@ inline LoadedLaw load(const LawCase& c) {
   } else {
     const std::string file = "cfplugin_constitutive_" + c.plugin + ".so";
     std::string searched;
-    for (const auto& dir : detail::search_dirs(c)) {
+    for (const auto& dir : detail::search_dirs(c.dirs)) {
       const std::string path = dir + "/" + file;
       searched += " " + dir;
       if (::access(path.c_str(), F_OK) != 0) continue;
@@ -192,21 +144,7 @@ inline LoadedLaw load(const LawCase& c) {
     if (L.library.empty()) return fail("no " + file + " in:" + (searched.empty() ? std::string(" (no folder given)") : searched));
   }
   if (!L.info.make_constitutive) return fail("'" + c.plugin + "' has no constitutive factory");
-  std::map<std::string, double> v;
-  for (const auto& [k, x] : c.params) {
-    auto it = std::find_if(L.info.params.begin(), L.info.params.end(), [&](const ParamSpec& p) { return p.name == k; });
-    if (it == L.info.params.end()) return fail("the case sets '" + k + "', which '" + c.plugin + "' does not declare");
-    v[k] = x;
-  }
-  for (const auto& p : L.info.params) {
-    if (!v.count(p.name)) {
-      if (p.required()) return fail("the case must set the required parameter '" + p.name + "' (" + p.unit + ")");
-      v[p.name] = p.default_value;
-    }
-    if (p.choices.empty() && !detail::in_range(p, v[p.name]))
-      return fail("'" + p.name + "' = " + std::to_string(v[p.name]) + " is outside its declared range");
-  }
-  L.values = ParamValues(v);
+  if (std::string e = detail::resolve_params(L.info, c.params, L.values); !e.empty()) return fail(e);
   try {
     L.law = L.info.make_constitutive(L.values);
   } catch (const std::exception& e) {
@@ -214,13 +152,6 @@ inline LoadedLaw load(const LawCase& c) {
   }
   if (!L.law) return fail("the factory returned no law");
   return L;
-}
-
-// The reason a law gives for being exempt from `check`, if it is.
-inline std::optional<std::string> exemption(const PluginInfo& info, const std::string& check) {
-  auto it = info.conformance_exemptions.find(check);
-  if (it == info.conformance_exemptions.end()) return std::nullopt;
-  return it->second;
 }
 
 // Result of one evaluation of a batch.

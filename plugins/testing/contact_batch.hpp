@@ -1,6 +1,8 @@
 // A batch of contacts for a contact law's unit tests, with the law's state and zeroed outputs:
 // `xi` is the first state array (a shear spring, dim per contact) and `roll` the second (a
-// rolling moment, spin per contact); a law reads only the arrays its FieldSpecs declare.
+// rolling moment, spin per contact); a law reads only the arrays its FieldSpecs declare. Arrays
+// are structures of arrays as in ContactBatch, with stride n: at(array, k, c) is component c of
+// contact k.
 #pragma once
 
 #include <algorithm>
@@ -24,13 +26,14 @@ struct ContactTestBatch {
   cf::ContactBatch view(double dt) {
     state = {xi.data(), roll.data()};
     cf::ContactBatch b;
-    b.dim = dim, b.spin = spin, b.n = n, b.dt = dt;
+    b.dim = dim, b.spin = spin, b.n = n, b.stride = n, b.dt = dt;
     b.normal = normal.data(), b.overlap = overlap.data(), b.rel_velocity = rv.data(), b.rel_omega = rw.data();
     b.arm_i = ai.data(), b.arm_j = aj.data(), b.eff_mass = meff.data(), b.eff_radius = reff.data(), b.min_radius = rmin.data();
     b.fresh = fresh.data(), b.bonded = bonded.data(), b.state = state.data();
     b.force = force.data(), b.torque_i = ti.data(), b.torque_j = tj.data();
     return b;
   }
+  double& at(std::vector<double>& array, std::size_t k, int c) { return array[c * n + k]; }
   void zero_outputs() {
     std::fill(force.begin(), force.end(), 0.0), std::fill(ti.begin(), ti.end(), 0.0), std::fill(tj.begin(), tj.end(), 0.0);
   }

@@ -76,6 +76,7 @@ TEST(ExternalPlugin, BuildsAgainstTheInstalledPackageAndRuns) {
   auto inst = cf::test::run_shell(q(cmake) + " --install " + q(CFSIM_BUILD_DIR) + " --prefix " + q(prefix));
   ASSERT_EQ(inst.exit_code, 0) << inst.output;
   for (const char* f : {"bin/cfsim", "include/cfsim/plugin/plugin_api.hpp", "include/cfsim/testing/conformance.hpp",
+                        "include/cfsim/testing/contact_conformance.hpp", "include/cfsim/testing/plugin_loading.hpp",
                         "lib/cmake/cfsim/cfsimConfig.cmake", "lib/cmake/cfsim/cfsimConfigVersion.cmake",
                         "lib/cmake/cfsim/cfsimTargets.cmake", "lib/cmake/cfsim/cfsimPlugin.cmake",
                         "lib/cfsim/plugins/cfplugin_constitutive_bingham.so", "lib/cfsim/plugins/cfplugin_boundary_repulsive.so"})
@@ -95,6 +96,7 @@ TEST(ExternalPlugin, BuildsAgainstTheInstalledPackageAndRuns) {
   ASSERT_EQ(bld.exit_code, 0) << bld.output;
   const std::string lib = build + "/cfplugin_constitutive_herschel_bulkley.so";
   ASSERT_TRUE(fs::exists(lib)) << bld.output;
+  ASSERT_TRUE(fs::exists(build + "/cfplugin_contact_hertz.so")) << bld.output;
 
   // 3. Nothing of VTK in that build: not found, not included, not linked. (The same look at this
   // build's own cache, which finds VTK, shows the look can fail.)
@@ -131,6 +133,14 @@ TEST(ExternalPlugin, BuildsAgainstTheInstalledPackageAndRuns) {
   EXPECT_GT(summary["steps"].get<long>(), 0);
   // The paste slumps: its front moves out from the 0.1 m column.
   EXPECT_GT(summary["metrics"]["front_distance_mm"].get<double>(), 105.0) << summary["metrics"].dump();
+  // The contact plugin in a DEM scene: the spheres fall into the box and come to rest in it.
+  auto dem = cf::test::run_shell("CFSIM_PLUGIN_PATH=" + q(build) + " " + q(prefix + "/bin/cfsim") + " run " +
+                                 q(example + "/scene_hertz.yaml") + " -o " + q(out + "_hertz") + " -q --threads 1");
+  ASSERT_EQ(dem.exit_code, 0) << dem.output;
+  auto dem_summary = cf::test::read_json(out + "_hertz/summary.json");
+  EXPECT_EQ(dem_summary["status"], "completed");
+  EXPECT_LT(dem_summary["metrics"]["max_height_m"].get<double>(), 0.02) << dem_summary["metrics"].dump();
+  EXPECT_GT(dem_summary["metrics"]["contacts_per_particle"].get<double>(), 1.0) << dem_summary["metrics"].dump();
   // Without the search path the plugin is unknown, with the list of what exists.
   auto missing = cf::test::run_shell("env -u CFSIM_PLUGIN_PATH " + q(prefix + "/bin/cfsim") + " validate " + q(example + "/scene.yaml"));
   EXPECT_EQ(missing.exit_code, 2) << missing.output;
@@ -166,4 +176,11 @@ TEST(ExternalPlugin, BuildsAgainstTheInstalledPackageAndRuns) {
   EXPECT_EQ(kit.exit_code, 0) << kit.output;
   EXPECT_NE(kit.output.find("[  PASSED  ] 18 tests"), std::string::npos) << kit.output;
   EXPECT_EQ(kit.output.find("FAILED"), std::string::npos) << kit.output;
+  // The contact kit on the hertz plugin: 6 checks and the exemption check on 2 cases; the bond
+  // check is skipped (the law makes no bonds).
+  auto contact_kit = cf::test::run_shell(q(build + "/test_hertz") + " --gtest_color=no");
+  EXPECT_EQ(contact_kit.exit_code, 0) << contact_kit.output;
+  EXPECT_NE(contact_kit.output.find("[  PASSED  ] 12 tests"), std::string::npos) << contact_kit.output;
+  EXPECT_NE(contact_kit.output.find("[  SKIPPED ] 2 tests"), std::string::npos) << contact_kit.output;
+  EXPECT_EQ(contact_kit.output.find("FAILED"), std::string::npos) << contact_kit.output;
 }

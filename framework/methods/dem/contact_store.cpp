@@ -40,6 +40,13 @@ void ContactRecords::add(std::int64_t owner, std::int64_t partner, const Contact
   }
 }
 
+void ContactRecords::append(const ContactRecords& more) {
+  owner_.insert(owner_.end(), more.owner_.begin(), more.owner_.end());
+  partner_.insert(partner_.end(), more.partner_.begin(), more.partner_.end());
+  flags_.insert(flags_.end(), more.flags_.begin(), more.flags_.end());
+  for (std::size_t f = 0; f < state_.size(); ++f) state_[f].insert(state_[f].end(), more.state_[f].begin(), more.state_[f].end());
+}
+
 void ContactRecords::index(std::size_t ids) {
   start_.assign(ids + 1, 0);
   for (std::int64_t o : owner_) ++start_[o + 1];

@@ -59,6 +59,7 @@ class ContactRecords {
  public:
   explicit ContactRecords(const std::vector<StateField>& fields);
   void add(std::int64_t owner, std::int64_t partner, const ContactTable& t, std::size_t e);
+  void append(const ContactRecords& more);  // its records after these, in its order
   // Buckets the records by owner (ids below `ids`); call after the adds, before take().
   void index(std::size_t ids);
   // Puts the record owner → partner into entry e of t, or with both_ways the record partner → owner

@@ -18,6 +18,7 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
   }
   if (!near_valid_) near_walls(wshift_, nullptr);
   const std::size_t blocks = (n_ + kBlock - 1) / kBlock;
+  if (!block_split_.empty() && block_split_.size() != static_cast<std::size_t>(omp_get_max_threads()) + 1) balance();
   // Batch buffers kept from step to step, sized once.
   if (tbuf_.size() != static_cast<std::size_t>(omp_get_max_threads())) {
     tbuf_.resize(omp_get_max_threads());
@@ -40,27 +41,29 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
     std::vector<Buffer>& buf = tbuf_[omp_get_thread_num()];
     auto push = [&](int pi, ContactTable& table, std::size_t slot, std::uint32_t i, std::uint32_t j, bool fresh, const double* nrm,
                     double delta, const double* ai, const double* aj, const double* vrel, const double* wrel, double meff,
-                    double reff, double rmin) {
+                    double reff, double rmin) __attribute__((always_inline)) {
       Buffer& b = buf[pi];
       const PairType& pt = pairs_[pi];
       if (b.table != &table && b.n > 0) flush(b, pt, slab, dt);
       b.table = &table;
+      // Structure of arrays (ContactBatch): component c of contact k at [c * kCap + k].
+      constexpr std::size_t C = Buffer::kCap;
       const std::size_t k = b.n;
-      double *bn = b.normal.data() + k * D, *bv = b.rv.data() + k * D, *bai = b.ai.data() + k * D, *baj = b.aj.data() + k * D;
-      double* bw = b.rw.data() + k * S;
-      for (int a = 0; a < D; ++a) bn[a] = nrm[a], bv[a] = vrel[a], bai[a] = ai[a], baj[a] = aj[a];
-      for (int a = 0; a < S; ++a) bw[a] = wrel[a];
+      double *bn = b.normal.data() + k, *bv = b.rv.data() + k, *bai = b.ai.data() + k, *baj = b.aj.data() + k;
+      double* bw = b.rw.data() + k;
+      for (int a = 0; a < D; ++a) bn[a * C] = nrm[a], bv[a * C] = vrel[a], bai[a * C] = ai[a], baj[a * C] = aj[a];
+      for (int a = 0; a < S; ++a) bw[a * C] = wrel[a];
       b.overlap[k] = delta, b.meff[k] = meff, b.reff[k] = reff, b.rmin[k] = rmin;
       // Plain loops, unrolled for the usual vector state: a library copy of a few doubles costs
       // more than the copy.
       for (std::size_t f = 0; f < pt.fields.size(); ++f) {
         const int comps = fields_[pt.fields[f]].comps;
         const double* from = table.state[pt.fields[f]].data() + slot * comps;
-        double* to = b.state_ptr[f] + k * comps;
+        double* to = b.state_ptr[f] + k;
         if (comps == D)
-          for (int c = 0; c < D; ++c) to[c] = from[c];
+          for (int c = 0; c < D; ++c) to[c * C] = from[c];
         else
-          for (int c = 0; c < comps; ++c) to[c] = from[c];
+          for (int c = 0; c < comps; ++c) to[c * C] = from[c];
       }
       b.i[k] = i, b.j[k] = j, b.slot[k] = slot;
       // The byte stores last: they may alias everything, and would make the stores above reload.
@@ -77,7 +80,7 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
     };
     // The contact of particles i and j (in contact or bonded) to the batch of its pair type.
     auto push_pair = [&](int pi, ContactTable& table, std::size_t slot, std::size_t i, std::size_t j, const double* d, double d2,
-                         bool fresh) {
+                         bool fresh) __attribute__((always_inline)) {
       const double ri = r_[i], rsum = ri + r_[j];
       const double dist = std::sqrt(d2), inv = 1 / dist;
       double n[D], ai[D], aj[D], vrel[D], wrel[S], vi[D], vj[D];
@@ -98,8 +101,14 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
       for (int a = 0; a < D; ++a) d2 += d[a] * d[a];
       return d2;
     };
-#pragma omp for schedule(static)
-    for (std::size_t blk = 0; blk < blocks; ++blk) {
+    // The blocks of this thread: a contiguous share of equal work (balance()), so that the rows it
+    // writes are a narrow range of the slabs and the sums keep the thread order.
+    const int me = omp_get_thread_num();
+    const std::size_t b_lo = block_split_.empty() ? blocks * me / omp_get_num_threads() : block_split_[me];
+    const std::size_t b_hi = block_split_.empty() ? blocks * (me + 1) / omp_get_num_threads() : block_split_[me + 1];
+    // The wall entries, sorted by particle: this thread's start at its first particle.
+    std::size_t wk = std::lower_bound(wall_owner_.begin(), wall_owner_.end(), std::min(n_, b_lo * kBlock)) - wall_owner_.begin();
+    for (std::size_t blk = b_lo; blk < b_hi; ++blk) {
       const std::size_t s0 = blk * kBlock, s1 = std::min(n_, s0 + kBlock);
       for (std::size_t i = s0; i < s1; ++i) {
         const double ri = r_[i];
@@ -136,7 +145,9 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
         }
         if (bond_pass) continue;
         const double* xi = x_ + i * D;
-        for (std::uint32_t k = wall_first_[i]; k < wall_first_[i + 1]; ++k) {
+        while (wk < wall_owner_.size() && wall_owner_[wk] < i) ++wk;
+        for (; wk < wall_owner_.size() && wall_owner_[wk] == i; ++wk) {
+          const std::size_t k = wk;
           const int w = wall_of_[k];
           double n[D] = {};
           const double dist = wactive_[w] ? wall_distance(w, wshift_[w], xi, n) : ri;
@@ -158,10 +169,11 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
     }
     // Bonded pairs beyond the list: held by their bond alone until their law breaks it.
     if (!bond_pass) {
-#pragma omp for schedule(static)
+      // Each by the thread whose blocks hold its owner (balance() widened that thread's rows to j).
+      const std::size_t p_lo = std::min(n_, b_lo * kBlock), p_hi = std::min(n_, b_hi * kBlock);
       for (std::size_t k = 0; k < far_ids_.size(); ++k) {
-        if (!(far_.flags[k] & kBonded)) continue;
         const std::size_t i = index_of_[far_ids_[k][0]], j = index_of_[far_ids_[k][1]];
+        if (i < p_lo || i >= p_hi || !(far_.flags[k] & kBonded)) continue;
         double d[3] = {0, 0, 0};
         const double d2 = separation(i, j, d);
         push_pair(pair_index(mat_[i], mat_[j], false), far_, k, i, j, d, d2, false);
@@ -175,9 +187,12 @@ template <int D>
 void Dem<D>::flush(Buffer& b, const PairType& pt, double* slab, double dt) const {
   const std::size_t n = b.n;
   if (n == 0) return;
-  std::fill_n(b.force.data(), n * D, 0.0), std::fill_n(b.ti.data(), n * S, 0.0), std::fill_n(b.tj.data(), n * S, 0.0);
+  // The outputs of the n contacts, whose components lie kCap apart.
+  for (int a = 0; a < D; ++a) std::fill_n(b.force.data() + a * Buffer::kCap, n, 0.0);
+  for (int a = 0; a < S; ++a) std::fill_n(b.ti.data() + a * Buffer::kCap, n, 0.0), std::fill_n(b.tj.data() + a * Buffer::kCap, n, 0.0);
+  constexpr std::size_t C = Buffer::kCap;
   ContactBatch cb;
-  cb.dim = D, cb.spin = S, cb.n = n, cb.pair = pt.kind, cb.dt = dt;
+  cb.dim = D, cb.spin = S, cb.n = n, cb.stride = C, cb.pair = pt.kind, cb.dt = dt;
   cb.normal = b.normal.data(), cb.overlap = b.overlap.data(), cb.rel_velocity = b.rv.data(), cb.rel_omega = b.rw.data();
   cb.arm_i = b.ai.data(), cb.arm_j = b.aj.data(), cb.eff_mass = b.meff.data(), cb.eff_radius = b.reff.data();
   cb.min_radius = b.rmin.data(), cb.fresh = b.fresh.data(), cb.bonded = b.bonded.data();
@@ -197,10 +212,10 @@ void Dem<D>::flush(Buffer& b, const PairType& pt, double* slab, double dt) const
     double* to = b.table->state[pt.fields[f]].data();
     if (comps == D)
       for (std::size_t k = 0; k < n; ++k)
-        for (int c = 0; c < D; ++c) to[slot[k] * D + c] = from[k * D + c];
+        for (int c = 0; c < D; ++c) to[slot[k] * D + c] = from[c * C + k];
     else
       for (std::size_t k = 0; k < n; ++k)
-        for (int c = 0; c < comps; ++c) to[slot[k] * comps + c] = from[k * comps + c];
+        for (int c = 0; c < comps; ++c) to[slot[k] * comps + c] = from[c * C + k];
   }
   std::uint8_t* flags = b.table->flags.data();
   for (std::size_t k = 0; k < n; ++k) flags[slot[k]] = kActive | (b.bonded[k] ? kBonded : 0);
@@ -208,12 +223,12 @@ void Dem<D>::flush(Buffer& b, const PairType& pt, double* slab, double dt) const
   const double *force = b.force.data(), *ti = b.ti.data(), *tj = b.tj.data();
   for (std::size_t k = 0; k < n; ++k) {
     double* si = slab + static_cast<std::size_t>(bi[k]) * W;
-    for (int a = 0; a < D; ++a) si[a] += force[k * D + a];
-    for (int a = 0; a < S; ++a) si[D + a] += ti[k * S + a];
+    for (int a = 0; a < D; ++a) si[a] += force[a * C + k];
+    for (int a = 0; a < S; ++a) si[D + a] += ti[a * C + k];
     if (bj[k] != kWall) {
       double* sj = slab + static_cast<std::size_t>(bj[k]) * W;
-      for (int a = 0; a < D; ++a) sj[a] -= force[k * D + a];
-      for (int a = 0; a < S; ++a) sj[D + a] += tj[k * S + a];
+      for (int a = 0; a < D; ++a) sj[a] -= force[a * C + k];
+      for (int a = 0; a < S; ++a) sj[D + a] += tj[a * C + k];
     }
   }
   b.n = 0;
@@ -228,7 +243,11 @@ StepStats Dem<D>::advance(ParticleStore&) {
   const double dt = st.dt, half = 0.5 * dt;
   const double c = inertia_factor();
   const bool periodic = scene_.domain.any_periodic();
-#pragma omp parallel for schedule(static)
+  // The kick and drift, and in the same pass how far each particle has moved since the list was
+  // built: the next begin_step rebuilds it when one has moved more than skin/2.
+  const double* x_build = search_.positions_at_build();
+  double moved2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : moved2)
   for (std::size_t i = 0; i < n_; ++i) {
     if (!free_particle(i)) continue;
     const double im = 1 / m_[i], iI = 1 / (c * m_[i] * r_[i] * r_[i]);
@@ -238,6 +257,7 @@ StepStats Dem<D>::advance(ParticleStore&) {
     }
     for (int a = 0; a < S; ++a) w_[i * S + a] += half * t_[i * S + a] * iI;
     if (periodic) scene_.domain.wrap(x_ + i * D);
+    moved2 = std::max(moved2, displacement2(i, x_build));
   }
   for (Body& b : bodies_) {
     kick_body(b, half);
@@ -269,7 +289,9 @@ StepStats Dem<D>::advance(ParticleStore&) {
       b.W = rotate(b.q, w);
     }
     place_members(b);
+    for (std::int64_t id : b.ids) moved2 = std::max(moved2, displacement2(index_of_[id], x_build));
   }
+  rebuild_due_ = moved2 > 0.25 * skin_ * skin_;
   contact_forces(t + dt, dt, false);
   // First particle whose new state is not finite or has left the domain.
   std::size_t first = n_;

@@ -61,7 +61,7 @@ struct PairType {
 // The contacts of one pair type gathered from a block of particles, handed to its laws when full.
 // `slot` is each contact's entry in `table`, whose state the laws' results go back to.
 struct Buffer {
-  static constexpr std::size_t kCap = 4 * kBlock;
+  static constexpr std::size_t kCap = 2 * kBlock;  // a block's contacts of one pair type fill it about once
   std::size_t n = 0;
   ContactTable* table = nullptr;
   std::vector<double> normal, overlap, rv, rw, ai, aj, meff, reff, rmin, force, ti, tj;
@@ -132,14 +132,17 @@ class Dem final : public Method {
   MethodClock& clock() override { return clock_; }
   void explain(std::ostream& out) const override;
   std::string placement_words() const;  // which pairs the standing time bonded, for --explain
-  std::size_t auxiliary_bytes() const override {
-    std::size_t b = search_.allocated_bytes() + slabs_.bytes() + contacts_.bytes() + 4 * wall_first_.capacity() +
-                    2 * wall_of_.capacity() + walls_.bytes() + far_.bytes() + 16 * far_ids_.capacity();
+  std::map<std::string, std::size_t> memory_parts() const override {
+    std::size_t batches = 0;
     for (const auto& tb : tbuf_)
-      for (const auto& buf : tb) b += buf.bytes();
-    return b;
+      for (const auto& buf : tb) batches += buf.bytes();
+    return {{"neighbour list", search_.allocated_bytes()},
+            {"per-thread sums", slabs_.bytes()},
+            {"contact state", contacts_.bytes() + walls_.bytes() + far_.bytes() + 16 * far_ids_.capacity()},
+            {"wall lists", 4 * wall_owner_.capacity() + 2 * wall_of_.capacity()},
+            {"contact batches", batches}};
   }
-  std::map<std::string, std::string> saved_arrays() const override { return records(true, true).arrays(); }
+  std::map<std::string, std::string> saved_arrays() const override;
   void restore_arrays(const std::map<std::string, std::string>& saved) override;
   std::size_t material_particle_count() const override { return n_; }
   std::map<std::string, std::size_t> particle_counts() const override { return {{"grains", n_}}; }
@@ -151,8 +154,9 @@ class Dem final : public Method {
   void bind(ParticleStore& store);
   ContactRecords records(bool pairs, bool walls) const;
   void place_pair_records(ContactRecords& rec);
-  void build_list(ContactRecords& rec);
+  void build_list(ContactRecords& rec, const double* x_build);
   void clear_contacts();
+  void balance();
   void contact_forces(double t, double dt, bool bond_pass);
   void flush(Buffer& b, const PairType& pt, double* slab, double dt) const;
   void wall_state(int w, double t, Vec3& shift, Vec3& vel) const;
@@ -174,6 +178,13 @@ class Dem final : public Method {
   void kick_body(Body& b, double half);
   double body_mass(std::size_t i) const { return clump_ && clump_[i] >= 0 ? bodies_[clump_[i]].mass : m_[i]; }
   bool free_particle(std::size_t i) const { return !clump_ || clump_[i] < 0; }
+  // |x_i − x_i at the list build|² (minimum image).
+  double displacement2(std::size_t i, const double* x_build) const {
+    double d[3] = {0, 0, 0};
+    for (int a = 0; a < D; ++a) d[a] = x_[i * D + a] - x_build[i * D + a];
+    if (scene_.domain.any_periodic()) scene_.domain.min_image(d);
+    return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  }
 
   const RunModel& model_;
   const Scene& scene_;
@@ -195,19 +206,24 @@ class Dem final : public Method {
   std::vector<std::vector<Buffer>> tbuf_;  // per thread, per pair type
   // Contact state (contact_store.hpp): contacts_ has an entry per pair of the half list (entry
   // search_.first(i) + e for the e-th partner of i); walls_ one per particle and wall it may touch,
-  // wall_first_ and wall_of_ their list; far_ one per bonded pair beyond the list, far_ids_ its
+  // wall_owner_ and wall_of_ their list (sorted by particle); far_ one per bonded pair beyond the list, far_ids_ its
   // owner's and partner's ids.
   ContactTable contacts_, walls_, far_;
   std::vector<std::array<std::int64_t, 2>> far_ids_;
   std::unique_ptr<ContactRecords> resumed_;  // the checkpoint's contacts, placed by resume()
+  std::vector<double> resumed_x_build_;      // and the positions its list was built from
   // The walls each particle may touch until the next rebuild: wall w is listed for a particle when
   // it is within r + skin of its build position, the wall where it stood at wall_shift_built_. A
   // particle moves at most skin/2 (plus one step's drift) before the list is rebuilt, and a wall at
   // most skin/4 before these rows are (the distances are 1-Lipschitz), so no contact is missed.
-  std::vector<std::uint32_t> wall_first_;
+  // The contact pass's share of each thread: blocks [block_split_[t], block_split_[t + 1]) of about
+  // equal work, found again after each list build (balance()).
+  std::vector<std::size_t> block_split_;
+  std::vector<std::uint32_t> wall_owner_;
   std::vector<std::uint16_t> wall_of_;
   std::vector<Vec3> wall_shift_built_;
   bool near_valid_ = false;
+  bool rebuild_due_ = false;  // a particle has moved more than skin/2 since the list was built
   // Walls that are half-spaces: their point and the solid's unit outward normal, taken once.
   struct HalfSpace {
     bool flat = false;
@@ -239,7 +255,7 @@ class Dem final : public Method {
   std::vector<std::uint8_t> wall_on_;
   std::map<std::string, double> settle_figures_;
 
-  double *x_, *v_, *w_, *r_, *m_, *f_, *t_, *x_build_;
+  double *x_, *v_, *w_, *r_, *m_, *f_, *t_;
   std::int32_t* mat_;
   std::int64_t* id_;
 };

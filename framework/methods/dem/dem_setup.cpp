@@ -73,7 +73,6 @@ void Dem<D>::declare(ParticleStore& s) {
   // The forces of the step's end start the next step (velocity Verlet): a resumed run needs them.
   f("force", D, false, true);
   f("torque", S, false, true);
-  f("position_at_build", D, false, true);
   if (has_clumps()) {
     f("clump", 1, true, true, FieldType::i32);
     f("clump.offset", D, false, true);     // the member's offset in the clump's principal frame
@@ -87,7 +86,7 @@ void Dem<D>::declare(ParticleStore& s) {
 template <int D>
 void Dem<D>::bind(ParticleStore& s) {
   x_ = s.f64("position"), v_ = s.f64("velocity"), w_ = s.f64("angular_velocity"), r_ = s.f64("radius");
-  m_ = s.f64("mass"), f_ = s.f64("force"), t_ = s.f64("torque"), x_build_ = s.f64("position_at_build");
+  m_ = s.f64("mass"), f_ = s.f64("force"), t_ = s.f64("torque");
   mat_ = s.i32("group"), id_ = s.ids();
   if (has_clumps()) {
     clump_ = s.i32("clump"), offset_ = s.f64("clump.offset"), orient_ = s.f64("clump.orientation");
@@ -370,9 +369,8 @@ void Dem<D>::sort_and_build(ParticleStore& store) {
   bind(store);
   builds_since_sort_ = 0;
   refresh_index();
-  std::copy(x_, x_ + n_ * D, x_build_);
   ContactRecords none(fields_);  // called with no contacts: at the start, and after the settle stage
-  build_list(none);
+  build_list(none, x_);
 }
 
 // The forces of the current positions, which the first step of velocity Verlet starts from.
@@ -516,7 +514,15 @@ void Dem<D>::resume(ParticleStore& store) {
       throw std::runtime_error(fmt::format("the checkpoint's contact {} joins particle {} to partner {}, which this scene "
                                            "does not have",
                                            k, rec.owner(k), rec.partner(k)));
-  build_list(rec);
+  // The list as it was built (from the checkpoint's positions at that build), so that the run
+  // continues bit for bit.
+  if (resumed_x_build_.size() != n_ * D)
+    throw std::runtime_error(fmt::format("the checkpoint holds {} positions of the last list build for its {} particles",
+                                         resumed_x_build_.size() / D, n_));
+  std::vector<double> x_build(n_ * D);
+  for (std::size_t i = 0; i < n_; ++i) std::copy_n(resumed_x_build_.data() + id_[i] * D, D, x_build.data() + i * D);
+  resumed_x_build_ = {};
+  build_list(rec, x_build.data());
   // The clumps' state as their members carry it.
   // After a settle stage the clumps were made from the settled bed, which this set-up skipped: their
   // members are the checkpoint's clump field.

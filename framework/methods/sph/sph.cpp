@@ -108,7 +108,7 @@ class Sph final : public Method {
   void resume(ParticleStore& store) override;
   MethodClock& clock() override { return clock_; }
   void explain(std::ostream& out) const override;
-  std::size_t auxiliary_bytes() const override;
+  std::map<std::string, std::size_t> memory_parts() const override;
   std::size_t material_particle_count() const override { return p_.fluid; }
   std::map<std::string, std::size_t> particle_counts() const override {
     return {{"fluid", p_.fluid}, {"boundary", p_.n - p_.fluid}};
@@ -460,9 +460,11 @@ StepRates Sph<D>::evaluate(bool commit, double dt) {
 }
 
 template <int D>
-std::size_t Sph<D>::auxiliary_bytes() const {
-  return search_.allocated_bytes() + velocity_gradient_.bytes() + pair_pass_.bytes() + laws_.bytes() + wall_laws_.bytes() +
-         normal_stress_.bytes() + (implicit_ ? implicit_viscosity_.bytes() : 0) + (implicit_pressure_ ? pressure_solver_.bytes() : 0);
+std::map<std::string, std::size_t> Sph<D>::memory_parts() const {
+  return {{"neighbour list", search_.allocated_bytes()},
+          {"pair sums", velocity_gradient_.bytes() + pair_pass_.bytes() + normal_stress_.bytes()},
+          {"law batches", laws_.bytes() + wall_laws_.bytes()},
+          {"implicit solves", (implicit_ ? implicit_viscosity_.bytes() : 0) + (implicit_pressure_ ? pressure_solver_.bytes() : 0)}};
 }
 
 template <int D>

@@ -28,11 +28,10 @@ struct Params {
   double rolling_friction = 0;  // μ_r; read only by the Rolling kernel
 };
 
-// Rotates a history vector into the plane normal to n, keeping its length. A select, not a branch
-// (a fresh spring has zero length and is left as it is): mispredicted branches cost more than the
-// square root.
+// Rotates a history vector into the plane normal to n, keeping its length. Selects, not branches
+// (a fresh spring has zero length and is left as it is): the contact loop vectorises.
 template <int D>
-inline void rotate_into_tangent_plane(double* x, const double* n) {
+inline void rotate_into_tangent_plane(double (&x)[D], const double (&n)[D]) {
   double xn = 0, x2 = 0;
   for (int a = 0; a < D; ++a) xn += x[a] * n[a], x2 += x[a] * x[a];
   double p2 = 0;
@@ -41,8 +40,10 @@ inline void rotate_into_tangent_plane(double* x, const double* n) {
   for (int a = 0; a < D; ++a) x[a] *= s;
 }
 
-// State arrays: b.state[0] the shear spring ξ (D per contact); with Rolling, b.state[1] the rolling
-// moment M_r (3 per contact in 3D, 1 about z in 2D).
+// State arrays: b.state[0] the shear spring ξ (D components); with Rolling, b.state[1] the rolling
+// moment M_r (3 in 3D, 1 about z in 2D). One loop over the contacts, its components unrolled and
+// its conditions selects: the compiler vectorises it across contacts (ContactBatch is a structure
+// of arrays, component c of contact k at [c * stride + k]).
 template <int D, bool Rolling>
 void evaluate(const Params& p, const ContactBatch& b) {
   constexpr int S = D == 3 ? 3 : 1;
@@ -50,63 +51,69 @@ void evaluate(const Params& p, const ContactBatch& b) {
   // parameters, and would make the compiler load them again for every contact.
   const double kn = p.kn, ks = p.ks, mu = p.mu, cn = p.cn, cs = p.cs, mu_r = p.rolling_friction, dt = b.dt;
   const bool clamp = p.clamp;
-  const std::size_t count = b.n;
-  const double *normal = b.normal, *rel_velocity = b.rel_velocity, *overlap = b.overlap, *eff_mass = b.eff_mass;
-  const double *arm_i = b.arm_i, *arm_j = b.arm_j;
-  double *xi_all = b.state[0], *force = b.force, *torque_i = b.torque_i, *torque_j = b.torque_j;
-  double* roll_all = Rolling ? b.state[1] : nullptr;
+  const std::size_t count = b.n, st = b.stride;
+  const double* __restrict normal = b.normal;
+  const double* __restrict rel_velocity = b.rel_velocity;
+  const double* __restrict overlap = b.overlap;
+  const double* __restrict eff_mass = b.eff_mass;
+  const double* __restrict arm_i = b.arm_i;
+  const double* __restrict arm_j = b.arm_j;
+  const double* __restrict rel_omega = b.rel_omega;
+  const double* __restrict eff_radius = b.eff_radius;
+  double* __restrict xi_all = b.state[0];
+  double* __restrict roll_all = Rolling ? b.state[1] : nullptr;
+  double* __restrict force = b.force;
+  double* __restrict torque_i = b.torque_i;
+  double* __restrict torque_j = b.torque_j;
+  // The arrays never overlap (ContactBatch); GCC honours __restrict on parameters only, and would
+  // otherwise give up on the dozens of run-time alias checks.
+#pragma GCC ivdep
   for (std::size_t k = 0; k < count; ++k) {
-    const double* n = normal + k * D;
-    const double* v = rel_velocity + k * D;
-    double* xi = xi_all + k * D;
-    // Apart: no contact. A bonded pair that has opened reaches every law of its pair (the
-    // parallel bond still pulls); the linear spring must not pull with it.
-    if (overlap[k] < 0) {
-      for (int a = 0; a < D; ++a) xi[a] = 0;
-      if constexpr (Rolling)
-        for (int a = 0; a < S; ++a) roll_all[k * S + a] = 0;
-      continue;
-    }
+    double n[D], v[D], xi[D];
+    for (int a = 0; a < D; ++a) n[a] = normal[a * st + k], v[a] = rel_velocity[a * st + k], xi[a] = xi_all[a * st + k];
+    // Apart: no contact. A bonded pair that has opened reaches every law of its pair (the parallel
+    // bond still pulls); the linear spring must not pull with it, and its history goes.
+    const bool touching = overlap[k] >= 0;
     const double sm = std::sqrt(eff_mass[k]);
     const double dn = cn * sm, ds = cs * sm;
     double un = 0;
     for (int a = 0; a < D; ++a) un += v[a] * n[a];
     double fn = kn * overlap[k] + dn * un;
-    if (clamp && fn < 0) fn = 0;
+    fn = clamp && fn < 0 ? 0.0 : fn;
     rotate_into_tangent_plane<D>(xi, n);
-    double ft[D], ft2 = 0;
+    double ft[D], vt[D], ft2 = 0;
     for (int a = 0; a < D; ++a) {
-      const double vt = v[a] - un * n[a];
-      xi[a] += vt * dt;
-      ft[a] = -ks * xi[a] - ds * vt;
+      vt[a] = v[a] - un * n[a];
+      xi[a] += vt[a] * dt;
+      ft[a] = -ks * xi[a] - ds * vt[a];
       ft2 += ft[a] * ft[a];
     }
     const double limit = mu * std::abs(fn);
-    if (ft2 > limit * limit) {
-      const double s = limit / std::sqrt(ft2);
-      for (int a = 0; a < D; ++a) {
-        ft[a] *= s;
-        xi[a] = ks > 0 ? -(ft[a] + ds * (v[a] - un * n[a])) / ks : 0;
-      }
-    }
+    const bool slip = ft2 > limit * limit;
+    const double scale = slip ? limit / std::sqrt(ft2) : 1.0;
     double f[3] = {0, 0, 0};
-    for (int a = 0; a < D; ++a) f[a] = -fn * n[a] + ft[a], force[k * D + a] += f[a];
-    const double* ai = arm_i + k * D;
-    const double* aj = arm_j + k * D;
-    double* ti = torque_i + k * S;
-    double* tj = torque_j + k * S;
+    for (int a = 0; a < D; ++a) {
+      ft[a] *= scale;
+      const double xi_slip = ks > 0 ? -(ft[a] + ds * vt[a]) / ks : 0.0;
+      xi_all[a * st + k] = touching ? (slip ? xi_slip : xi[a]) : 0.0;
+      f[a] = touching ? -fn * n[a] + ft[a] : 0.0;
+      force[a * st + k] += f[a];
+    }
+    double ai[3] = {0, 0, 0}, aj[3] = {0, 0, 0};
+    for (int a = 0; a < D; ++a) ai[a] = arm_i[a * st + k], aj[a] = arm_j[a * st + k];
+    double ti[S], tj[S];
     if constexpr (D == 3) {
-      ti[0] += ai[1] * f[2] - ai[2] * f[1], ti[1] += ai[2] * f[0] - ai[0] * f[2], ti[2] += ai[0] * f[1] - ai[1] * f[0];
-      tj[0] -= aj[1] * f[2] - aj[2] * f[1], tj[1] -= aj[2] * f[0] - aj[0] * f[2], tj[2] -= aj[0] * f[1] - aj[1] * f[0];
+      ti[0] = ai[1] * f[2] - ai[2] * f[1], ti[1] = ai[2] * f[0] - ai[0] * f[2], ti[2] = ai[0] * f[1] - ai[1] * f[0];
+      tj[0] = -(aj[1] * f[2] - aj[2] * f[1]), tj[1] = -(aj[2] * f[0] - aj[0] * f[2]), tj[2] = -(aj[0] * f[1] - aj[1] * f[0]);
     } else {
-      ti[0] += ai[0] * f[1] - ai[1] * f[0];
-      tj[0] -= aj[0] * f[1] - aj[1] * f[0];
+      ti[0] = ai[0] * f[1] - ai[1] * f[0];
+      tj[0] = -(aj[0] * f[1] - aj[1] * f[0]);
     }
     if constexpr (Rolling) {
-      const double reff = b.eff_radius[k];
+      const double reff = eff_radius[k];
       const double kr = ks * reff * reff, limit_r = mu_r * reff * std::abs(fn);
-      const double* w = b.rel_omega + k * S;
-      double* m = roll_all + k * S;
+      double w[S], m[S];
+      for (int a = 0; a < S; ++a) w[a] = rel_omega[a * st + k], m[a] = roll_all[a * st + k];
       double m2 = 0;
       if constexpr (D == 3) {
         rotate_into_tangent_plane<3>(m, n);
@@ -116,12 +123,14 @@ void evaluate(const Params& p, const ContactBatch& b) {
         // Discs spin about z, which is always in the tangent plane of an in-plane normal.
         m[0] -= kr * w[0] * dt, m2 = m[0] * m[0];
       }
-      if (m2 > limit_r * limit_r) {
-        const double s = limit_r / std::sqrt(m2);
-        for (int a = 0; a < S; ++a) m[a] *= s;
+      const double sr = m2 > limit_r * limit_r ? limit_r / std::sqrt(m2) : 1.0;
+      for (int a = 0; a < S; ++a) {
+        m[a] = touching ? m[a] * sr : 0.0;
+        roll_all[a * st + k] = m[a];
+        ti[a] += m[a], tj[a] -= m[a];
       }
-      for (int a = 0; a < S; ++a) ti[a] += m[a], tj[a] -= m[a];
     }
+    for (int a = 0; a < S; ++a) torque_i[a * st + k] += ti[a], torque_j[a * st + k] += tj[a];
   }
 }
 

@@ -48,16 +48,17 @@ TEST(LinearContact, NormalSpringAndDashpotFromTheDampingRatio) {
   const double C = 0.3, k = 2000, m = 1e-4, delta = 2e-5, un = 0.05;
   auto law = make({{"normal_damping", C}});
   Batch b(3, 2);
-  // Contact 0 along +x approaching (v·n > 0), contact 1 along −z separating.
+  // Contact 0 along +x approaching (v·n > 0), contact 1 along −z separating; structure of arrays
+  // (x of both contacts, then y, then z).
   b.normal = {1, 0, 0, 0, 0, -1};
   b.overlap = {delta, delta};
   b.rv = {un, 0, 0, 0, 0, un};
   b.meff = {m, m};
   law->evaluate(b.view(1e-6));
   const double c = 2 * C * std::sqrt(m * k);
-  EXPECT_NEAR(b.force[0], -(k * delta + c * un), 1e-15);  // pushed back along −n
-  EXPECT_NEAR(b.force[1], 0, 1e-15);
-  EXPECT_NEAR(b.force[5], (k * delta - c * un), 1e-15);   // separating: the dashpot pulls
+  EXPECT_NEAR(b.at(b.force, 0, 0), -(k * delta + c * un), 1e-15);  // pushed back along −n
+  EXPECT_NEAR(b.at(b.force, 0, 1), 0, 1e-15);
+  EXPECT_NEAR(b.at(b.force, 1, 2), (k * delta - c * un), 1e-15);  // separating: the dashpot pulls
   for (double t : b.ti) EXPECT_EQ(t, 0);                   // arms are zero here
 }
 

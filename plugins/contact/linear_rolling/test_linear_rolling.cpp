@@ -88,13 +88,14 @@ TEST(LinearRollingContact, TwistIsNotResistedAndTheSpringTurnsWithTheNormal) {
 
 TEST(LinearRollingContact, ForcesAndArmTorquesAreLinearsExactly) {
   ContactTestBatch a(3, 2), b(3, 2);
+  // Structure of arrays: the x of both contacts, then y, then z. Contact 0 along +z, contact 1 along +x.
   for (ContactTestBatch* x : {&a, &b}) {
-    x->normal = {0, 0, 1, 1, 0, 0};
+    x->normal = {0, 1, 0, 0, 1, 0};
     x->overlap = {1e-5, 2e-5};
-    x->rv = {0.01, -0.02, 0.03, 0.002, 0.004, 0};
-    x->rw = {1.0, 2.0, 0.5, 0, 0, 0};  // the second contact does not roll
-    x->ai = {0, 0, 1e-3, 1e-3, 0, 0};
-    x->aj = {0, 0, -1e-3, -1e-3, 0, 0};
+    x->rv = {0.01, 0.002, -0.02, 0.004, 0.03, 0};
+    x->rw = {1.0, 0, 2.0, 0, 0.5, 0};  // the second contact does not roll
+    x->ai = {0, 1e-3, 0, 0, 1e-3, 0};
+    x->aj = {0, -1e-3, 0, 0, -1e-3, 0};
   }
   make("linear")->evaluate(a.view(1e-5));
   make("linear_rolling")->evaluate(b.view(1e-5));
@@ -105,8 +106,8 @@ TEST(LinearRollingContact, ForcesAndArmTorquesAreLinearsExactly) {
     EXPECT_NEAR(b.ti[k] - a.ti[k], b.roll[k], 1e-22);
     EXPECT_NEAR(b.tj[k] - a.tj[k], -b.roll[k], 1e-22);
   }
-  EXPECT_NE(b.roll[0], 0);
-  for (std::size_t k = 3; k < 6; ++k) EXPECT_EQ(b.roll[k], 0);
+  EXPECT_NE(b.at(b.roll, 0, 0), 0);
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(b.at(b.roll, 1, c), 0);
 }
 
 TEST(LinearRollingContact, DiscsRollAboutZAndAnOpenedContactForgetsItsSpring) {

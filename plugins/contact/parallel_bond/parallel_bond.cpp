@@ -54,6 +54,7 @@ class ParallelBond final : public cf::ContactLaw {
     double* fs_all = b.state[kShearForce];
     double* mn_all = b.state[kTwist];
     double* ms_all = b.state[kBending];
+    const std::size_t st = b.stride;  // component c of contact k at [c * st + k]
     for (std::size_t k = 0; k < b.n; ++k) {
       if (!b.bonded[k]) continue;
       if (b.pair == cf::ContactPair::particle_wall) {
@@ -63,48 +64,48 @@ class ParallelBond final : public cf::ContactLaw {
       const pb::Section sec = section(lambda_ * b.min_radius[k]);
       // The engine's relative motion is that of i against j; the kernel's that of j against i.
       pb::Vec3 n{0, 0, 0}, v{0, 0, 0}, w{0, 0, 0};
-      for (int a = 0; a < D; ++a) n[a] = b.normal[k * D + a], v[a] = -b.rel_velocity[k * D + a];
+      for (int a = 0; a < D; ++a) n[a] = b.normal[a * st + k], v[a] = -b.rel_velocity[a * st + k];
       if constexpr (S == 3) {
-        for (int a = 0; a < 3; ++a) w[a] = -b.rel_omega[k * 3 + a];
+        for (int a = 0; a < 3; ++a) w[a] = -b.rel_omega[a * st + k];
       } else {
         w[2] = -b.rel_omega[k];
       }
-      pb::State st;
-      st.fn = fn_all[k];
-      for (int a = 0; a < D; ++a) st.fs[a] = fs_all[k * D + a];
-      st.mn = mn_all[k];
+      pb::State bond;
+      bond.fn = fn_all[k];
+      for (int a = 0; a < D; ++a) bond.fs[a] = fs_all[a * st + k];
+      bond.mn = mn_all[k];
       if constexpr (S == 3) {
-        for (int a = 0; a < 3; ++a) st.ms[a] = ms_all[k * 3 + a];
+        for (int a = 0; a < 3; ++a) bond.ms[a] = ms_all[a * st + k];
       } else {
-        st.ms[2] = ms_all[k];
+        bond.ms[2] = ms_all[k];
       }
 
-      const pb::Loads l = pb::update(p_, sec, st, n, v, w, b.dt);
-      if (l.broke) b.bonded[k] = 0;  // st is all zero now: the slot holds nothing for a later contact
+      const pb::Loads l = pb::update(p_, sec, bond, n, v, w, b.dt);
+      if (l.broke) b.bonded[k] = 0;  // bond is all zero now: the entry holds nothing for a later contact
 
-      fn_all[k] = st.fn;
-      for (int a = 0; a < D; ++a) fs_all[k * D + a] = st.fs[a];
-      mn_all[k] = st.mn;
+      fn_all[k] = bond.fn;
+      for (int a = 0; a < D; ++a) fs_all[a * st + k] = bond.fs[a];
+      mn_all[k] = bond.mn;
       if constexpr (S == 3) {
-        for (int a = 0; a < 3; ++a) ms_all[k * 3 + a] = st.ms[a];
+        for (int a = 0; a < 3; ++a) ms_all[a * st + k] = bond.ms[a];
       } else {
-        ms_all[k] = st.ms[2];
+        ms_all[k] = bond.ms[2];
       }
 
       const double* f = l.force_on_i.data();
       const double* c = l.moment_on_i.data();
-      for (int a = 0; a < D; ++a) b.force[k * D + a] += f[a];
-      const double* ai = b.arm_i + k * D;
-      const double* aj = b.arm_j + k * D;
+      for (int a = 0; a < D; ++a) b.force[a * st + k] += f[a];
+      double ai[3] = {0, 0, 0}, aj[3] = {0, 0, 0};
+      for (int a = 0; a < D; ++a) ai[a] = b.arm_i[a * st + k], aj[a] = b.arm_j[a * st + k];
       if constexpr (D == 3) {
-        double* ti = b.torque_i + k * 3;
-        double* tj = b.torque_j + k * 3;
+        double* ti = b.torque_i + k;
+        double* tj = b.torque_j + k;
         ti[0] += ai[1] * f[2] - ai[2] * f[1] + c[0];
-        ti[1] += ai[2] * f[0] - ai[0] * f[2] + c[1];
-        ti[2] += ai[0] * f[1] - ai[1] * f[0] + c[2];
+        ti[st] += ai[2] * f[0] - ai[0] * f[2] + c[1];
+        ti[2 * st] += ai[0] * f[1] - ai[1] * f[0] + c[2];
         tj[0] -= aj[1] * f[2] - aj[2] * f[1] + c[0];
-        tj[1] -= aj[2] * f[0] - aj[0] * f[2] + c[1];
-        tj[2] -= aj[0] * f[1] - aj[1] * f[0] + c[2];
+        tj[st] -= aj[2] * f[0] - aj[0] * f[2] + c[1];
+        tj[2 * st] -= aj[0] * f[1] - aj[1] * f[0] + c[2];
       } else {
         b.torque_i[k] += ai[0] * f[1] - ai[1] * f[0] + c[2];
         b.torque_j[k] -= aj[0] * f[1] - aj[1] * f[0] + c[2];

@@ -263,7 +263,7 @@ struct OneContact {
 
   cf::ContactBatch batch() {
     cf::ContactBatch b;
-    b.dim = dim, b.spin = spin, b.n = 1, b.pair = pair, b.dt = kDt;
+    b.dim = dim, b.spin = spin, b.n = 1, b.stride = 1, b.pair = pair, b.dt = kDt;
     b.normal = normal, b.overlap = &overlap, b.rel_velocity = vrel, b.rel_omega = wrel;
     b.arm_i = arm_i, b.arm_j = arm_j, b.eff_mass = &meff, b.eff_radius = &reff, b.min_radius = &rmin;
     b.fresh = &fresh, b.bonded = &bonded, b.state = state;

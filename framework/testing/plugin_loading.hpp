@@ -1,0 +1,98 @@
+// Loading plugin libraries for the conformance kits (testing/conformance.hpp for constitutive
+// laws, testing/contact_conformance.hpp for contact laws): dlopen, the ABI check, the registrations,
+// parameter ranges and declared exemptions. Header-only; needs -ldl.
+#pragma once
+
+#include <dlfcn.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "plugin/plugin_api.hpp"
+
+namespace cf::conformance {
+
+namespace detail {
+
+class CollectingRegistrar final : public Registrar {
+ public:
+  void add(PluginInfo info) override { infos.push_back(std::move(info)); }
+  std::vector<PluginInfo> infos;
+};
+
+inline std::vector<std::string> search_dirs(std::vector<std::string> dirs) {
+  if (const char* env = std::getenv("CFSIM_PLUGIN_PATH")) {
+    std::stringstream ss(env);
+    for (std::string d; std::getline(ss, d, ':');)
+      if (!d.empty()) dirs.push_back(d);
+  }
+#ifdef CFSIM_PLUGIN_DIR
+  dirs.push_back(CFSIM_PLUGIN_DIR);
+#endif
+  return dirs;
+}
+
+// Loads the library once per process (the handle stays open: the factories live in it).
+inline std::string load_library(const std::string& path, std::vector<PluginInfo>& out) {
+  static std::map<std::string, std::vector<PluginInfo>> cache;
+  if (auto it = cache.find(path); it != cache.end()) {
+    out = it->second;
+    return {};
+  }
+  void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!h) return "cannot load " + path + ": " + dlerror();
+  auto abi = reinterpret_cast<int (*)()>(dlsym(h, "cf_plugin_abi_version"));
+  auto reg = reinterpret_cast<void (*)(Registrar&)>(dlsym(h, "cf_register_plugins"));
+  if (!abi || !reg) return path + " lacks cf_plugin_abi_version() or cf_register_plugins(): not a cfsim plugin";
+  if (abi() != kPluginAbiVersion)
+    return path + " was built for plugin ABI " + std::to_string(abi()) + ", this kit has " + std::to_string(kPluginAbiVersion);
+  CollectingRegistrar r;
+  reg(r);
+  cache[path] = r.infos;
+  out = std::move(r.infos);
+  return {};
+}
+
+inline bool in_range(const ParamSpec& p, double v) {
+  if (p.min_inclusive ? v < p.min : v <= p.min) return false;
+  if (p.max_inclusive ? v > p.max : v >= p.max) return false;
+  return !std::isnan(v);
+}
+
+// The values a scene would give the plugin: the case's, then the declared defaults, each checked
+// against its declared range. Returns the reason it cannot, or "".
+inline std::string resolve_params(const PluginInfo& info, const std::map<std::string, double>& given, ParamValues& out) {
+  std::map<std::string, double> v;
+  for (const auto& [k, x] : given) {
+    bool declared = false;
+    for (const auto& p : info.params) declared |= p.name == k;
+    if (!declared) return "the case sets '" + k + "', which '" + info.name + "' does not declare";
+    v[k] = x;
+  }
+  for (const auto& p : info.params) {
+    if (!v.count(p.name)) {
+      if (p.required()) return "the case must set the required parameter '" + p.name + "' (" + p.unit + ")";
+      v[p.name] = p.default_value;
+    }
+    if (p.choices.empty() && !in_range(p, v[p.name]))
+      return "'" + p.name + "' = " + std::to_string(v[p.name]) + " is outside its declared range";
+  }
+  out = ParamValues(v);
+  return "";
+}
+
+}  // namespace detail
+
+// The reason a law gives for being exempt from `check`, if it is.
+inline std::optional<std::string> exemption(const PluginInfo& info, const std::string& check) {
+  auto it = info.conformance_exemptions.find(check);
+  if (it == info.conformance_exemptions.end()) return std::nullopt;
+  return it->second;
+}
+
+}  // namespace cf::conformance
