@@ -119,7 +119,11 @@ void read_checkpoint(const std::string& dir, ParticleStore& store, RunState& st)
   Reader r(ss.str());
   char magic[8];
   r.bytes(magic, 8);
-  if (std::memcmp(magic, kMagic, 8) != 0) throw std::runtime_error(path + " is not a cfsim checkpoint");
+  if (std::memcmp(magic, kMagic, 7) != 0) throw std::runtime_error(path + " is not a cfsim checkpoint");
+  if (magic[7] != kMagic[7])
+    throw std::runtime_error(fmt::format("{} is a checkpoint of format {}, this cfsim reads format {}: resume it with the build "
+                                         "that wrote it, or run the scene again",
+                                         path, magic[7], kMagic[7]));
   st.clock.time = r.get<double>(), st.clock.dt = r.get<double>(), st.clock.step = r.get<std::int64_t>();
   st.vtk_written = r.get<std::int64_t>(), st.probe_samples = r.get<std::int64_t>(), st.wall_before = r.get<double>();
   st.dt_min = r.get<double>(), st.dt_max = r.get<double>();

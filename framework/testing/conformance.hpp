@@ -96,10 +96,7 @@ struct LawCase {
 };
 
 inline std::string case_name(const ::testing::TestParamInfo<LawCase>& info) {
-  std::string s = info.param.label.empty() ? info.param.plugin : info.param.label;
-  for (char& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return s;
+  return detail::test_name(info.param.label, info.param.plugin);
 }
 
 inline void PrintTo(const LawCase& c, std::ostream* os) {
@@ -128,20 +125,7 @@ inline LoadedLaw load(const LawCase& c) {
   if (c.in_process) {
     L.info = c.in_process();
   } else {
-    const std::string file = "cfplugin_constitutive_" + c.plugin + ".so";
-    std::string searched;
-    for (const auto& dir : detail::search_dirs(c.dirs)) {
-      const std::string path = dir + "/" + file;
-      searched += " " + dir;
-      if (::access(path.c_str(), F_OK) != 0) continue;
-      std::vector<PluginInfo> infos;
-      if (std::string e = detail::load_library(path, infos); !e.empty()) return fail(e);
-      for (auto& i : infos)
-        if (i.kind == PluginKind::constitutive && i.name == c.plugin) L.info = i, L.library = path;
-      if (L.library.empty()) return fail(path + " does not register constitutive plugin '" + c.plugin + "'");
-      break;
-    }
-    if (L.library.empty()) return fail("no " + file + " in:" + (searched.empty() ? std::string(" (no folder given)") : searched));
+    if (std::string e = detail::find_plugin(PluginKind::constitutive, c.plugin, c.dirs, L.info, L.library); !e.empty()) return fail(e);
   }
   if (!L.info.make_constitutive) return fail("'" + c.plugin + "' has no constitutive factory");
   if (std::string e = detail::resolve_params(L.info, c.params, L.values); !e.empty()) return fail(e);

@@ -73,10 +73,7 @@ struct ContactCase {
 };
 
 inline std::string contact_case_name(const ::testing::TestParamInfo<ContactCase>& info) {
-  std::string s = info.param.label.empty() ? info.param.plugin : info.param.label;
-  for (char& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return s;
+  return detail::test_name(info.param.label, info.param.plugin);
 }
 
 inline void PrintTo(const ContactCase& c, std::ostream* os) {
@@ -102,20 +99,7 @@ inline LoadedContactLaw load_contact(const ContactCase& c) {
   if (c.in_process) {
     L.info = c.in_process();
   } else {
-    const std::string file = "cfplugin_contact_" + c.plugin + ".so";
-    std::string searched;
-    for (const auto& dir : detail::search_dirs(c.dirs)) {
-      const std::string path = dir + "/" + file;
-      searched += " " + dir;
-      if (::access(path.c_str(), F_OK) != 0) continue;
-      std::vector<PluginInfo> infos;
-      if (std::string e = detail::load_library(path, infos); !e.empty()) return fail(e);
-      for (auto& i : infos)
-        if (i.kind == PluginKind::contact && i.name == c.plugin) L.info = i, L.library = path;
-      if (L.library.empty()) return fail(path + " does not register contact plugin '" + c.plugin + "'");
-      break;
-    }
-    if (L.library.empty()) return fail("no " + file + " in:" + (searched.empty() ? std::string(" (no folder given)") : searched));
+    if (std::string e = detail::find_plugin(PluginKind::contact, c.plugin, c.dirs, L.info, L.library); !e.empty()) return fail(e);
   }
   if (L.info.contact_role != ContactRole::force) return fail("'" + c.plugin + "' is a rigid link, never evaluated: nothing to check");
   if (!L.info.make_contact) return fail("'" + c.plugin + "' has no contact factory");

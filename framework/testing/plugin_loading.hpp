@@ -5,6 +5,9 @@
 
 #include <dlfcn.h>
 
+#include <unistd.h>
+
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -84,6 +87,36 @@ inline std::string resolve_params(const PluginInfo& info, const std::map<std::st
   }
   out = ParamValues(v);
   return "";
+}
+
+// Finds cfplugin_<kind>_<name>.so in `dirs`, then $CFSIM_PLUGIN_PATH, then
+// CFSIM_PLUGIN_DIR, loads it and puts the registration of `name` into info and the path into
+// library. Returns why it cannot, or "".
+inline std::string find_plugin(PluginKind kind, const std::string& name, const std::vector<std::string>& dirs, PluginInfo& info,
+                               std::string& library) {
+  const std::string file = std::string("cfplugin_") + to_string(kind) + "_" + name + ".so";
+  std::string searched;
+  for (const auto& dir : search_dirs(dirs)) {
+    const std::string path = dir + "/" + file;
+    searched += " " + dir;
+    if (::access(path.c_str(), F_OK) != 0) continue;
+    std::vector<PluginInfo> infos;
+    if (std::string e = load_library(path, infos); !e.empty()) return e;
+    for (auto& i : infos)
+      if (i.kind == kind && i.name == name) info = i, library = path;
+    if (library.empty()) return path + " does not register " + to_string(kind) + " plugin '" + name + "'";
+    return "";
+  }
+  return "no " + file + " in:" + (searched.empty() ? std::string(" (no folder given)") : searched);
+}
+
+// A test-name suffix: the label (or the plugin's name) with every other character than a letter
+// or a digit as '_'.
+inline std::string test_name(const std::string& label, const std::string& plugin) {
+  std::string s = label.empty() ? plugin : label;
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return s;
 }
 
 }  // namespace detail

@@ -1,6 +1,8 @@
-// The DEM method's class, shared by its two source files: dem_setup.cpp (construction, set-up,
-// the settle stage, resuming, metrics, --explain) and dem.cpp (the step: neighbour rebuilds, walls,
-// contact forces, integration). Private to the method.
+// The DEM method's class, shared by its source files: dem_setup.cpp (construction, set-up, the
+// settle stage, resuming, metrics, --explain), dem_lists.cpp (walls, the neighbour and wall lists
+// with the contact state carried across their rebuilds, the threads' shares, checkpoint arrays) and
+// dem.cpp (the step: contact forces, integration). The contact state itself is contact_store.hpp.
+// Private to the method.
 #pragma once
 
 #include "methods/dem/dem.hpp"
