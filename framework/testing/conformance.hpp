@@ -104,38 +104,13 @@ inline void PrintTo(const LawCase& c, std::ostream* os) {
   for (const auto& [k, v] : c.params) *os << " " << k << "=" << v;
 }
 
-// A law ready to evaluate: its registration, resolved parameters, and the built law.
-struct LoadedLaw {
-  std::string error;    // empty when loading worked
-  std::string library;  // path of the library ("" for in-process)
-  PluginInfo info;
-  ParamValues values;
-  std::shared_ptr<ConstitutiveLaw> law;
-  bool ok() const { return error.empty(); }
-};
-
+using LoadedLaw = Loaded<ConstitutiveLaw>;
 
 // Loads and builds the law of a case, resolving its parameters the way a scene does.
 inline LoadedLaw load(const LawCase& c) {
-  LoadedLaw L;
-  auto fail = [&L](std::string why) {
-    L.error = std::move(why);
-    return L;
-  };
-  if (c.in_process) {
-    L.info = c.in_process();
-  } else {
-    if (std::string e = detail::find_plugin(PluginKind::constitutive, c.plugin, c.dirs, L.info, L.library); !e.empty()) return fail(e);
-  }
-  if (!L.info.make_constitutive) return fail("'" + c.plugin + "' has no constitutive factory");
-  if (std::string e = detail::resolve_params(L.info, c.params, L.values); !e.empty()) return fail(e);
-  try {
-    L.law = L.info.make_constitutive(L.values);
-  } catch (const std::exception& e) {
-    return fail(std::string("the factory refused the parameters: ") + e.what());
-  }
-  if (!L.law) return fail("the factory returned no law");
-  return L;
+  return detail::load_law<ConstitutiveLaw>(
+      PluginKind::constitutive, c, [](const PluginInfo& i) -> const auto& { return i.make_constitutive; },
+      [](const PluginInfo&) { return std::string(); });
 }
 
 // Result of one evaluation of a batch.

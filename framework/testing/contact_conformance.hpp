@@ -81,36 +81,15 @@ inline void PrintTo(const ContactCase& c, std::ostream* os) {
   for (const auto& [k, v] : c.params) *os << " " << k << "=" << v;
 }
 
-struct LoadedContactLaw {
-  std::string error;
-  std::string library;
-  PluginInfo info;
-  ParamValues values;
-  std::shared_ptr<ContactLaw> law;
-  bool ok() const { return error.empty(); }
-};
+using LoadedContactLaw = Loaded<ContactLaw>;
 
 inline LoadedContactLaw load_contact(const ContactCase& c) {
-  LoadedContactLaw L;
-  auto fail = [&L](std::string why) {
-    L.error = std::move(why);
-    return L;
-  };
-  if (c.in_process) {
-    L.info = c.in_process();
-  } else {
-    if (std::string e = detail::find_plugin(PluginKind::contact, c.plugin, c.dirs, L.info, L.library); !e.empty()) return fail(e);
-  }
-  if (L.info.contact_role != ContactRole::force) return fail("'" + c.plugin + "' is a rigid link, never evaluated: nothing to check");
-  if (!L.info.make_contact) return fail("'" + c.plugin + "' has no contact factory");
-  if (std::string e = detail::resolve_params(L.info, c.params, L.values); !e.empty()) return fail(e);
-  try {
-    L.law = L.info.make_contact(L.values);
-  } catch (const std::exception& e) {
-    return fail(std::string("the factory refused the parameters: ") + e.what());
-  }
-  if (!L.law) return fail("the factory returned no law");
-  return L;
+  return detail::load_law<ContactLaw>(
+      PluginKind::contact, c, [](const PluginInfo& i) -> const auto& { return i.make_contact; },
+      [&c](const PluginInfo& i) {
+        return i.contact_role == ContactRole::force ? std::string()
+                                                     : "'" + c.plugin + "' is a rigid link, never evaluated: nothing to check";
+      });
 }
 
 using V3 = std::array<double, 3>;

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -117,6 +118,49 @@ inline std::string test_name(const std::string& label, const std::string& plugin
   for (char& c : s)
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
   return s;
+}
+
+}  // namespace detail
+
+// A law ready to evaluate: its registration, resolved parameters, and the built law.
+template <class Law>
+struct Loaded {
+  std::string error;    // empty when loading worked
+  std::string library;  // path of the library ("" for in-process)
+  PluginInfo info;
+  ParamValues values;
+  std::shared_ptr<Law> law;
+  bool ok() const { return error.empty(); }
+};
+
+namespace detail {
+
+// Loads and builds the law of a case (plugin, params, dirs, in_process) of `kind`, resolving its
+// parameters the way a scene does. `factory` picks the kind's factory of a registration;
+// `refuse` may name why a registration cannot be tested ("" when it can).
+template <class Law, class Case, class Factory, class Refuse>
+Loaded<Law> load_law(PluginKind kind, const Case& c, Factory factory, Refuse refuse) {
+  Loaded<Law> L;
+  auto fail = [&L](std::string why) {
+    L.error = std::move(why);
+    return L;
+  };
+  if (c.in_process) {
+    L.info = c.in_process();
+  } else if (std::string e = find_plugin(kind, c.plugin, c.dirs, L.info, L.library); !e.empty()) {
+    return fail(e);
+  }
+  if (std::string why = refuse(L.info); !why.empty()) return fail(why);
+  const auto& make = factory(L.info);
+  if (!make) return fail("'" + c.plugin + "' has no " + to_string(kind) + " factory");
+  if (std::string e = resolve_params(L.info, c.params, L.values); !e.empty()) return fail(e);
+  try {
+    L.law = make(L.values);
+  } catch (const std::exception& e) {
+    return fail(std::string("the factory refused the parameters: ") + e.what());
+  }
+  if (!L.law) return fail("the factory returned no law");
+  return L;
 }
 
 }  // namespace detail
