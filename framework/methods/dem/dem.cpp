@@ -17,8 +17,7 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
     near_valid_ = moved2 <= 0.0625 * skin_ * skin_;
   }
   if (!near_valid_) near_walls(wshift_, nullptr);
-  const std::size_t blocks = (n_ + kBlock - 1) / kBlock;
-  if (!block_split_.empty() && block_split_.size() != static_cast<std::size_t>(omp_get_max_threads()) + 1) balance();
+  if (block_split_.size() != static_cast<std::size_t>(omp_get_max_threads()) + 1) balance();  // a new thread count
   // Batch buffers kept from step to step, sized once.
   if (tbuf_.size() != static_cast<std::size_t>(omp_get_max_threads())) {
     tbuf_.resize(omp_get_max_threads());
@@ -104,8 +103,7 @@ void Dem<D>::contact_forces(double t, double dt, bool bond_pass) {
     // The blocks of this thread: a contiguous share of equal work (balance()), so that the rows it
     // writes are a narrow range of the slabs and the sums keep the thread order.
     const int me = omp_get_thread_num();
-    const std::size_t b_lo = block_split_.empty() ? blocks * me / omp_get_num_threads() : block_split_[me];
-    const std::size_t b_hi = block_split_.empty() ? blocks * (me + 1) / omp_get_num_threads() : block_split_[me + 1];
+    const std::size_t b_lo = block_split_[me], b_hi = block_split_[me + 1];
     // The wall entries, sorted by particle: this thread's start at its first particle.
     std::size_t wk = std::lower_bound(wall_owner_.begin(), wall_owner_.end(), std::min(n_, b_lo * kBlock)) - wall_owner_.begin();
     for (std::size_t blk = b_lo; blk < b_hi; ++blk) {
@@ -257,7 +255,7 @@ StepStats Dem<D>::advance(ParticleStore&) {
     }
     for (int a = 0; a < S; ++a) w_[i * S + a] += half * t_[i * S + a] * iI;
     if (periodic) scene_.domain.wrap(x_ + i * D);
-    moved2 = std::max(moved2, displacement2(i, x_build));
+    moved2 = std::max(moved2, displacement2(i, x_build, periodic));
   }
   for (Body& b : bodies_) {
     kick_body(b, half);
@@ -289,7 +287,7 @@ StepStats Dem<D>::advance(ParticleStore&) {
       b.W = rotate(b.q, w);
     }
     place_members(b);
-    for (std::int64_t id : b.ids) moved2 = std::max(moved2, displacement2(index_of_[id], x_build));
+    for (std::int64_t id : b.ids) moved2 = std::max(moved2, displacement2(index_of_[id], x_build, periodic));
   }
   rebuild_due_ = moved2 > 0.25 * skin_ * skin_;
   contact_forces(t + dt, dt, false);

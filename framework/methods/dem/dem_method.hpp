@@ -180,11 +180,11 @@ class Dem final : public Method {
   void kick_body(Body& b, double half);
   double body_mass(std::size_t i) const { return clump_ && clump_[i] >= 0 ? bodies_[clump_[i]].mass : m_[i]; }
   bool free_particle(std::size_t i) const { return !clump_ || clump_[i] < 0; }
-  // |x_i − x_i at the list build|² (minimum image).
-  double displacement2(std::size_t i, const double* x_build) const {
+  // |x_i − x_i at the list build|² (minimum image when `periodic`, tested once by the caller).
+  double displacement2(std::size_t i, const double* x_build, bool periodic) const {
     double d[3] = {0, 0, 0};
     for (int a = 0; a < D; ++a) d[a] = x_[i * D + a] - x_build[i * D + a];
-    if (scene_.domain.any_periodic()) scene_.domain.min_image(d);
+    if (periodic) scene_.domain.min_image(d);
     return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
   }
 
